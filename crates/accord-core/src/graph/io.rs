@@ -1,0 +1,1 @@
+//! Readers and writers for graph files (DIMACS, MatrixMarket, edge lists).

@@ -1,0 +1,10 @@
+//! accord-core: the algorithms of accord, in pure Rust.
+//!
+//! - [`graph`]: undirected graphs in CSR form, bitset subgraphs, readers and writers;
+//! - [`cores`]: k-core numbers and the degeneracy order;
+//! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`].
+#![warn(missing_docs)]
+
+pub mod clique;
+pub mod cores;
+pub mod graph;
