@@ -4,6 +4,8 @@
 //! - [`cores`]: k-core numbers and the degeneracy order;
 //! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`].
 #![warn(missing_docs)]
+// Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
+#![allow(clippy::needless_range_loop)]
 
 pub mod clique;
 pub mod cores;

@@ -4,7 +4,9 @@
 //! solver inside a rayon pool bounded by [`SolveOptions::threads`]. Every returned clique is
 //! verified against the graph before it leaves this module.
 
+mod bnb;
 mod control;
+pub mod exact;
 pub mod greedy;
 
 pub use control::Control;
@@ -64,17 +66,20 @@ pub enum CliqueError {
 /// The available solvers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Solver {
+    /// Exact branch and bound with degeneracy decomposition (the default).
+    Exact,
     /// Degeneracy-ordered greedy (CLIPPER+ Alg. 1).
     Greedy,
 }
 
 impl Solver {
     /// Every solver, in the order they are listed to users.
-    pub const ALL: &'static [Solver] = &[Solver::Greedy];
+    pub const ALL: &'static [Solver] = &[Solver::Exact, Solver::Greedy];
 
     /// The name used by the Python API and the CLI.
     pub fn name(self) -> &'static str {
         match self {
+            Solver::Exact => "exact",
             Solver::Greedy => "greedy",
         }
     }
@@ -87,6 +92,7 @@ impl Solver {
     /// Whether the solver proves optimality when it finishes within its time limit.
     pub fn is_exact(self) -> bool {
         match self {
+            Solver::Exact => true,
             Solver::Greedy => false,
         }
     }
@@ -189,6 +195,8 @@ pub fn setting_bool(name: &'static str, v: SettingValue) -> Result<bool, CliqueE
 /// A solver together with its settings.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SolverConfig {
+    /// See [`exact`].
+    Exact(exact::ExactSettings),
     /// See [`greedy`].
     Greedy(greedy::GreedySettings),
 }
@@ -197,6 +205,7 @@ impl SolverConfig {
     /// The solver with its default settings.
     pub fn default_for(solver: Solver) -> SolverConfig {
         match solver {
+            Solver::Exact => SolverConfig::Exact(Default::default()),
             Solver::Greedy => SolverConfig::Greedy(Default::default()),
         }
     }
@@ -204,6 +213,7 @@ impl SolverConfig {
     /// Which solver this configures.
     pub fn solver(&self) -> Solver {
         match self {
+            SolverConfig::Exact(_) => Solver::Exact,
             SolverConfig::Greedy(_) => Solver::Greedy,
         }
     }
@@ -211,6 +221,7 @@ impl SolverConfig {
     /// The settings, as a [`SolverSettings`] trait object.
     pub fn settings(&self) -> &dyn SolverSettings {
         match self {
+            SolverConfig::Exact(s) => s,
             SolverConfig::Greedy(s) => s,
         }
     }
@@ -218,6 +229,7 @@ impl SolverConfig {
     /// The settings, mutably.
     pub fn settings_mut(&mut self) -> &mut dyn SolverSettings {
         match self {
+            SolverConfig::Exact(s) => s,
             SolverConfig::Greedy(s) => s,
         }
     }
@@ -312,6 +324,7 @@ pub fn max_clique(
     let control = Control::new(options.time_limit);
     let run = || -> RawClique {
         match config {
+            SolverConfig::Exact(s) => exact::solve(g, s, &control),
             SolverConfig::Greedy(s) => greedy::solve(g, s, &control),
         }
     };

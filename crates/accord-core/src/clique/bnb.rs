@@ -1,0 +1,289 @@
+//! The bitset branch-and-bound engine behind `exact`: greedy colouring bounds (BBMC, San
+//! Segundo et al. 2011), colour-ordered branching with the k_min rule (MCQ/MCR, Tomita et al.)
+//! and optional re-colouring (Re-NUMBER of MCS, Tomita et al. 2010).
+//!
+//! The engine searches one subproblem — a [`BitGraph`] plus a candidate set — for a clique
+//! that, together with an already fixed prefix, beats a shared [`Incumbent`]. It allocates only
+//! when a new depth is first reached; all per-node buffers are reused.
+
+use super::Control;
+use crate::graph::BitGraph;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// The best clique found so far, shared by every worker of a solve.
+#[derive(Debug)]
+pub(crate) struct Incumbent {
+    size: AtomicUsize,
+    clique: Mutex<Vec<u32>>,
+}
+
+impl Incumbent {
+    pub fn new(clique: Vec<u32>) -> Incumbent {
+        Incumbent {
+            size: AtomicUsize::new(clique.len()),
+            clique: Mutex::new(clique),
+        }
+    }
+
+    /// Size of the best clique so far.
+    #[inline]
+    pub fn size(&self) -> usize {
+        self.size.load(Ordering::Relaxed)
+    }
+
+    /// Replaces the incumbent if `clique` is larger. Returns whether it did.
+    pub fn offer(&self, clique: &[u32]) -> bool {
+        if clique.len() <= self.size() {
+            return false;
+        }
+        let mut best = self.clique.lock().unwrap_or_else(|e| e.into_inner());
+        if clique.len() > best.len() {
+            best.clear();
+            best.extend_from_slice(clique);
+            self.size.store(clique.len(), Ordering::Relaxed);
+            true
+        } else {
+            false
+        }
+    }
+
+    pub fn into_clique(self) -> Vec<u32> {
+        self.clique.into_inner().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
+/// subproblem sizes we build, so this keeps time limits within a millisecond or so.
+const CLOCK_EVERY: u64 = 64;
+
+/// Branch-and-bound search over one bitset subproblem.
+pub(crate) struct Search<'a> {
+    g: &'a BitGraph,
+    w: usize,
+    recolour: bool,
+    control: &'a Control,
+    incumbent: &'a Incumbent,
+    /// Original ids of the vertices fixed before this subproblem (they are adjacent to all
+    /// of it), then the subproblem's current clique (as subproblem indices mapped by `map`).
+    prefix: Vec<u32>,
+    map: &'a [u32],
+    /// Candidate sets, `w` words per depth.
+    cand: Vec<u64>,
+    /// Branching order and colours, `n` entries per depth.
+    order: Vec<u32>,
+    colour: Vec<u32>,
+    /// Scratch: the uncoloured set, the current class's candidates, the colour classes.
+    uncoloured: Vec<u64>,
+    class_cand: Vec<u64>,
+    classes: Vec<u64>,
+    current: Vec<u32>,
+    /// Nodes explored.
+    pub nodes: u64,
+    /// Colour bound of the subproblem's root (prefix + colours), once it was coloured.
+    pub root_bound: Option<usize>,
+    /// Whether the time limit interrupted the search.
+    pub stopped: bool,
+}
+
+impl<'a> Search<'a> {
+    pub fn new(
+        g: &'a BitGraph,
+        map: &'a [u32],
+        prefix: &[u32],
+        recolour: bool,
+        control: &'a Control,
+        incumbent: &'a Incumbent,
+    ) -> Search<'a> {
+        let w = g.words();
+        Search {
+            g,
+            w,
+            recolour,
+            control,
+            incumbent,
+            prefix: prefix.to_vec(),
+            map,
+            cand: vec![0; w],
+            order: Vec::new(),
+            colour: Vec::new(),
+            uncoloured: vec![0; w],
+            class_cand: vec![0; w],
+            classes: Vec::new(),
+            current: Vec::new(),
+            nodes: 0,
+            root_bound: None,
+            stopped: false,
+        }
+    }
+
+    /// Searches the subproblem restricted to `candidates` (a `w`-word bitset).
+    pub fn run(&mut self, candidates: &[u64]) {
+        self.cand[..self.w].copy_from_slice(candidates);
+        self.expand(0);
+    }
+
+    fn ensure_depth(&mut self, depth: usize) {
+        let n = self.g.n();
+        if self.cand.len() < (depth + 1) * self.w {
+            self.cand.resize((depth + 1) * self.w, 0);
+        }
+        if self.order.len() < (depth + 1) * n {
+            self.order.resize((depth + 1) * n, 0);
+            self.colour.resize((depth + 1) * n, 0);
+        }
+    }
+
+    /// Greedy sequential colouring of the candidates at `depth`, class by class in index
+    /// order (BBMC). Vertices whose colour is at most `kmin` cannot lead to a better clique
+    /// through the colour bound and are not listed; with `recolour`, a vertex that would get
+    /// a colour above `kmin` is moved into a lower class when one swap allows it (Re-NUMBER).
+    /// Returns (number of listed vertices, number of colours).
+    fn colour_classes(&mut self, depth: usize, kmin: usize) -> (usize, usize) {
+        let w = self.w;
+        let n = self.g.n();
+        let base = depth * n;
+        self.uncoloured
+            .copy_from_slice(&self.cand[depth * w..(depth + 1) * w]);
+        let use_classes = self.recolour && kmin > 0;
+        if use_classes && self.classes.len() < kmin * w {
+            self.classes.resize(kmin * w, 0);
+        }
+        let mut k = 0usize;
+        let mut listed = 0usize;
+        while self.uncoloured.iter().any(|&x| x != 0) {
+            k += 1;
+            self.class_cand.copy_from_slice(&self.uncoloured);
+            if use_classes && k <= kmin {
+                self.classes[(k - 1) * w..k * w]
+                    .iter_mut()
+                    .for_each(|x| *x = 0);
+            }
+            for wi in 0..w {
+                while self.class_cand[wi] != 0 {
+                    let bit = self.class_cand[wi].trailing_zeros() as usize;
+                    let v = wi * 64 + bit;
+                    self.class_cand[wi] &= self.class_cand[wi] - 1;
+                    self.uncoloured[wi] &= !(1u64 << bit);
+                    if k > kmin && use_classes && self.renumber(v, kmin) {
+                        continue;
+                    }
+                    let row = self.g.row(v);
+                    for j in wi..w {
+                        self.class_cand[j] &= !row[j];
+                    }
+                    if k <= kmin {
+                        if use_classes {
+                            self.classes[(k - 1) * w + wi] |= 1u64 << bit;
+                        }
+                    } else {
+                        self.order[base + listed] = v as u32;
+                        self.colour[base + listed] = k as u32;
+                        listed += 1;
+                    }
+                }
+            }
+        }
+        (listed, k)
+    }
+
+    /// Re-NUMBER: put `v` into a class c1 <= kmin where it has at most one neighbour `u`,
+    /// moving `u` to a later class c2 <= kmin where `u` has none.
+    fn renumber(&mut self, v: usize, kmin: usize) -> bool {
+        let w = self.w;
+        let row_v = self.g.row(v);
+        for c1 in 0..kmin {
+            let class = &self.classes[c1 * w..(c1 + 1) * w];
+            let mut count = 0u32;
+            let mut only = 0usize;
+            for (j, (&a, &b)) in class.iter().zip(row_v).enumerate() {
+                let x = a & b;
+                if x != 0 {
+                    count += x.count_ones();
+                    if count > 1 {
+                        break;
+                    }
+                    only = j * 64 + x.trailing_zeros() as usize;
+                }
+            }
+            if count == 0 {
+                self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+                return true;
+            }
+            if count > 1 {
+                continue;
+            }
+            let row_u = self.g.row(only);
+            for c2 in c1 + 1..kmin {
+                let free = self.classes[c2 * w..(c2 + 1) * w]
+                    .iter()
+                    .zip(row_u)
+                    .all(|(&a, &b)| a & b == 0);
+                if free {
+                    self.classes[c1 * w + (only >> 6)] &= !(1u64 << (only & 63));
+                    self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+                    self.classes[c2 * w + (only >> 6)] |= 1u64 << (only & 63);
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Expands the node at `depth`.
+    fn expand(&mut self, depth: usize) {
+        self.nodes += 1;
+        if self.nodes % CLOCK_EVERY == 0 && self.control.should_stop() {
+            self.stopped = true;
+        }
+        if self.stopped {
+            return;
+        }
+        self.ensure_depth(depth + 1);
+        let w = self.w;
+        let n = self.g.n();
+        let csize = self.prefix.len() + self.current.len();
+        let best = self.incumbent.size();
+        let kmin = best.saturating_sub(csize);
+        let (listed, colours) = self.colour_classes(depth, kmin);
+        if depth == 0 {
+            self.root_bound = Some(csize + colours);
+        }
+        let base = depth * n;
+        for i in (0..listed).rev() {
+            let best = self.incumbent.size();
+            if csize + self.colour[base + i] as usize <= best {
+                break;
+            }
+            let v = self.order[base + i] as usize;
+            let row = self.g.row(v);
+            let (head, tail) = self.cand.split_at_mut((depth + 1) * w);
+            let parent = &mut head[depth * w..];
+            let child = &mut tail[..w];
+            let mut any = 0u64;
+            for j in 0..w {
+                child[j] = parent[j] & row[j];
+                any |= child[j];
+            }
+            self.current.push(v as u32);
+            if any == 0 {
+                if csize + 1 > best {
+                    self.offer();
+                }
+            } else {
+                self.expand(depth + 1);
+            }
+            self.current.pop();
+            self.cand[depth * w + (v >> 6)] &= !(1u64 << (v & 63));
+            if self.stopped {
+                return;
+            }
+        }
+    }
+
+    fn offer(&mut self) {
+        let mut clique = self.prefix.clone();
+        clique.extend(self.current.iter().map(|&i| self.map[i as usize]));
+        self.incumbent.offer(&clique);
+    }
+}

@@ -1,0 +1,157 @@
+//! Exact solvers against brute force on small random graphs, and their time-limit behaviour.
+
+use accord_core::clique::{is_clique, max_clique, SolveOptions, Solver, SolverConfig};
+use accord_core::graph::Graph;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Duration;
+
+/// ω by exhaustive search over vertex subsets, largest first (n <= 20).
+fn brute_force_omega(g: &Graph) -> usize {
+    let n = g.n();
+    let mut adj = vec![0u32; n];
+    for (u, v) in g.edges() {
+        adj[u as usize] |= 1 << v;
+        adj[v as usize] |= 1 << u;
+    }
+    let mut best = 0;
+    for mask in 0u32..(1u32 << n) {
+        let size = mask.count_ones() as usize;
+        if size <= best {
+            continue;
+        }
+        let ok = (0..n).all(|v| mask >> v & 1 == 0 || (mask & !(1 << v)) & !adj[v] == 0);
+        if ok {
+            best = size;
+        }
+    }
+    best
+}
+
+fn random_graph(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Graph {
+    let mut edges = vec![];
+    for u in 0..n as u32 {
+        for v in u + 1..n as u32 {
+            if rng.gen_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    Graph::from_edges(n, edges).unwrap()
+}
+
+fn exact_solvers() -> Vec<Solver> {
+    Solver::ALL
+        .iter()
+        .copied()
+        .filter(|s| s.is_exact())
+        .collect()
+}
+
+#[test]
+fn exact_solvers_match_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for trial in 0..600 {
+        let n = rng.gen_range(0..=20);
+        let p = [0.05, 0.2, 0.4, 0.6, 0.8, 0.9, 0.97, 1.0][trial % 8];
+        let g = random_graph(&mut rng, n, p);
+        let omega = brute_force_omega(&g);
+        for solver in exact_solvers() {
+            for threads in [1, 2] {
+                let opts = SolveOptions {
+                    threads: Some(threads),
+                    ..Default::default()
+                };
+                let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
+                assert!(is_clique(&g, &r.vertices));
+                assert_eq!(r.size(), omega, "{solver} trial {trial} n={n} p={p}");
+                assert!(
+                    r.optimal && r.upper_bound == omega,
+                    "{solver} trial {trial}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn exact_without_recolouring_matches_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for trial in 0..300 {
+        let n = rng.gen_range(1..=20);
+        let p = [0.3, 0.6, 0.85, 0.95][trial % 4];
+        let g = random_graph(&mut rng, n, p);
+        let mut config = SolverConfig::default_for(Solver::Exact);
+        config
+            .settings_mut()
+            .set("recolour", accord_core::clique::SettingValue::Bool(false))
+            .unwrap();
+        let r = max_clique(&g, &config, &SolveOptions::default()).unwrap();
+        assert_eq!(r.size(), brute_force_omega(&g), "trial {trial}");
+    }
+}
+
+/// A sparse random graph on `n` vertices with a planted clique on `k` random vertices.
+fn planted(rng: &mut ChaCha8Rng, n: usize, p: f64, k: usize) -> (Graph, Vec<u32>) {
+    let mut vertices: Vec<u32> = (0..n as u32).collect();
+    for i in 0..k {
+        let j = rng.gen_range(i..n);
+        vertices.swap(i, j);
+    }
+    let mut clique = vertices[..k].to_vec();
+    clique.sort();
+    let mut edges = vec![];
+    for u in 0..n as u32 {
+        for v in u + 1..n as u32 {
+            if rng.gen_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    for (i, &a) in clique.iter().enumerate() {
+        for &b in &clique[i + 1..] {
+            edges.push((a, b));
+        }
+    }
+    (Graph::from_edges(n, edges).unwrap(), clique)
+}
+
+#[test]
+fn exact_finds_planted_clique_with_any_thread_count() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (g, clique) = planted(&mut rng, 2000, 0.02, 40);
+    let mut sizes = vec![];
+    for threads in [1, 2, 3] {
+        let opts = SolveOptions {
+            threads: Some(threads),
+            ..Default::default()
+        };
+        for solver in exact_solvers() {
+            let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
+            assert!(r.optimal, "{solver}");
+            assert_eq!(r.vertices, clique, "{solver} threads={threads}");
+            sizes.push(r.size());
+        }
+    }
+    assert!(sizes.iter().all(|&s| s == 40));
+}
+
+#[test]
+fn time_limit_returns_a_valid_bound() {
+    // A dense random graph where proving optimality takes far longer than the limit.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let g = random_graph(&mut rng, 600, 0.9);
+    for solver in exact_solvers() {
+        let opts = SolveOptions {
+            time_limit: Some(Duration::from_millis(100)),
+            threads: Some(2),
+        };
+        let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
+        assert!(is_clique(&g, &r.vertices));
+        assert!(r.size() >= 30, "{solver}: {}", r.size());
+        assert!(!r.optimal && r.stats.timed_out, "{solver}");
+        assert!(r.upper_bound > r.size() && r.upper_bound <= 600, "{solver}");
+        // honoured well within the 50 ms slack (generous margin for a loaded CI machine)
+        assert!(r.seconds < 1.0, "{solver} took {} s", r.seconds);
+    }
+}
