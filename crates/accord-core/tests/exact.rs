@@ -75,19 +75,24 @@ fn exact_solvers_match_brute_force() {
 }
 
 #[test]
-fn exact_without_recolouring_matches_brute_force() {
+fn exact_variants_match_brute_force() {
+    use accord_core::clique::SettingValue;
+    let variants = [
+        ("recolour", SettingValue::Bool(false)),
+        ("bitset_limit", SettingValue::Int(0)), // neighbour-list subproblem construction
+    ];
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    for trial in 0..300 {
+    for trial in 0..400 {
         let n = rng.gen_range(1..=20);
         let p = [0.3, 0.6, 0.85, 0.95][trial % 4];
         let g = random_graph(&mut rng, n, p);
-        let mut config = SolverConfig::default_for(Solver::Exact);
-        config
-            .settings_mut()
-            .set("recolour", accord_core::clique::SettingValue::Bool(false))
-            .unwrap();
-        let r = max_clique(&g, &config, &SolveOptions::default()).unwrap();
-        assert_eq!(r.size(), brute_force_omega(&g), "trial {trial}");
+        let omega = brute_force_omega(&g);
+        for (name, value) in variants {
+            let mut config = SolverConfig::default_for(Solver::Exact);
+            config.settings_mut().set(name, value).unwrap();
+            let r = max_clique(&g, &config, &SolveOptions::default()).unwrap();
+            assert_eq!(r.size(), omega, "trial {trial} {name}");
+        }
     }
 }
 

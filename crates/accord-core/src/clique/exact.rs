@@ -19,7 +19,7 @@ use super::bnb::{Incumbent, Search};
 use super::greedy::greedy_clique;
 use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
 use crate::cores::{core_decomposition, Cores};
-use crate::graph::{BitGraph, Graph};
+use crate::graph::{BitGraph, BitSet, Graph};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
@@ -28,30 +28,45 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 pub struct ExactSettings {
     /// Re-colouring (Re-NUMBER, Tomita et al. 2010) inside the colour bound. Default `true`.
     pub recolour: bool,
+    /// Largest pruned graph (vertices) held as a bitset matrix for building subproblems by
+    /// word operations; larger graphs build each subproblem from neighbour lists. Memory is
+    /// `limit² / 8` bytes at most. Default 20,000 (50 MB); 0 disables the bitset path.
+    pub bitset_limit: usize,
 }
 
 impl Default for ExactSettings {
     fn default() -> Self {
-        ExactSettings { recolour: true }
+        ExactSettings {
+            recolour: true,
+            bitset_limit: 20_000,
+        }
     }
 }
 
 impl SolverSettings for ExactSettings {
     fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        vec![(
-            "recolour",
-            SettingValue::Bool(self.recolour),
-            "re-colour vertices into lower colour classes to tighten bounds",
-        )]
+        vec![
+            (
+                "recolour",
+                SettingValue::Bool(self.recolour),
+                "re-colour vertices into lower colour classes to tighten bounds",
+            ),
+            (
+                "bitset_limit",
+                SettingValue::Int(self.bitset_limit as i64),
+                "largest pruned graph held as a bitset matrix (0 = never)",
+            ),
+        ]
     }
     fn set(&mut self, name: &str, value: SettingValue) -> Result<(), CliqueError> {
         match name {
             "recolour" => self.recolour = super::setting_bool("recolour", value)?,
+            "bitset_limit" => self.bitset_limit = super::setting_usize("bitset_limit", value)?,
             _ => {
                 return Err(CliqueError::UnknownSetting {
                     solver: "exact",
                     name: name.to_string(),
-                    valid: "recolour".into(),
+                    valid: "recolour, bitset_limit".into(),
                 })
             }
         }
@@ -69,6 +84,8 @@ struct Scratch {
     degree: Vec<u32>,
     alive: Vec<bool>,
     queue: Vec<u32>,
+    mask: Vec<u64>,
+    local: Vec<u32>,
 }
 
 impl Scratch {
@@ -79,6 +96,8 @@ impl Scratch {
             degree: Vec::new(),
             alive: Vec::new(),
             queue: Vec::new(),
+            mask: Vec::new(),
+            local: Vec::new(),
         }
     }
 }
@@ -106,34 +125,58 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         };
     }
     let incumbent = Incumbent::new(initial);
-    // Subproblem roots: vertices whose core number could still beat the incumbent, latest
-    // in the degeneracy order first (their subproblems are the smallest).
+    // Global prune: only vertices whose core number allows a clique above the incumbent can
+    // root or join an improving subproblem. `keep` is in degeneracy order, so core numbers
+    // are non-decreasing along it.
     let lb0 = incumbent.size();
-    let roots: Vec<u32> = cores
+    let keep: Vec<u32> = cores
         .order
         .iter()
-        .rev()
         .copied()
         .filter(|&v| cores.core[v as usize] as usize >= lb0)
         .collect();
+    let kept = keep.len();
+    let dense = if kept <= settings.bitset_limit {
+        let mut label = vec![u32::MAX; n];
+        Some(BitGraph::induced(g, &keep, &mut label))
+    } else {
+        None
+    };
+    let keep_core: Vec<u32> = keep.iter().map(|&v| cores.core[v as usize]).collect();
     let nodes = AtomicU64::new(0);
     let open_bound = AtomicUsize::new(0);
-    roots.par_iter().with_max_len(1).for_each_init(
-        || Scratch::new(n),
-        |scratch, &v| {
-            if control.was_stopped() {
-                // Not started: its bound is 1 + |N⁺(v)| <= 1 + core(v).
-                open_bound.fetch_max(cores.core[v as usize] as usize + 1, Ordering::Relaxed);
-                return;
-            }
-            let (explored, bound) =
-                solve_root(g, &cores, v, settings, control, &incumbent, scratch);
-            nodes.fetch_add(explored, Ordering::Relaxed);
-            if let Some(b) = bound {
-                open_bound.fetch_max(b, Ordering::Relaxed);
-            }
-        },
-    );
+    // Latest roots first: their subproblems are the smallest.
+    (0..kept)
+        .into_par_iter()
+        .rev()
+        .with_max_len(1)
+        .for_each_init(
+            || Scratch::new(if dense.is_some() { 0 } else { n }),
+            |scratch, i| {
+                let v = keep[i];
+                if control.was_stopped() {
+                    // Not started: its bound is 1 + |N⁺(v)| <= 1 + core(v).
+                    open_bound.fetch_max(keep_core[i] as usize + 1, Ordering::Relaxed);
+                    return;
+                }
+                let built = match &dense {
+                    Some(bg) => build_from_bitset(bg, &keep, &keep_core, i, &incumbent, scratch),
+                    None => build_from_csr(g, &cores, v, &incumbent, scratch),
+                };
+                if let Some((sub, map)) = built {
+                    let mut search =
+                        Search::new(&sub, &map, &[v], settings.recolour, control, &incumbent);
+                    let all = BitSet::full(sub.n(), sub.n());
+                    search.run(all.words());
+                    nodes.fetch_add(search.nodes, Ordering::Relaxed);
+                    if search.stopped {
+                        // If the root colouring did not finish either, fall back to the size bound.
+                        let b = search.root_bound.unwrap_or(1 + sub.n());
+                        open_bound.fetch_max(b, Ordering::Relaxed);
+                    }
+                }
+            },
+        );
     let timed_out = control.was_stopped();
     let best = incumbent.into_clique();
     let upper_bound = if timed_out {
@@ -152,48 +195,19 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     }
 }
 
-/// Solves the subproblem rooted at `v`. Returns the nodes explored and, if the search was
-/// interrupted, an upper bound on the cliques it could still contain.
-fn solve_root(
-    g: &Graph,
-    cores: &Cores,
-    v: u32,
-    settings: &ExactSettings,
-    control: &Control,
-    incumbent: &Incumbent,
+/// Peels `sub` (the subproblem on `later`, all alive) to its `need`-core and compacts it to
+/// the survivors, ordered by decreasing degree inside the subproblem. Returns `None` when
+/// fewer than `lb` vertices survive (then the root cannot beat the incumbent).
+fn peel_and_compact(
+    sub: &BitGraph,
+    later: &[u32],
+    lb: usize,
     s: &mut Scratch,
-) -> (u64, Option<usize>) {
-    let lb = incumbent.size();
-    let core = &cores.core;
-    let pos = &cores.position;
-    if (core[v as usize] as usize) < lb {
-        return (0, None);
-    }
-    // N⁺(v), restricted to vertices whose core number allows a clique larger than lb.
-    s.later.clear();
-    s.later.extend(
-        g.neighbors(v)
-            .iter()
-            .copied()
-            .filter(|&w| pos[w as usize] > pos[v as usize] && core[w as usize] as usize >= lb),
-    );
-    if s.later.len() < lb {
-        return (0, None);
-    }
-    // Decreasing core number, then decreasing degree: dense vertices get the low colours.
-    s.later.sort_unstable_by(|&a, &b| {
-        core[b as usize]
-            .cmp(&core[a as usize])
-            .then(g.degree(b).cmp(&g.degree(a)))
-            .then(a.cmp(&b))
-    });
-    let k = s.later.len();
-    let bg = BitGraph::induced(g, &s.later, &mut s.label);
-    // Peel to the (lb-1)-core of the subproblem: a clique of size lb inside N⁺(v) (which,
-    // with v, beats the incumbent) has every member adjacent to lb-1 others.
+) -> Option<(BitGraph, Vec<u32>)> {
+    let k = later.len();
     let need = lb.saturating_sub(1) as u32;
     s.degree.clear();
-    s.degree.extend((0..k).map(|i| bg.degree(i) as u32));
+    s.degree.extend((0..k).map(|i| sub.degree(i) as u32));
     s.alive.clear();
     s.alive.resize(k, true);
     s.queue.clear();
@@ -206,11 +220,11 @@ fn solve_root(
     let mut head = 0;
     while head < s.queue.len() {
         if alive_count < lb {
-            return (0, None);
+            return None;
         }
         let x = s.queue[head] as usize;
         head += 1;
-        for (wi, &word) in bg.row(x).iter().enumerate() {
+        for (wi, &word) in sub.row(x).iter().enumerate() {
             let mut word = word;
             while word != 0 {
                 let y = wi * 64 + word.trailing_zeros() as usize;
@@ -227,41 +241,161 @@ fn solve_root(
         }
     }
     if alive_count < lb {
-        return (0, None);
+        return None;
     }
-    // Compact to the survivors when that shrinks the rows noticeably.
-    let (bg, map): (BitGraph, Vec<u32>) = if alive_count * 4 < k * 3 {
-        let keep: Vec<usize> = (0..k).filter(|&i| s.alive[i]).collect();
-        let mut small = BitGraph::new(keep.len());
-        for (a, &i) in keep.iter().enumerate() {
-            for (b, &j) in keep.iter().enumerate().skip(a + 1) {
-                if bg.has_edge(i, j) {
+    let mut survivors: Vec<usize> = (0..k).filter(|&i| s.alive[i]).collect();
+    survivors.sort_by(|&a, &b| s.degree[b].cmp(&s.degree[a]).then(a.cmp(&b)));
+    let mut small = BitGraph::new(survivors.len());
+    for (a, &i) in survivors.iter().enumerate() {
+        for (b, &j) in survivors.iter().enumerate().skip(a + 1) {
+            if sub.has_edge(i, j) {
+                small.add_edge(a, b);
+            }
+        }
+    }
+    let map = survivors.iter().map(|&i| later[i]).collect();
+    Some((small, map))
+}
+
+/// Builds the subproblem of root `keep[i]` from the bitset form of the pruned graph: the
+/// later neighbours are `row(i)` above `i` (and above the first vertex whose core number can
+/// still beat the incumbent); degrees inside the subproblem are popcounts of row
+/// intersections and the peeling runs on those rows, so a root that cannot beat the
+/// incumbent costs word operations only. Survivors are compacted into a small bitset graph.
+fn build_from_bitset(
+    bg: &BitGraph,
+    keep: &[u32],
+    keep_core: &[u32],
+    i: usize,
+    incumbent: &Incumbent,
+    s: &mut Scratch,
+) -> Option<(BitGraph, Vec<u32>)> {
+    let lb = incumbent.size();
+    if (keep_core[i] as usize) < lb {
+        return None;
+    }
+    let from = (i + 1).max(keep_core.partition_point(|&c| (c as usize) < lb));
+    let words = bg.words();
+    let w0 = from >> 6;
+    // alive = N⁺(v) as a bitset over words w0.. of the global rows
+    s.mask.clear();
+    s.mask.extend_from_slice(&bg.row(i)[w0..]);
+    if let Some(first) = s.mask.first_mut() {
+        *first &= !0u64 << (from & 63);
+    }
+    let count: usize = s.mask.iter().map(|x| x.count_ones() as usize).sum();
+    if count < lb {
+        return None;
+    }
+    let need = lb.saturating_sub(1) as u32;
+    if s.local.len() < bg.n() {
+        s.local.resize(bg.n(), u32::MAX);
+    }
+    s.later.clear();
+    s.degree.clear();
+    for (j, &x) in s.mask.iter().enumerate() {
+        let mut x = x;
+        while x != 0 {
+            let p = (w0 + j) * 64 + x.trailing_zeros() as usize;
+            x &= x - 1;
+            s.local[p] = s.later.len() as u32;
+            s.later.push(p as u32);
+            let d: u32 = bg.row(p)[w0..words]
+                .iter()
+                .zip(&s.mask)
+                .map(|(&a, &b)| (a & b).count_ones())
+                .sum();
+            s.degree.push(d);
+        }
+    }
+    s.queue.clear();
+    for a in 0..s.later.len() {
+        if s.degree[a] < need {
+            let p = s.later[a] as usize;
+            s.mask[(p >> 6) - w0] &= !(1u64 << (p & 63));
+            s.queue.push(a as u32);
+        }
+    }
+    let mut alive_count = count - s.queue.len();
+    let mut head = 0;
+    while head < s.queue.len() && alive_count >= lb {
+        let x = s.later[s.queue[head] as usize] as usize;
+        head += 1;
+        let row = &bg.row(x)[w0..words];
+        for j in 0..row.len() {
+            let mut hit = row[j] & s.mask[j];
+            while hit != 0 {
+                let p = (w0 + j) * 64 + hit.trailing_zeros() as usize;
+                hit &= hit - 1;
+                let a = s.local[p] as usize;
+                s.degree[a] -= 1;
+                if s.degree[a] < need {
+                    s.mask[j] &= !(1u64 << (p & 63));
+                    alive_count -= 1;
+                    s.queue.push(a as u32);
+                }
+            }
+        }
+    }
+    let result = if alive_count < lb {
+        None
+    } else {
+        let mut survivors: Vec<usize> = (0..s.later.len())
+            .filter(|&a| {
+                let p = s.later[a] as usize;
+                s.mask[(p >> 6) - w0] >> (p & 63) & 1 == 1
+            })
+            .collect();
+        survivors.sort_by(|&a, &b| s.degree[b].cmp(&s.degree[a]).then(a.cmp(&b)));
+        let mut small = BitGraph::new(survivors.len());
+        for (a, &x) in survivors.iter().enumerate() {
+            let px = s.later[x] as usize;
+            for (b, &y) in survivors.iter().enumerate().skip(a + 1) {
+                if bg.has_edge(px, s.later[y] as usize) {
                     small.add_edge(a, b);
                 }
             }
         }
-        let map = keep.iter().map(|&i| s.later[i]).collect();
-        (small, map)
-    } else {
-        (bg, s.later.clone())
+        let map = survivors
+            .iter()
+            .map(|&a| keep[s.later[a] as usize])
+            .collect();
+        Some((small, map))
     };
-    let mut candidates = vec![0u64; bg.words()];
-    if map.len() == k {
-        for i in (0..k).filter(|&i| s.alive[i]) {
-            candidates[i >> 6] |= 1u64 << (i & 63);
-        }
-    } else {
-        for i in 0..map.len() {
-            candidates[i >> 6] |= 1u64 << (i & 63);
-        }
+    for &p in &s.later {
+        s.local[p as usize] = u32::MAX;
     }
-    let mut search = Search::new(&bg, &map, &[v], settings.recolour, control, incumbent);
-    search.run(&candidates);
-    let open = if search.stopped {
-        // If the root colouring did not finish either, fall back to the size bound.
-        Some(search.root_bound.unwrap_or(1 + alive_count))
-    } else {
-        None
-    };
-    (search.nodes, open)
+    result
+}
+
+/// Builds the subproblem of root `v` from the CSR graph (used when the pruned graph is too
+/// large for a bitset matrix).
+fn build_from_csr(
+    g: &Graph,
+    cores: &Cores,
+    v: u32,
+    incumbent: &Incumbent,
+    s: &mut Scratch,
+) -> Option<(BitGraph, Vec<u32>)> {
+    let lb = incumbent.size();
+    let core = &cores.core;
+    let pos = &cores.position;
+    if (core[v as usize] as usize) < lb {
+        return None;
+    }
+    s.later.clear();
+    s.later.extend(
+        g.neighbors(v)
+            .iter()
+            .copied()
+            .filter(|&w| pos[w as usize] > pos[v as usize] && core[w as usize] as usize >= lb),
+    );
+    if s.later.len() < lb {
+        return None;
+    }
+    let sub = BitGraph::induced(g, &s.later, &mut s.label);
+    let later = std::mem::take(&mut s.later);
+    let out = peel_and_compact(&sub, &later, lb, s);
+    s.later = later;
+    out
 }

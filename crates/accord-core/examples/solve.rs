@@ -1,0 +1,98 @@
+//! Development timing tool: `cargo run --release --example solve -- GRAPH SOLVER [RUNS] [THREADS]`.
+//!
+//! GRAPH is a DIMACS `.clq` file, a 0-based edge list, or `corr:TAU:FILE` for the consistency
+//! graph of a correspondence file (`xs ys zs xt yt zt` rows; edge iff the pairwise distances
+//! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
+use accord_core::clique::{max_clique, SolveOptions, Solver, SolverConfig};
+use accord_core::graph::Graph;
+use std::time::Instant;
+
+fn load(spec: &str) -> Graph {
+    if let Some(rest) = spec.strip_prefix("corr:") {
+        let (tau, path) = rest.split_once(':').expect("corr:TAU:FILE");
+        let tau: f64 = tau.parse().unwrap();
+        let text = std::fs::read_to_string(path).unwrap();
+        let rows: Vec<[f64; 6]> = text
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
+                [v[0], v[1], v[2], v[3], v[4], v[5]]
+            })
+            .collect();
+        let d = |a: &[f64], b: &[f64]| {
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        };
+        let mut edges = vec![];
+        for i in 0..rows.len() {
+            for j in i + 1..rows.len() {
+                let ds = d(&rows[i][..3], &rows[j][..3]);
+                let dt = d(&rows[i][3..], &rows[j][3..]);
+                if (ds - dt).abs() <= 2.0 * tau {
+                    edges.push((i as u32, j as u32));
+                }
+            }
+        }
+        return Graph::from_edges(rows.len(), edges).unwrap();
+    }
+    let text = std::fs::read_to_string(spec).unwrap();
+    let mut n = 0usize;
+    let mut edges = vec![];
+    let dimacs = spec.ends_with(".clq");
+    let mut header_seen = false;
+    for line in text.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        if t.is_empty() || t[0] == "c" || t[0].starts_with('#') || t[0].starts_with('%') {
+            continue;
+        }
+        if dimacs {
+            if t[0] == "p" {
+                n = t[2].parse().unwrap();
+            } else if t[0] == "e" {
+                let u: u32 = t[1].parse().unwrap();
+                let v: u32 = t[2].parse().unwrap();
+                edges.push((u - 1, v - 1));
+            }
+        } else if !header_seen {
+            header_seen = true;
+            n = t[0].parse().unwrap();
+        } else {
+            edges.push((t[0].parse().unwrap(), t[1].parse().unwrap()));
+        }
+    }
+    Graph::from_edges(n, edges).unwrap()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let g = load(&args[1]);
+    let solver: Solver = args[2].parse().unwrap();
+    let runs: usize = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(3);
+    let threads: Option<usize> = args.get(4).map(|s| s.parse().unwrap());
+    let opts = SolveOptions {
+        time_limit: Some(std::time::Duration::from_secs(60)),
+        threads,
+    };
+    let mut times = vec![];
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(r);
+    }
+    times.sort_by(f64::total_cmp);
+    let r = last.unwrap();
+    println!(
+        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s",
+        args[1],
+        g.n(),
+        g.m(),
+        solver,
+        r.size(),
+        r.optimal,
+        r.upper_bound,
+        r.stats.nodes,
+        times[times.len() / 2]
+    );
+}
