@@ -63,6 +63,15 @@ fn load(spec: &str) -> Graph {
     Graph::from_edges(n, edges).unwrap()
 }
 
+/// CPU seconds (user + system) of this process, from /proc (10 ms resolution).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
+    let ticks: f64 = fields.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0)
+        + fields.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
+    ticks / 100.0
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let g = load(&args[1]);
@@ -74,17 +83,21 @@ fn main() {
         threads,
     };
     let mut times = vec![];
+    let mut cpu = vec![];
     let mut last = None;
     for _ in 0..runs {
         let t = Instant::now();
+        let c = cpu_seconds();
         let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
         times.push(t.elapsed().as_secs_f64());
+        cpu.push(cpu_seconds() - c);
         last = Some(r);
     }
     times.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
     let r = last.unwrap();
     println!(
-        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s",
+        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.3}s",
         args[1],
         g.n(),
         g.m(),
@@ -93,6 +106,7 @@ fn main() {
         r.optimal,
         r.upper_bound,
         r.stats.nodes,
-        times[times.len() / 2]
+        times[times.len() / 2],
+        cpu[cpu.len() / 2]
     );
 }

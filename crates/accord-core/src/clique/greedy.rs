@@ -61,8 +61,9 @@ pub fn greedy_clique(g: &Graph, cores: &Cores, control: &Control) -> Vec<u32> {
     let order: Vec<u32> = cores.order.iter().rev().copied().collect();
     let rank = &cores.position; // larger position = earlier in `order`
     let mut best: Vec<u32> = vec![order[0]];
-    let mut stamp = vec![0u32; n];
-    let mut epoch = 0u32;
+    // u64 epochs never wrap in practice, so stamps are never cleared.
+    let mut stamp = vec![0u64; n];
+    let mut epoch = 0u64;
     let mut candidates: Vec<u32> = Vec::new();
     let mut current: Vec<u32> = Vec::new();
     for (i, &v) in order.iter().enumerate() {
@@ -83,38 +84,37 @@ pub fn greedy_clique(g: &Graph, cores: &Cores, control: &Control) -> Vec<u32> {
         if candidates.len() < c_max as usize {
             continue; // cannot beat the incumbent
         }
-        candidates.sort_unstable_by(|&a, &b| {
-            core[b as usize]
-                .cmp(&core[a as usize])
-                .then(rank[b as usize].cmp(&rank[a as usize]))
+        // Decreasing core number, ties later-in-degeneracy-order first (one u64 key).
+        candidates.sort_unstable_by_key(|&w| {
+            !((core[w as usize] as u64) << 32 | rank[w as usize] as u64)
         });
         current.clear();
         current.push(v);
         // `live` marks the candidates adjacent to every member of `current` so far.
-        epoch = epoch.wrapping_add(1);
-        if epoch == 0 {
-            stamp.iter_mut().for_each(|s| *s = 0);
-            epoch = 1;
-        }
+        epoch += 1;
         for &w in &candidates {
             stamp[w as usize] = epoch;
         }
+        let mut live = candidates.len();
         for k in 0..candidates.len() {
+            // Nothing grown from here can beat the incumbent (PMC's heuristic cut); the
+            // result is unchanged, only this seed's remaining work is skipped.
+            if current.len() + live <= best.len() {
+                break;
+            }
             let s = candidates[k];
             if stamp[s as usize] != epoch {
                 continue;
             }
             current.push(s);
             // keep only the remaining candidates adjacent to s
-            epoch = epoch.wrapping_add(1);
-            if epoch == 0 {
-                stamp.iter_mut().for_each(|s| *s = 0);
-                epoch = 1;
-            }
-            let prev = epoch - 1;
+            let prev = epoch;
+            epoch += 1;
+            live = 0;
             for &w in g.neighbors(s) {
                 if stamp[w as usize] == prev {
                     stamp[w as usize] = epoch;
+                    live += 1;
                 }
             }
         }
