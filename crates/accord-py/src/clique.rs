@@ -1,0 +1,166 @@
+//! Binding of `accord_core::clique`: solver listing, settings by name, `max_clique`.
+use crate::convert::vertex_list;
+use crate::errors::{clique_error, raise};
+use crate::graph::PyGraph;
+use accord_core::clique::{self, SettingValue, SolveOptions, Solver, SolverConfig};
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
+use std::time::Duration;
+
+/// What `max_clique` hands to the Python layer, which builds `accord.CliqueResult` from it:
+/// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`.
+type RawResult<'py> = (
+    Bound<'py, PyArray1<i64>>,
+    bool,
+    usize,
+    &'static str,
+    f64,
+    u64,
+    bool,
+);
+
+fn parse_solver(py: Python<'_>, name: &str) -> PyResult<Solver> {
+    name.parse::<Solver>().map_err(|e| clique_error(py, e))
+}
+
+fn setting_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "SolverSettingError", message)
+}
+
+/// A Python bool/int/float as a `SettingValue` (bool is tested first: it subclasses int).
+fn setting_value(py: Python<'_>, name: &str, value: &Bound<'_, PyAny>) -> PyResult<SettingValue> {
+    if let Ok(b) = value.cast::<PyBool>() {
+        Ok(SettingValue::Bool(b.is_true()))
+    } else if value.is_instance_of::<PyInt>() {
+        value.extract::<i64>().map(SettingValue::Int).map_err(|_| {
+            setting_error(
+                py,
+                format!("setting {name} = {value} does not fit in a 64-bit integer"),
+            )
+        })
+    } else if value.is_instance_of::<PyFloat>() {
+        Ok(SettingValue::Float(value.extract::<f64>()?))
+    } else {
+        let ty = value.get_type().name()?;
+        Err(setting_error(
+            py,
+            format!("setting {name} must be a bool, int or float, got {ty}"),
+        ))
+    }
+}
+
+fn setting_to_py(py: Python<'_>, v: SettingValue) -> PyResult<Py<PyAny>> {
+    Ok(match v {
+        SettingValue::Int(x) => x.into_pyobject(py)?.into_any().unbind(),
+        SettingValue::Float(x) => x.into_pyobject(py)?.into_any().unbind(),
+        SettingValue::Bool(x) => PyBool::new(py, x).to_owned().into_any().unbind(),
+    })
+}
+
+/// Names of the available solvers, in listing order.
+#[pyfunction]
+pub fn solvers() -> Vec<&'static str> {
+    Solver::names()
+}
+
+/// Whether solver `name` proves optimality when it finishes within its time limit.
+#[pyfunction]
+pub fn solver_is_exact(py: Python<'_>, name: &str) -> PyResult<bool> {
+    Ok(parse_solver(py, name)?.is_exact())
+}
+
+/// `(name, default, doc)` for each setting of solver `name`, in declaration order.
+#[pyfunction]
+pub fn solver_settings(
+    py: Python<'_>,
+    name: &str,
+) -> PyResult<Vec<(&'static str, Py<PyAny>, &'static str)>> {
+    let config = SolverConfig::default_for(parse_solver(py, name)?);
+    config
+        .settings()
+        .fields()
+        .into_iter()
+        .map(|(n, v, doc)| Ok((n, setting_to_py(py, v)?, doc)))
+        .collect()
+}
+
+/// Runs solver `solver` on `g` with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (g, solver, time_limit, threads, settings))]
+pub fn max_clique<'py>(
+    py: Python<'py>,
+    g: &Bound<'py, PyGraph>,
+    solver: &str,
+    time_limit: Option<f64>,
+    threads: Option<i64>,
+    settings: &Bound<'py, PyDict>,
+) -> PyResult<RawResult<'py>> {
+    let mut config = SolverConfig::default_for(parse_solver(py, solver)?);
+    for (key, value) in settings.iter() {
+        let name: String = key.extract()?;
+        let value = setting_value(py, &name, &value)?;
+        config
+            .settings_mut()
+            .set(&name, value)
+            .map_err(|e| clique_error(py, e))?;
+    }
+    let time_limit = match time_limit {
+        None => None,
+        Some(t) if t > 0.0 => Some(Duration::try_from_secs_f64(t).map_err(|_| {
+            setting_error(
+                py,
+                format!("time_limit must be a positive finite number of seconds, got {t}"),
+            )
+        })?),
+        Some(t) => {
+            return Err(setting_error(
+                py,
+                format!("time_limit must be a positive finite number of seconds, got {t}"),
+            ))
+        }
+    };
+    let threads = match threads {
+        None => None,
+        Some(t) if t >= 1 => Some(
+            usize::try_from(t)
+                .map_err(|_| setting_error(py, format!("threads = {t} is too large")))?,
+        ),
+        Some(t) => {
+            return Err(setting_error(
+                py,
+                format!("threads must be a positive integer, got {t}"),
+            ))
+        }
+    };
+    let options = SolveOptions {
+        time_limit,
+        threads,
+    };
+    let graph = &g.get().inner;
+    let r = py
+        .detach(|| clique::max_clique(graph, &config, &options))
+        .map_err(|e| clique_error(py, e))?;
+    let vertices: Vec<i64> = r.vertices.iter().map(|&v| v as i64).collect();
+    Ok((
+        PyArray1::from_vec(py, vertices),
+        r.optimal,
+        r.upper_bound,
+        r.solver.name(),
+        r.seconds,
+        r.stats.nodes,
+        r.stats.timed_out,
+    ))
+}
+
+/// Whether the distinct in-range `vertices` form a clique of `g`.
+#[pyfunction]
+pub fn is_clique(
+    py: Python<'_>,
+    g: &Bound<'_, PyGraph>,
+    vertices: PyReadonlyArray1<'_, i64>,
+) -> PyResult<bool> {
+    let graph = &g.get().inner;
+    let list = vertex_list(py, graph, &vertices)?;
+    Ok(py.detach(|| clique::is_clique(graph, &list)))
+}

@@ -1,0 +1,31 @@
+//! Binding of `accord_core::cores`.
+use crate::graph::PyGraph;
+use accord_core::cores;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+type CoreArrays<'py> = (
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray1<i64>>,
+    u32,
+    usize,
+);
+
+fn to_i64(v: &[u32]) -> Vec<i64> {
+    v.iter().map(|&x| x as i64).collect()
+}
+
+/// `(core, order, position, degeneracy, clique_tail)` of `g` (GIL released).
+#[pyfunction]
+pub fn core_decomposition<'py>(py: Python<'py>, g: &Bound<'py, PyGraph>) -> CoreArrays<'py> {
+    let graph = &g.get().inner;
+    let c = py.detach(|| cores::core_decomposition(graph));
+    (
+        PyArray1::from_vec(py, to_i64(&c.core)),
+        PyArray1::from_vec(py, to_i64(&c.order)),
+        PyArray1::from_vec(py, to_i64(&c.position)),
+        c.degeneracy,
+        c.clique_tail,
+    )
+}
