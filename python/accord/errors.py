@@ -1,0 +1,51 @@
+"""Exceptions and warnings raised by accord.
+
+Every error accord raises is an :class:`AccordError`. Those caused by bad input also subclass
+:class:`ValueError`, so ``except ValueError`` keeps working for callers that do not know accord.
+The compiled core raises these very classes (it imports this module), so the hierarchy is the
+same whether an error starts in Rust or in Python.
+
+Example
+-------
+>>> import accord
+>>> try:
+...     accord.Graph.from_edges(2, [[0, 5]])
+... except accord.InvalidGraphError as e:
+...     print(isinstance(e, ValueError))
+True
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "AccordError",
+    "GraphFormatError",
+    "GraphFormatWarning",
+    "InternalError",
+    "InvalidGraphError",
+    "SolverSettingError",
+]
+
+
+class AccordError(Exception):
+    """Base class of every error raised by accord."""
+
+
+class GraphFormatError(AccordError, ValueError):
+    """A graph file is malformed; the message names the file and the line."""
+
+
+class InvalidGraphError(AccordError, ValueError):
+    """In-memory graph data is invalid (bad shape, dtype, vertex id or vertex list)."""
+
+
+class SolverSettingError(AccordError, ValueError):
+    """Unknown solver, unknown setting, or a setting/option outside its range."""
+
+
+class InternalError(AccordError):
+    """A failure that is not the caller's fault (a bug in accord, or threads unavailable)."""
+
+
+class GraphFormatWarning(UserWarning):
+    """A graph file was read, but something in it was suspicious (e.g. a wrong edge count)."""
