@@ -20,9 +20,7 @@ def as_index(value: object, what: str) -> int:
     try:
         return operator.index(value)  # type: ignore[arg-type]
     except TypeError:
-        raise InvalidGraphError(
-            f"{what} must be an integer, got {type(value).__name__}"
-        ) from None
+        raise InvalidGraphError(f"{what} must be an integer, got {type(value).__name__}") from None
 
 
 def as_array(data: object, what: str) -> npt.NDArray[Any]:
