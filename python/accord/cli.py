@@ -190,21 +190,23 @@ def _cores(args: argparse.Namespace) -> int:
 
 
 def _solvers(args: argparse.Namespace) -> int:
-    info = {
-        name: {
-            "exact": accord.solver_is_exact(name),
-            "settings": accord.solver_settings(name),
-            "docs": accord.solver_setting_docs(name),
-        }
-        for name in accord.solvers()
-    }
+    names = accord.solvers()
     if args.json:
+        info = {
+            name: {
+                "exact": accord.solver_is_exact(name),
+                "settings": accord.solver_settings(name),
+                "docs": accord.solver_setting_docs(name),
+            }
+            for name in names
+        }
         _print_json({"solvers": info})
         return EXIT_OK
-    for name, d in info.items():
-        print(f"{name} ({'exact' if d['exact'] else 'heuristic'})")
-        for key, default in d["settings"].items():
-            print(f"    {key} = {json.dumps(default)}    {d['docs'][key]}")
+    for name in names:
+        print(f"{name} ({'exact' if accord.solver_is_exact(name) else 'heuristic'})")
+        docs = accord.solver_setting_docs(name)
+        for key, default in accord.solver_settings(name).items():
+            print(f"    {key} = {json.dumps(default)}    {docs[key]}")
     return EXIT_OK
 
 
