@@ -26,13 +26,12 @@ def brute_force_omega(g: accord.Graph) -> int:
 
 def is_maximal(g: accord.Graph, clique: list[int]) -> bool:
     members = set(clique)
-    return not any(
-        all(g.has_edge(v, c) for c in clique) for v in range(g.n) if v not in members
-    )
+    return not any(all(g.has_edge(v, c) for c in clique) for v in range(g.n) if v not in members)
 
 
 SMALL_GRAPHS = [
-    (n, p, seed) for seed, (n, p) in enumerate(itertools.product([0, 1, 2, 5, 9, 14], [0.2, 0.5, 0.9]))
+    (n, p, seed)
+    for seed, (n, p) in enumerate(itertools.product([0, 1, 2, 5, 9, 14], [0.2, 0.5, 0.9]))
 ]
 
 
@@ -162,7 +161,9 @@ def test_concurrent_solves_agree() -> None:
     expected = accord.max_clique(g, solver).vertices.tolist()
     results: list[list[int]] = []
     threads = [
-        threading.Thread(target=lambda: results.append(accord.max_clique(g, solver).vertices.tolist()))
+        threading.Thread(
+            target=lambda: results.append(accord.max_clique(g, solver).vertices.tolist())
+        )
         for _ in range(2)
     ]
     for t in threads:

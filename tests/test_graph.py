@@ -104,7 +104,7 @@ def test_from_scipy_values_and_errors() -> None:
         accord.Graph.from_scipy(sp.csr_array((2, 3)))
     with pytest.raises(accord.InvalidGraphError, match="NaN"):
         accord.Graph.from_scipy(sp.coo_array(([np.nan], ([0], [1])), shape=(2, 2)))
-    with pytest.raises(accord.InvalidGraphError, match="scipy.sparse"):
+    with pytest.raises(accord.InvalidGraphError, match=r"scipy\.sparse"):
         accord.Graph.from_scipy(np.eye(2))
 
 
@@ -145,5 +145,5 @@ def test_equality_and_pickle() -> None:
 
 
 def test_api_functions_want_a_graph() -> None:
-    with pytest.raises(TypeError, match="expected an accord.Graph"):
+    with pytest.raises(TypeError, match=r"expected an accord\.Graph"):
         accord.core_numbers([[0, 1]])  # type: ignore[arg-type]

@@ -127,8 +127,6 @@ def _graph_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _read(args: argparse.Namespace) -> accord.Graph:
-    if not args.json:
-        print(f"reading {args.graph}", file=sys.stderr)
     return accord.read_graph(args.graph, format=args.format)
 
 
