@@ -1,1 +1,0 @@
-//! Readers and writers for graph files (DIMACS, MatrixMarket, edge lists).

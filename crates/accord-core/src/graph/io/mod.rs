@@ -1,0 +1,659 @@
+//! Readers and writers for graph files: DIMACS `.clq`, MatrixMarket `.mtx` and whitespace
+//! edge lists, each optionally gzip-compressed.
+//!
+//! [`read_graph`] picks the format from the file extension (after removing `.gz`), or from
+//! the content when the extension says nothing, and decompresses when the file starts with
+//! the gzip magic bytes `1f 8b`, whatever its name. [`write_graph`] writes the same formats.
+//!
+//! # Formats
+//! - **DIMACS** (`.clq`, `.dimacs`, `.col`): `c` comment lines, one header `p edge N M` or
+//!   `p col N M`, then `e u v` lines with 1-based ids in `1..=N`. The header must come before
+//!   the first edge.
+//! - **MatrixMarket** (`.mtx`): banner `%%MatrixMarket matrix coordinate F S` with field `F`
+//!   one of `pattern`, `real`, `integer` and symmetry `S` one of `symmetric`, `general`,
+//!   `skew-symmetric`; `%` comment lines; a size line `rows cols nnz` with `rows == cols`;
+//!   then exactly `nnz` entries `i j [value]`, 1-based. Every stored entry is an edge, in
+//!   either triangle (unlike PMC, which stops at the first upper-triangle entry of a
+//!   symmetric file); `general` matrices are symmetrised; values must be numeric (integers
+//!   for `integer`) and are otherwise ignored; diagonal entries are dropped.
+//! - **Edge list** (`.txt`, `.edges`, `.el`, `.tsv`, `.edgelist`): lines of two 0-based ids
+//!   `u v` separated by spaces or tabs; lines starting with `#` or `%` are comments. The
+//!   first non-comment line may be a header `n m` (the SNAP format of `shared/data/sparse`).
+//!   It is taken as the header when its first number exceeds every vertex id on the
+//!   following lines (so that it is a valid vertex count for them) and either some line
+//!   follows or it reads `n 0`; otherwise it is an edge, and `n` is the largest id plus one.
+//!   A headerless list whose first edge `u v` has `u` larger than every later id is read as
+//!   having a header; the edge-count warning then says so. Comma-separated files (`.csv`) are
+//!   not accepted: a CSV header row and quoting rules make them a different format.
+//!
+//! # Errors and warnings
+//! Malformed input gives a [`ReadError`] naming the file, the 1-based line and the problem,
+//! e.g. `graph.clq:17: vertex 301 out of range 1..=300`. Things that do not make the graph
+//! ambiguous are [`ReadGraph::warnings`] instead: an edge count that disagrees with the
+//! DIMACS or edge-list header, and (as one warning per file) self-loops dropped and duplicate
+//! edges merged in those two formats. In MatrixMarket files diagonal entries and entries
+//! stored in both triangles are normal and dropped or merged silently; the entry count there
+//! is exact by definition of the format, so a short file is an error
+//! ([`ReadError::Truncated`]).
+//!
+//! # Speed
+//! Lines are parsed as bytes straight from a 1 MiB buffer, with no per-token allocation;
+//! edges are held once as `(u32, u32)` pairs and then turned into the CSR [`Graph`].
+//! Reading 10 M edges takes about a second (see `examples/read_bench.rs`).
+
+mod dimacs;
+mod edgelist;
+mod lines;
+mod mtx;
+mod write;
+
+use super::{Graph, MAX_VERTICES};
+use flate2::read::MultiGzDecoder;
+use lines::LineReader;
+use std::fmt;
+use std::fs::File;
+use std::io::{self, Read, Write};
+use std::path::Path;
+use std::str::FromStr;
+use thiserror::Error;
+
+/// How many bytes of the (decompressed) input the content sniffer looks at.
+const SNIFF_BYTES: usize = 64 << 10;
+
+/// A graph file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum GraphFormat {
+    /// DIMACS clique/colouring format: `p edge N M`, `e u v` (1-based).
+    Dimacs,
+    /// MatrixMarket coordinate format: banner, `rows cols nnz`, `i j [value]` (1-based).
+    MatrixMarket,
+    /// Whitespace-separated `u v` lines (0-based), optional `n m` header line.
+    EdgeList,
+}
+
+impl GraphFormat {
+    /// Every format, in the order the sniffer tries them.
+    pub const ALL: [GraphFormat; 3] = [
+        GraphFormat::MatrixMarket,
+        GraphFormat::Dimacs,
+        GraphFormat::EdgeList,
+    ];
+
+    /// Short name: `"dimacs"`, `"mtx"` or `"edgelist"` (what [`FromStr`] accepts).
+    pub fn name(self) -> &'static str {
+        match self {
+            GraphFormat::Dimacs => "dimacs",
+            GraphFormat::MatrixMarket => "mtx",
+            GraphFormat::EdgeList => "edgelist",
+        }
+    }
+
+    /// The format a file name's extension stands for, ignoring a trailing `.gz`
+    /// (case-insensitive), or `None` for an unknown or missing extension.
+    ///
+    /// # Example
+    /// ```
+    /// use accord_core::graph::GraphFormat;
+    /// assert_eq!(GraphFormat::from_path("a/keller4.clq".as_ref()), Some(GraphFormat::Dimacs));
+    /// assert_eq!(GraphFormat::from_path("web.TXT.gz".as_ref()), Some(GraphFormat::EdgeList));
+    /// assert_eq!(GraphFormat::from_path("graph".as_ref()), None);
+    /// ```
+    pub fn from_path(path: &Path) -> Option<GraphFormat> {
+        let name = path.file_name()?.to_str()?.to_ascii_lowercase();
+        let name = name.strip_suffix(".gz").unwrap_or(&name);
+        let (_, ext) = name.rsplit_once('.')?;
+        match ext {
+            "clq" | "dimacs" | "col" => Some(GraphFormat::Dimacs),
+            "mtx" => Some(GraphFormat::MatrixMarket),
+            "txt" | "edges" | "el" | "tsv" | "edgelist" => Some(GraphFormat::EdgeList),
+            _ => None,
+        }
+    }
+
+    /// Guesses the format from the first bytes of the (decompressed) content: a
+    /// `%%MatrixMarket` banner means MatrixMarket; otherwise the first line that is neither
+    /// blank nor a `#`/`%` comment decides: `c`, `p` or `e` as its first field means DIMACS,
+    /// anything else an edge list. Edge list is also the answer when nothing decides.
+    pub fn sniff(head: &[u8]) -> GraphFormat {
+        let head = head.strip_prefix(b"\xef\xbb\xbf").unwrap_or(head);
+        const BANNER: &[u8] = b"%%matrixmarket";
+        if head.len() >= BANNER.len() && head[..BANNER.len()].eq_ignore_ascii_case(BANNER) {
+            return GraphFormat::MatrixMarket;
+        }
+        for line in head.split(|&b| b == b'\n') {
+            match lines::Tokens::new(line).next() {
+                None => continue,
+                Some([b'#' | b'%', ..]) => continue,
+                Some(b"c" | b"p" | b"e") => return GraphFormat::Dimacs,
+                Some(_) => return GraphFormat::EdgeList,
+            }
+        }
+        GraphFormat::EdgeList
+    }
+}
+
+impl fmt::Display for GraphFormat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A format name that [`GraphFormat::from_str`] does not know.
+#[derive(Debug, Error, Clone, PartialEq, Eq)]
+#[error("unknown graph format {0:?}; choose one of dimacs, mtx, edgelist")]
+pub struct UnknownFormat(pub String);
+
+impl FromStr for GraphFormat {
+    type Err = UnknownFormat;
+
+    /// Accepts the [`GraphFormat::name`]s and the aliases `clq`, `matrixmarket`, `txt`,
+    /// `edges` (case-insensitive).
+    fn from_str(s: &str) -> Result<GraphFormat, UnknownFormat> {
+        match s.to_ascii_lowercase().as_str() {
+            "dimacs" | "clq" => Ok(GraphFormat::Dimacs),
+            "mtx" | "matrixmarket" => Ok(GraphFormat::MatrixMarket),
+            "edgelist" | "txt" | "edges" => Ok(GraphFormat::EdgeList),
+            _ => Err(UnknownFormat(s.to_owned())),
+        }
+    }
+}
+
+/// A graph read from a file, with what the reader noticed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ReadGraph {
+    /// The graph (0-based vertex ids).
+    pub graph: Graph,
+    /// Human-readable warnings, each naming the file: header counts that disagree with the
+    /// content, dropped self-loops and merged duplicate edges. Empty for a clean file.
+    pub warnings: Vec<String>,
+    /// The format the file was read as (given, or detected).
+    pub format: GraphFormat,
+}
+
+/// Why a graph file could not be read. Every variant names the file (the path as given, or
+/// the name passed to [`read_graph_from_reader`]); all but [`ReadError::Io`] and
+/// [`ReadError::Empty`] also give the 1-based line.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ReadError {
+    /// The file could not be opened.
+    #[error("{file}: {source}")]
+    Io {
+        /// The path.
+        file: String,
+        /// The operating system's error.
+        #[source]
+        source: io::Error,
+    },
+    /// Reading failed part-way: an OS error, a corrupt or truncated gzip stream, or a "line"
+    /// longer than 64 MiB.
+    #[error("{file}:{line}: read failed: {source}")]
+    Stream {
+        /// The file.
+        file: String,
+        /// The line being read when it failed.
+        line: usize,
+        /// The underlying error.
+        #[source]
+        source: io::Error,
+    },
+    /// The file has no content besides blank lines and comments.
+    #[error("{file}: empty file (no header and no edges)")]
+    Empty {
+        /// The file.
+        file: String,
+    },
+    /// A line holds bytes no text graph file contains (invalid UTF-8 or control characters).
+    #[error("{file}:{line}: binary data (invalid UTF-8 or control bytes), not a text graph file")]
+    Binary {
+        /// The file.
+        file: String,
+        /// The line.
+        line: usize,
+    },
+    /// A required header is absent (DIMACS `p` line, MatrixMarket banner or size line).
+    #[error("{file}:{line}: missing header: expected {expected}")]
+    MissingHeader {
+        /// The file.
+        file: String,
+        /// Where the header was expected (for DIMACS, the first edge line, or the last line
+        /// of a file without edges).
+        line: usize,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// A header is present but malformed or unsupported.
+    #[error("{file}:{line}: bad header: {problem}")]
+    BadHeader {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: usize,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A token that should be a number is not.
+    #[error("{file}:{line}: expected {expected}, found {token:?}")]
+    NotNumber {
+        /// The file.
+        file: String,
+        /// The line.
+        line: usize,
+        /// The token (lossily decoded, shortened if long).
+        token: String,
+        /// What was expected there.
+        expected: &'static str,
+    },
+    /// A vertex id outside the valid range (negative, beyond the header's count, or beyond
+    /// what `u32` ids can name).
+    #[error("{file}:{line}: vertex {vertex} out of range {lo}..={hi}")]
+    VertexOutOfRange {
+        /// The file.
+        file: String,
+        /// The line.
+        line: usize,
+        /// The id as written.
+        vertex: String,
+        /// Smallest valid id (0 or 1 depending on the format).
+        lo: u64,
+        /// Largest valid id.
+        hi: u64,
+    },
+    /// A header declares more vertices than [`MAX_VERTICES`](crate::graph::MAX_VERTICES).
+    #[error("{file}:{line}: {count} vertices exceed the limit of {max} (vertex ids are u32)", max = MAX_VERTICES)]
+    TooManyVertices {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: usize,
+        /// The declared count, as written.
+        count: String,
+    },
+    /// A line ends before all its fields (e.g. `e 5` or a lone id).
+    #[error("{file}:{line}: incomplete line: expected {expected} fields, found {found}")]
+    PartialLine {
+        /// The file.
+        file: String,
+        /// The line.
+        line: usize,
+        /// Fields the line needs.
+        expected: usize,
+        /// Fields present.
+        found: usize,
+    },
+    /// A line that is not valid in the format (unknown DIMACS line type, extra fields).
+    #[error("{file}:{line}: {problem}")]
+    BadLine {
+        /// The file.
+        file: String,
+        /// The line.
+        line: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A MatrixMarket file ends before the number of entries its size line declares.
+    #[error("{file}:{line}: file ends after {found} of the {expected} entries declared in the size line")]
+    Truncated {
+        /// The file.
+        file: String,
+        /// The line where the next entry was expected.
+        line: usize,
+        /// Entries declared.
+        expected: u64,
+        /// Entries present.
+        found: u64,
+    },
+    /// A MatrixMarket file has more entries than its size line declares.
+    #[error("{file}:{line}: more entries than the {expected} declared in the size line")]
+    TooManyEntries {
+        /// The file.
+        file: String,
+        /// The first surplus entry's line.
+        line: usize,
+        /// Entries declared.
+        expected: u64,
+    },
+}
+
+impl ReadError {
+    /// The file name the error refers to.
+    pub fn file(&self) -> &str {
+        match self {
+            ReadError::Io { file, .. }
+            | ReadError::Stream { file, .. }
+            | ReadError::Empty { file }
+            | ReadError::Binary { file, .. }
+            | ReadError::MissingHeader { file, .. }
+            | ReadError::BadHeader { file, .. }
+            | ReadError::NotNumber { file, .. }
+            | ReadError::VertexOutOfRange { file, .. }
+            | ReadError::TooManyVertices { file, .. }
+            | ReadError::PartialLine { file, .. }
+            | ReadError::BadLine { file, .. }
+            | ReadError::Truncated { file, .. }
+            | ReadError::TooManyEntries { file, .. } => file,
+        }
+    }
+
+    /// The 1-based line the error refers to, if it refers to one.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            ReadError::Io { .. } | ReadError::Empty { .. } => None,
+            ReadError::Stream { line, .. }
+            | ReadError::Binary { line, .. }
+            | ReadError::MissingHeader { line, .. }
+            | ReadError::BadHeader { line, .. }
+            | ReadError::NotNumber { line, .. }
+            | ReadError::VertexOutOfRange { line, .. }
+            | ReadError::TooManyVertices { line, .. }
+            | ReadError::PartialLine { line, .. }
+            | ReadError::BadLine { line, .. }
+            | ReadError::Truncated { line, .. }
+            | ReadError::TooManyEntries { line, .. } => Some(*line),
+        }
+    }
+}
+
+/// Why a graph file could not be written.
+#[derive(Debug, Error)]
+#[error("cannot write {file}: {source}")]
+pub struct WriteError {
+    /// The path.
+    pub file: String,
+    /// The operating system's error.
+    #[source]
+    pub source: io::Error,
+}
+
+/// Reads a graph file.
+///
+/// # Arguments
+/// - `path`: the file; gzip-compressed content is detected by its magic bytes.
+/// - `format`: the format, or `None` to choose by extension ([`GraphFormat::from_path`]) and,
+///   failing that, by content ([`GraphFormat::sniff`]).
+///
+/// # Returns
+/// The graph with 0-based ids, the warnings, and the format used.
+///
+/// # Errors
+/// [`ReadError::Io`] if the file cannot be opened; otherwise the variant describing the first
+/// problem in the file, with its line (see the [module docs](self)).
+///
+/// # Complexity
+/// O(file size + n + m log d) time, O(n + m) memory.
+///
+/// # Example
+/// ```
+/// use accord_core::graph::{read_graph, write_graph, Graph, GraphFormat};
+/// let dir = std::env::temp_dir().join(format!("accord-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let path = dir.join("triangle.mtx.gz");
+/// let g = Graph::from_edges(4, [(0, 1), (1, 2), (2, 0)]).unwrap();
+/// write_graph(&path, &g, GraphFormat::MatrixMarket).unwrap();
+/// let read = read_graph(&path, None).unwrap();
+/// assert_eq!(read.graph, g);
+/// assert_eq!(read.format, GraphFormat::MatrixMarket);
+/// assert!(read.warnings.is_empty());
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn read_graph(
+    path: impl AsRef<Path>,
+    format: Option<GraphFormat>,
+) -> Result<ReadGraph, ReadError> {
+    let path = path.as_ref();
+    let file = path.display().to_string();
+    let handle = File::open(path).map_err(|source| ReadError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    read_any(
+        handle,
+        format.or_else(|| GraphFormat::from_path(path)),
+        &file,
+    )
+}
+
+/// Reads a graph from any byte stream (plain or gzip-compressed).
+///
+/// # Arguments
+/// - `reader`: the bytes; it is read in large blocks, so it need not be buffered.
+/// - `format`: the format, or `None` to sniff it from the content ([`GraphFormat::sniff`]).
+/// - `name`: how error messages and warnings name the input.
+///
+/// # Errors
+/// As [`read_graph`], except that there is no file to open.
+///
+/// # Example
+/// ```
+/// use accord_core::graph::{read_graph_from_reader, GraphFormat, ReadError};
+/// let text = "c a path\np edge 3 2\ne 1 2\ne 3 2\n";
+/// let read = read_graph_from_reader(text.as_bytes(), None, "path.clq").unwrap();
+/// assert_eq!((read.graph.n(), read.graph.m(), read.format), (3, 2, GraphFormat::Dimacs));
+///
+/// let err = read_graph_from_reader(&b"p edge 3 1\ne 1 4\n"[..], None, "bad.clq").unwrap_err();
+/// assert!(matches!(err, ReadError::VertexOutOfRange { line: 2, .. }));
+/// assert_eq!(err.to_string(), "bad.clq:2: vertex 4 out of range 1..=3");
+/// ```
+pub fn read_graph_from_reader<R: Read>(
+    reader: R,
+    format: Option<GraphFormat>,
+    name: &str,
+) -> Result<ReadGraph, ReadError> {
+    read_any(reader, format, name)
+}
+
+/// Detects gzip by its magic bytes, then parses.
+fn read_any<R: Read>(
+    mut reader: R,
+    format: Option<GraphFormat>,
+    file: &str,
+) -> Result<ReadGraph, ReadError> {
+    let mut magic = [0u8; 2];
+    let mut got = 0;
+    while got < 2 {
+        match reader.read(&mut magic[got..]) {
+            Ok(0) => break,
+            Ok(k) => got += k,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(source) => {
+                return Err(ReadError::Stream {
+                    file: file.to_owned(),
+                    line: 1,
+                    source,
+                })
+            }
+        }
+    }
+    let whole = io::Cursor::new(magic).take(got as u64).chain(reader);
+    if magic[..got] == [0x1f, 0x8b] {
+        parse(LineReader::new(MultiGzDecoder::new(whole)), format, file)
+    } else {
+        parse(LineReader::new(whole), format, file)
+    }
+}
+
+fn parse<R: Read>(
+    mut lines: LineReader<R>,
+    format: Option<GraphFormat>,
+    file: &str,
+) -> Result<ReadGraph, ReadError> {
+    let format = match format {
+        Some(f) => f,
+        None => GraphFormat::sniff(lines.peek(SNIFF_BYTES, file)?),
+    };
+    let mut warnings = Vec::new();
+    let graph = match format {
+        GraphFormat::Dimacs => dimacs::read(&mut lines, file, &mut warnings)?,
+        GraphFormat::MatrixMarket => mtx::read(&mut lines, file)?,
+        GraphFormat::EdgeList => edgelist::read(&mut lines, file, &mut warnings)?,
+    };
+    Ok(ReadGraph {
+        graph,
+        warnings,
+        format,
+    })
+}
+
+/// Writes a graph file; gzip-compressed when the path ends in `.gz`.
+///
+/// Edges are written once each with `u < v` in increasing order: DIMACS as `p edge n m` and
+/// `e u+1 v+1`; MatrixMarket as `pattern symmetric` with entries in the lower triangle;
+/// edge lists as a `#` comment, the header `n m` and `u v` lines. Every format keeps the
+/// vertex count, so [`read_graph`] gives back the same graph.
+///
+/// # Errors
+/// [`WriteError`] naming the path if the file cannot be created or written.
+pub fn write_graph(
+    path: impl AsRef<Path>,
+    graph: &Graph,
+    format: GraphFormat,
+) -> Result<(), WriteError> {
+    let path = path.as_ref();
+    let wrap = |source| WriteError {
+        file: path.display().to_string(),
+        source,
+    };
+    let handle = File::create(path).map_err(wrap)?;
+    let gz = path
+        .to_str()
+        .is_some_and(|s| s.to_ascii_lowercase().ends_with(".gz"));
+    if gz {
+        let mut enc = flate2::write::GzEncoder::new(handle, flate2::Compression::default());
+        write_graph_to_writer(&mut enc, graph, format).map_err(wrap)?;
+        enc.finish().map_err(wrap)?.sync_all().map_err(wrap)
+    } else {
+        let mut handle = handle;
+        write_graph_to_writer(&mut handle, graph, format).map_err(wrap)?;
+        handle.sync_all().map_err(wrap)
+    }
+}
+
+/// Writes a graph to any byte sink, uncompressed, in the layout [`write_graph`] describes.
+/// The sink need not be buffered (output is assembled in 1 MiB blocks).
+///
+/// # Errors
+/// The sink's I/O errors.
+pub fn write_graph_to_writer<W: Write>(
+    writer: &mut W,
+    graph: &Graph,
+    format: GraphFormat,
+) -> io::Result<()> {
+    match format {
+        GraphFormat::Dimacs => dimacs::write(writer, graph),
+        GraphFormat::MatrixMarket => mtx::write(writer, graph),
+        GraphFormat::EdgeList => edgelist::write(writer, graph),
+    }
+}
+
+/// Parses a vertex id token that must lie in `lo..=hi` and returns it minus `lo`.
+#[inline]
+fn vertex_id(
+    tok: &[u8],
+    lo: u64,
+    hi: u64,
+    file: &str,
+    line: usize,
+    text: &[u8],
+) -> Result<u32, ReadError> {
+    match lines::parse_int(tok) {
+        Int::Value(v) if v >= lo && v <= hi => Ok((v - lo) as u32),
+        Int::NotNumber => Err(not_number(file, line, text, tok, "a vertex id")),
+        _ => Err(ReadError::VertexOutOfRange {
+            file: file.to_owned(),
+            line,
+            vertex: lines::show(tok),
+            lo,
+            hi,
+        }),
+    }
+}
+
+use lines::Int;
+
+/// The error for a token that is not a number: [`ReadError::Binary`] if the line is binary.
+#[cold]
+fn not_number(
+    file: &str,
+    line: usize,
+    text: &[u8],
+    tok: &[u8],
+    expected: &'static str,
+) -> ReadError {
+    if lines::is_binary(text) {
+        ReadError::Binary {
+            file: file.to_owned(),
+            line,
+        }
+    } else {
+        ReadError::NotNumber {
+            file: file.to_owned(),
+            line,
+            token: lines::show(tok),
+            expected,
+        }
+    }
+}
+
+/// Parses a vertex-count token of a header (`p edge N M`, `rows cols nnz`, `n m`).
+fn vertex_count(tok: &[u8], file: &str, line: usize, what: &str) -> Result<usize, ReadError> {
+    match lines::parse_int(tok) {
+        Int::Value(v) if v <= MAX_VERTICES as u64 => Ok(v as usize),
+        Int::Value(_) | Int::Overflow => Err(ReadError::TooManyVertices {
+            file: file.to_owned(),
+            line,
+            count: lines::show(tok),
+        }),
+        Int::Negative | Int::NotNumber => Err(ReadError::BadHeader {
+            file: file.to_owned(),
+            line,
+            problem: format!(
+                "{what} {:?} is not a non-negative integer",
+                lines::show(tok)
+            ),
+        }),
+    }
+}
+
+/// Parses an edge/entry-count token of a header.
+fn edge_count(tok: &[u8], file: &str, line: usize, what: &str) -> Result<u64, ReadError> {
+    match lines::parse_int(tok) {
+        Int::Value(v) => Ok(v),
+        _ => Err(ReadError::BadHeader {
+            file: file.to_owned(),
+            line,
+            problem: format!(
+                "{what} {:?} is not a non-negative integer",
+                lines::show(tok)
+            ),
+        }),
+    }
+}
+
+/// Capacity to reserve for a declared edge count: trusting a header blindly would let a
+/// bogus count allocate gigabytes before the first edge is read.
+fn reserve_hint(declared: u64) -> usize {
+    declared.min(1 << 24) as usize
+}
+
+/// Builds the graph from range-checked edges and, when `report` is set, adds one warning
+/// for the self-loops dropped and duplicates merged.
+fn build(
+    file: &str,
+    n: usize,
+    edges: Vec<(u32, u32)>,
+    self_loops: usize,
+    report: bool,
+    warnings: &mut Vec<String>,
+) -> Graph {
+    let lines = edges.len();
+    let graph = Graph::from_edges(n, edges.iter().copied())
+        .expect("the readers range-check every id against n <= MAX_VERTICES");
+    drop(edges);
+    let duplicates = lines - self_loops - graph.m();
+    if report && (self_loops > 0 || duplicates > 0) {
+        warnings.push(format!(
+            "{file}: dropped {self_loops} self-loop(s) and merged {duplicates} duplicate edge(s)"
+        ));
+    }
+    graph
+}
