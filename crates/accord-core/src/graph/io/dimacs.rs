@@ -2,7 +2,7 @@
 
 use super::lines::{is_binary, show, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{build, edge_count, reserve_hint, vertex_count, vertex_id, ReadError};
+use super::{build, edge_count, reserve_hint, unless_binary, vertex_count, vertex_id, ReadError};
 use crate::graph::Graph;
 use std::io::{self, Read, Write};
 
@@ -33,15 +33,18 @@ pub(super) fn read<R: Read>(
                     });
                 };
                 let (Some(a), Some(b)) = (tokens.next(), tokens.next()) else {
-                    return Err(ReadError::PartialLine {
-                        file: file.to_owned(),
-                        line: ln,
-                        expected: 3,
-                        found: Tokens::new(text).count(),
-                    });
+                    return Err(unless_binary(
+                        text,
+                        ReadError::PartialLine {
+                            file: file.to_owned(),
+                            line: ln,
+                            expected: 3,
+                            found: Tokens::new(text).count(),
+                        },
+                    ));
                 };
                 if tokens.next().is_some() {
-                    return Err(extra_fields(file, ln, text));
+                    return Err(unless_binary(text, extra_fields(file, ln, text)));
                 }
                 let u = vertex_id(a, 1, n as u64, file, ln, text)?;
                 let v = vertex_id(b, 1, n as u64, file, ln, text)?;
@@ -87,14 +90,17 @@ pub(super) fn read<R: Read>(
                         line: ln,
                     });
                 }
-                return Err(ReadError::BadLine {
-                    file: file.to_owned(),
-                    line: ln,
-                    problem: format!(
-                        "unknown line type {:?} (expected 'c', 'p' or 'e')",
-                        show(kind)
-                    ),
-                });
+                return Err(unless_binary(
+                    text,
+                    ReadError::BadLine {
+                        file: file.to_owned(),
+                        line: ln,
+                        problem: format!(
+                            "unknown line type {:?} (expected 'c', 'p' or 'e')",
+                            show(kind)
+                        ),
+                    },
+                ));
             }
         }
     }

@@ -2,9 +2,20 @@
 
 use super::lines::{parse_int, show, Int, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{build, not_number, vertex_count, vertex_id, ReadError};
+use super::{build, not_number, unless_binary, vertex_count, vertex_id, ReadError};
 use crate::graph::{Graph, MAX_VERTICES};
 use std::io::{self, Read, Write};
+
+/// The first data line, kept aside until the rest of the file says whether it is the header.
+struct FirstLine {
+    line: usize,
+    /// Its two tokens as written.
+    a: Vec<u8>,
+    b: Vec<u8>,
+    /// The same as numbers (`u64::MAX` for a token too large for `u64`).
+    x: u64,
+    y: u64,
+}
 
 /// Reads an edge list; see the [module docs](super) for the header rule.
 pub(super) fn read<R: Read>(
@@ -14,9 +25,7 @@ pub(super) fn read<R: Read>(
 ) -> Result<Graph, ReadError> {
     // Ids beyond this would need more than MAX_VERTICES vertices.
     let hi = MAX_VERTICES as u64 - 1;
-    // The first data line, kept aside until the rest of the file says whether it is the
-    // header: (line, first token, second token, both as numbers).
-    let mut first: Option<(usize, Vec<u8>, Vec<u8>, u64, u64)> = None;
+    let mut first: Option<FirstLine> = None;
     let mut edges: Vec<(u32, u32)> = Vec::new();
     let mut max_id: Option<u32> = None;
     let mut self_loops = 0usize;
@@ -29,24 +38,30 @@ pub(super) fn read<R: Read>(
             continue;
         }
         let Some(b) = tokens.next() else {
-            return Err(ReadError::PartialLine {
-                file: file.to_owned(),
-                line: ln,
-                expected: 2,
-                found: 1,
-            });
+            return Err(unless_binary(
+                text,
+                ReadError::PartialLine {
+                    file: file.to_owned(),
+                    line: ln,
+                    expected: 2,
+                    found: 1,
+                },
+            ));
         };
         if tokens.next().is_some() {
-            return Err(ReadError::BadLine {
-                file: file.to_owned(),
-                line: ln,
-                problem: format!(
-                    "expected 2 vertex ids, found {} fields",
-                    Tokens::new(text).count()
-                ),
-            });
+            return Err(unless_binary(
+                text,
+                ReadError::BadLine {
+                    file: file.to_owned(),
+                    line: ln,
+                    problem: format!(
+                        "expected 2 vertex ids, found {} fields",
+                        Tokens::new(text).count()
+                    ),
+                },
+            ));
         }
-        let Some((_, _, _, bound, _)) = first else {
+        let Some(FirstLine { x: bound, .. }) = first else {
             let number = |tok: &[u8]| match parse_int(tok) {
                 Int::Value(x) => Ok(x),
                 Int::Overflow => Ok(u64::MAX),
@@ -60,7 +75,13 @@ pub(super) fn read<R: Read>(
                 }),
             };
             let (x, y) = (number(a)?, number(b)?);
-            first = Some((ln, a.to_vec(), b.to_vec(), x, y));
+            first = Some(FirstLine {
+                line: ln,
+                a: a.to_vec(),
+                b: b.to_vec(),
+                x,
+                y,
+            });
             edges.reserve(super::reserve_hint(y));
             continue;
         };
@@ -76,7 +97,14 @@ pub(super) fn read<R: Read>(
         self_loops += (u == v) as usize;
         edges.push((u, v));
     }
-    let Some((first_line, a, b, x, y)) = first else {
+    let Some(FirstLine {
+        line: first_line,
+        a,
+        b,
+        x,
+        y,
+    }) = first
+    else {
         return Err(ReadError::Empty {
             file: file.to_owned(),
         });

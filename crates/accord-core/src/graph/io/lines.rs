@@ -25,6 +25,8 @@ pub(crate) struct LineReader<R> {
     end: usize,
     eof: bool,
     line: usize,
+    /// A read error met while peeking, reported when the lines before it have been read.
+    deferred: Option<io::Error>,
 }
 
 impl<R: Read> LineReader<R> {
@@ -36,16 +38,21 @@ impl<R: Read> LineReader<R> {
             end: 0,
             eof: false,
             line: 0,
+            deferred: None,
         }
     }
 
     /// The buffered bytes that have not been returned as lines yet, after reading until at
-    /// least `want` bytes are buffered or the input ends. Used for content sniffing.
-    pub(crate) fn peek(&mut self, want: usize, file: &str) -> Result<&[u8], ReadError> {
-        while self.end - self.start < want.min(MAX_LINE) && !self.eof {
-            self.fill(file)?;
+    /// least `want` bytes are buffered or the input ends. Used for content sniffing. A read
+    /// error is kept and reported by [`LineReader::next_line`] once the lines before it are
+    /// read, so that it carries the right line number.
+    pub(crate) fn peek(&mut self, want: usize) -> &[u8] {
+        while self.end - self.start < want.min(MAX_LINE) && !self.eof && self.deferred.is_none() {
+            if let Err(e) = self.read_more() {
+                self.deferred = Some(e);
+            }
         }
-        Ok(&self.buf[self.start..self.end])
+        &self.buf[self.start..self.end]
     }
 
     /// The next line (without its `\n`) and its 1-based number, or `None` at the end.
@@ -99,8 +106,20 @@ impl<R: Read> LineReader<R> {
         self.line
     }
 
-    /// Moves the unread tail to the front, grows the buffer if it is full, reads once.
+    /// Reads more input, or reports the deferred error, as a [`ReadError::Stream`].
     fn fill(&mut self, file: &str) -> Result<(), ReadError> {
+        match self.deferred.take().map_or_else(|| self.read_more(), Err) {
+            Ok(()) => Ok(()),
+            Err(source) => Err(ReadError::Stream {
+                file: file.to_owned(),
+                line: self.line + 1,
+                source,
+            }),
+        }
+    }
+
+    /// Moves the unread tail to the front, grows the buffer if it is full, reads once.
+    fn read_more(&mut self) -> io::Result<()> {
         if self.start > 0 {
             self.buf.copy_within(self.start..self.end, 0);
             self.end -= self.start;
@@ -121,13 +140,7 @@ impl<R: Read> LineReader<R> {
                     return Ok(());
                 }
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-                Err(source) => {
-                    return Err(ReadError::Stream {
-                        file: file.to_owned(),
-                        line: self.line + 1,
-                        source,
-                    })
-                }
+                Err(e) => return Err(e),
             }
         }
     }

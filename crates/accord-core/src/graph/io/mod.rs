@@ -479,7 +479,7 @@ fn parse<R: Read>(
 ) -> Result<ReadGraph, ReadError> {
     let format = match format {
         Some(f) => f,
-        None => GraphFormat::sniff(lines.peek(SNIFF_BYTES, file)?),
+        None => GraphFormat::sniff(lines.peek(SNIFF_BYTES)),
     };
     let mut warnings = Vec::new();
     let graph = match format {
@@ -656,4 +656,16 @@ fn build(
         ));
     }
     graph
+}
+
+/// `err`, or [`ReadError::Binary`] when the line it is about is binary data rather than text.
+#[cold]
+fn unless_binary(text: &[u8], err: ReadError) -> ReadError {
+    match (lines::is_binary(text), err.line()) {
+        (true, Some(line)) => ReadError::Binary {
+            file: err.file().to_owned(),
+            line,
+        },
+        _ => err,
+    }
 }

@@ -2,7 +2,9 @@
 
 use super::lines::{is_binary, is_real, parse_int, show, Int, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{build, edge_count, not_number, reserve_hint, vertex_count, vertex_id, ReadError};
+use super::{
+    build, edge_count, not_number, reserve_hint, unless_binary, vertex_count, vertex_id, ReadError,
+};
 use crate::graph::Graph;
 use std::io::{self, Read, Write};
 
@@ -82,22 +84,28 @@ pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Gra
         let b = tokens.next();
         let value = if width == 3 { tokens.next() } else { None };
         let (Some(b), true) = (b, width == 2 || value.is_some()) else {
-            return Err(ReadError::PartialLine {
-                file: file.to_owned(),
-                line: ln,
-                expected: width,
-                found: Tokens::new(text).count(),
-            });
+            return Err(unless_binary(
+                text,
+                ReadError::PartialLine {
+                    file: file.to_owned(),
+                    line: ln,
+                    expected: width,
+                    found: Tokens::new(text).count(),
+                },
+            ));
         };
         if tokens.next().is_some() {
-            return Err(ReadError::BadLine {
-                file: file.to_owned(),
-                line: ln,
-                problem: format!(
-                    "expected {width} fields in an entry, found {}",
-                    Tokens::new(text).count()
-                ),
-            });
+            return Err(unless_binary(
+                text,
+                ReadError::BadLine {
+                    file: file.to_owned(),
+                    line: ln,
+                    problem: format!(
+                        "expected {width} fields in an entry, found {}",
+                        Tokens::new(text).count()
+                    ),
+                },
+            ));
         }
         let u = vertex_id(a, 1, n as u64, file, ln, text)?;
         let v = vertex_id(b, 1, n as u64, file, ln, text)?;
