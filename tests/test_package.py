@@ -14,7 +14,7 @@ import pytest
 import accord
 
 MODULES = ["accord", "accord.graph", "accord.cores", "accord.clique", "accord.errors"]
-MODULES += ["accord.generators", "accord.cli"]
+MODULES += ["accord.generators", "accord.io", "accord.cli"]
 
 
 def test_public_names_are_exported_and_documented() -> None:

@@ -37,6 +37,7 @@ from .errors import (
 )
 from .generators import PlantedClique, random_consistency_graph
 from .graph import Graph
+from .io import read_graph, write_graph
 
 __all__ = [
     "AccordError",
@@ -57,8 +58,10 @@ __all__ = [
     "is_clique",
     "max_clique",
     "random_consistency_graph",
+    "read_graph",
     "solver_is_exact",
     "solver_setting_docs",
     "solver_settings",
     "solvers",
+    "write_graph",
 ]

@@ -1,5 +1,6 @@
 """Type stubs of the compiled module ``accord._core`` (private; use ``accord``)."""
 
+from os import PathLike
 from typing import final
 
 import numpy as np
@@ -11,9 +12,11 @@ __all__ = [
     "core_decomposition",
     "is_clique",
     "max_clique",
+    "read_graph",
     "solver_is_exact",
     "solver_settings",
     "solvers",
+    "write_graph",
 ]
 __version__: str
 
@@ -55,3 +58,5 @@ def max_clique(
     settings: dict[str, bool | int | float],
 ) -> tuple[npt.NDArray[np.int64], bool, int, str, float, int, bool]: ...
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
+def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
+def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...

@@ -10,6 +10,7 @@ mod convert;
 mod cores;
 mod errors;
 mod graph;
+mod io;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -22,5 +23,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(clique::solver_settings, m)?)?;
     m.add_function(wrap_pyfunction!(clique::max_clique, m)?)?;
     m.add_function(wrap_pyfunction!(clique::is_clique, m)?)?;
+    m.add_function(wrap_pyfunction!(io::read_graph, m)?)?;
+    m.add_function(wrap_pyfunction!(io::write_graph, m)?)?;
     Ok(())
 }
