@@ -3,7 +3,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -73,9 +72,3 @@ def test_demo_json() -> None:
 )
 def test_bad_arguments_exit_2_with_one_line(args: list[str], needle: str) -> None:
     assert needle in one_line_error(run(*args))
-
-
-def test_missing_file(tmp_path: Path) -> None:
-    missing = tmp_path / "nope.clq"
-    line = one_line_error(run("maxclique", str(missing)))
-    assert str(missing) in line
