@@ -494,7 +494,8 @@ fn parse<R: Read>(
     })
 }
 
-/// Writes a graph file; gzip-compressed when the path ends in `.gz`.
+/// Writes a graph file; gzip-compressed when the path ends in `.gz` (at the fastest level:
+/// the default level is several times slower and shrinks edge lists only slightly more).
 ///
 /// Edges are written once each with `u < v` in increasing order: DIMACS as `p edge n m` and
 /// `e u+1 v+1`; MatrixMarket as `pattern symmetric` with entries in the lower triangle;
@@ -518,7 +519,7 @@ pub fn write_graph(
         .to_str()
         .is_some_and(|s| s.to_ascii_lowercase().ends_with(".gz"));
     if gz {
-        let mut enc = flate2::write::GzEncoder::new(handle, flate2::Compression::default());
+        let mut enc = flate2::write::GzEncoder::new(handle, flate2::Compression::fast());
         write_graph_to_writer(&mut enc, graph, format).map_err(wrap)?;
         enc.finish().map_err(wrap)?.sync_all().map_err(wrap)
     } else {
@@ -557,14 +558,23 @@ fn vertex_id(
 ) -> Result<u32, ReadError> {
     match lines::parse_int(tok) {
         Int::Value(v) if v >= lo && v <= hi => Ok((v - lo) as u32),
-        Int::NotNumber => Err(not_number(file, line, text, tok, "a vertex id")),
-        _ => Err(ReadError::VertexOutOfRange {
+        _ => Err(bad_vertex(tok, lo, hi, file, line, text)),
+    }
+}
+
+/// The error path of [`vertex_id`], kept out of line so the hot path stays small.
+#[cold]
+#[inline(never)]
+fn bad_vertex(tok: &[u8], lo: u64, hi: u64, file: &str, line: usize, text: &[u8]) -> ReadError {
+    match lines::parse_int(tok) {
+        Int::NotNumber => not_number(file, line, text, tok, "a vertex id"),
+        _ => ReadError::VertexOutOfRange {
             file: file.to_owned(),
             line,
             vertex: lines::show(tok),
             lo,
             hi,
-        }),
+        },
     }
 }
 
