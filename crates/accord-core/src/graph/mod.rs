@@ -2,7 +2,7 @@
 //!
 //! [`Graph`] is the compressed sparse row (CSR) form every algorithm reads: vertex ids are
 //! `u32` in `0..n`, each neighbour list is sorted and free of duplicates and self-loops.
-//! [`BitGraph`](bitgraph::BitGraph) holds dense subproblems as bitset rows.
+//! [`BitGraph`] holds dense subproblems as bitset rows.
 
 pub mod bitgraph;
 pub mod io;

@@ -2,7 +2,7 @@
 //!
 //! The readers never build `String`s for data lines: a [`LineReader`] hands out `&[u8]` slices
 //! of its own buffer, [`Tokens`] splits them on ASCII whitespace, and [`parse_int`] turns a
-//! token into an integer. This is what makes a 10 M edge file read in about a second.
+//! token into an integer. This keeps parsing a small part of the time to read a 10 M edge file.
 
 use super::ReadError;
 use std::io::{self, Read};

@@ -39,124 +39,29 @@
 //! # Speed
 //! Lines are parsed as bytes straight from a 1 MiB buffer, with no per-token allocation;
 //! edges are held once as `(u32, u32)` pairs and then turned into the CSR [`Graph`].
-//! Reading 10 M edges takes about a second (see `examples/read_bench.rs`).
+//! Reading a 10 M edge list (1 M vertices, 138 MB) takes 1-2 s on a shared 2-core machine,
+//! CSR construction included (measure with `examples/read_bench.rs`).
 
 mod dimacs;
 mod edgelist;
+mod error;
+mod format;
 mod lines;
 mod mtx;
 mod write;
 
+pub use error::{ReadError, WriteError};
+pub use format::{GraphFormat, UnknownFormat};
+
 use super::{Graph, MAX_VERTICES};
 use flate2::read::MultiGzDecoder;
 use lines::LineReader;
-use std::fmt;
 use std::fs::File;
 use std::io::{self, Read, Write};
 use std::path::Path;
-use std::str::FromStr;
-use thiserror::Error;
 
 /// How many bytes of the (decompressed) input the content sniffer looks at.
 const SNIFF_BYTES: usize = 64 << 10;
-
-/// A graph file format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum GraphFormat {
-    /// DIMACS clique/colouring format: `p edge N M`, `e u v` (1-based).
-    Dimacs,
-    /// MatrixMarket coordinate format: banner, `rows cols nnz`, `i j [value]` (1-based).
-    MatrixMarket,
-    /// Whitespace-separated `u v` lines (0-based), optional `n m` header line.
-    EdgeList,
-}
-
-impl GraphFormat {
-    /// Every format, in the order the sniffer tries them.
-    pub const ALL: [GraphFormat; 3] = [
-        GraphFormat::MatrixMarket,
-        GraphFormat::Dimacs,
-        GraphFormat::EdgeList,
-    ];
-
-    /// Short name: `"dimacs"`, `"mtx"` or `"edgelist"` (what [`FromStr`] accepts).
-    pub fn name(self) -> &'static str {
-        match self {
-            GraphFormat::Dimacs => "dimacs",
-            GraphFormat::MatrixMarket => "mtx",
-            GraphFormat::EdgeList => "edgelist",
-        }
-    }
-
-    /// The format a file name's extension stands for, ignoring a trailing `.gz`
-    /// (case-insensitive), or `None` for an unknown or missing extension.
-    ///
-    /// # Example
-    /// ```
-    /// use accord_core::graph::GraphFormat;
-    /// assert_eq!(GraphFormat::from_path("a/keller4.clq".as_ref()), Some(GraphFormat::Dimacs));
-    /// assert_eq!(GraphFormat::from_path("web.TXT.gz".as_ref()), Some(GraphFormat::EdgeList));
-    /// assert_eq!(GraphFormat::from_path("graph".as_ref()), None);
-    /// ```
-    pub fn from_path(path: &Path) -> Option<GraphFormat> {
-        let name = path.file_name()?.to_str()?.to_ascii_lowercase();
-        let name = name.strip_suffix(".gz").unwrap_or(&name);
-        let (_, ext) = name.rsplit_once('.')?;
-        match ext {
-            "clq" | "dimacs" | "col" => Some(GraphFormat::Dimacs),
-            "mtx" => Some(GraphFormat::MatrixMarket),
-            "txt" | "edges" | "el" | "tsv" | "edgelist" => Some(GraphFormat::EdgeList),
-            _ => None,
-        }
-    }
-
-    /// Guesses the format from the first bytes of the (decompressed) content: a
-    /// `%%MatrixMarket` banner means MatrixMarket; otherwise the first line that is neither
-    /// blank nor a `#`/`%` comment decides: `c`, `p` or `e` as its first field means DIMACS,
-    /// anything else an edge list. Edge list is also the answer when nothing decides.
-    pub fn sniff(head: &[u8]) -> GraphFormat {
-        let head = head.strip_prefix(b"\xef\xbb\xbf").unwrap_or(head);
-        const BANNER: &[u8] = b"%%matrixmarket";
-        if head.len() >= BANNER.len() && head[..BANNER.len()].eq_ignore_ascii_case(BANNER) {
-            return GraphFormat::MatrixMarket;
-        }
-        for line in head.split(|&b| b == b'\n') {
-            match lines::Tokens::new(line).next() {
-                None => continue,
-                Some([b'#' | b'%', ..]) => continue,
-                Some(b"c" | b"p" | b"e") => return GraphFormat::Dimacs,
-                Some(_) => return GraphFormat::EdgeList,
-            }
-        }
-        GraphFormat::EdgeList
-    }
-}
-
-impl fmt::Display for GraphFormat {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// A format name that [`GraphFormat::from_str`] does not know.
-#[derive(Debug, Error, Clone, PartialEq, Eq)]
-#[error("unknown graph format {0:?}; choose one of dimacs, mtx, edgelist")]
-pub struct UnknownFormat(pub String);
-
-impl FromStr for GraphFormat {
-    type Err = UnknownFormat;
-
-    /// Accepts the [`GraphFormat::name`]s and the aliases `clq`, `matrixmarket`, `txt`,
-    /// `edges` (case-insensitive).
-    fn from_str(s: &str) -> Result<GraphFormat, UnknownFormat> {
-        match s.to_ascii_lowercase().as_str() {
-            "dimacs" | "clq" => Ok(GraphFormat::Dimacs),
-            "mtx" | "matrixmarket" => Ok(GraphFormat::MatrixMarket),
-            "edgelist" | "txt" | "edges" => Ok(GraphFormat::EdgeList),
-            _ => Err(UnknownFormat(s.to_owned())),
-        }
-    }
-}
 
 /// A graph read from a file, with what the reader noticed.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -168,201 +73,6 @@ pub struct ReadGraph {
     pub warnings: Vec<String>,
     /// The format the file was read as (given, or detected).
     pub format: GraphFormat,
-}
-
-/// Why a graph file could not be read. Every variant names the file (the path as given, or
-/// the name passed to [`read_graph_from_reader`]); all but [`ReadError::Io`] and
-/// [`ReadError::Empty`] also give the 1-based line.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ReadError {
-    /// The file could not be opened.
-    #[error("{file}: {source}")]
-    Io {
-        /// The path.
-        file: String,
-        /// The operating system's error.
-        #[source]
-        source: io::Error,
-    },
-    /// Reading failed part-way: an OS error, a corrupt or truncated gzip stream, or a "line"
-    /// longer than 64 MiB.
-    #[error("{file}:{line}: read failed: {source}")]
-    Stream {
-        /// The file.
-        file: String,
-        /// The line being read when it failed.
-        line: usize,
-        /// The underlying error.
-        #[source]
-        source: io::Error,
-    },
-    /// The file has no content besides blank lines and comments.
-    #[error("{file}: empty file (no header and no edges)")]
-    Empty {
-        /// The file.
-        file: String,
-    },
-    /// A line holds bytes no text graph file contains (invalid UTF-8 or control characters).
-    #[error("{file}:{line}: binary data (invalid UTF-8 or control bytes), not a text graph file")]
-    Binary {
-        /// The file.
-        file: String,
-        /// The line.
-        line: usize,
-    },
-    /// A required header is absent (DIMACS `p` line, MatrixMarket banner or size line).
-    #[error("{file}:{line}: missing header: expected {expected}")]
-    MissingHeader {
-        /// The file.
-        file: String,
-        /// Where the header was expected (for DIMACS, the first edge line, or the last line
-        /// of a file without edges).
-        line: usize,
-        /// What was expected.
-        expected: &'static str,
-    },
-    /// A header is present but malformed or unsupported.
-    #[error("{file}:{line}: bad header: {problem}")]
-    BadHeader {
-        /// The file.
-        file: String,
-        /// The header's line.
-        line: usize,
-        /// What is wrong with it.
-        problem: String,
-    },
-    /// A token that should be a number is not.
-    #[error("{file}:{line}: expected {expected}, found {token:?}")]
-    NotNumber {
-        /// The file.
-        file: String,
-        /// The line.
-        line: usize,
-        /// The token (lossily decoded, shortened if long).
-        token: String,
-        /// What was expected there.
-        expected: &'static str,
-    },
-    /// A vertex id outside the valid range (negative, beyond the header's count, or beyond
-    /// what `u32` ids can name).
-    #[error("{file}:{line}: vertex {vertex} out of range {lo}..={hi}")]
-    VertexOutOfRange {
-        /// The file.
-        file: String,
-        /// The line.
-        line: usize,
-        /// The id as written.
-        vertex: String,
-        /// Smallest valid id (0 or 1 depending on the format).
-        lo: u64,
-        /// Largest valid id.
-        hi: u64,
-    },
-    /// A header declares more vertices than [`MAX_VERTICES`](crate::graph::MAX_VERTICES).
-    #[error("{file}:{line}: {count} vertices exceed the limit of {max} (vertex ids are u32)", max = MAX_VERTICES)]
-    TooManyVertices {
-        /// The file.
-        file: String,
-        /// The header's line.
-        line: usize,
-        /// The declared count, as written.
-        count: String,
-    },
-    /// A line ends before all its fields (e.g. `e 5` or a lone id).
-    #[error("{file}:{line}: incomplete line: expected {expected} fields, found {found}")]
-    PartialLine {
-        /// The file.
-        file: String,
-        /// The line.
-        line: usize,
-        /// Fields the line needs.
-        expected: usize,
-        /// Fields present.
-        found: usize,
-    },
-    /// A line that is not valid in the format (unknown DIMACS line type, extra fields).
-    #[error("{file}:{line}: {problem}")]
-    BadLine {
-        /// The file.
-        file: String,
-        /// The line.
-        line: usize,
-        /// What is wrong.
-        problem: String,
-    },
-    /// A MatrixMarket file ends before the number of entries its size line declares.
-    #[error("{file}:{line}: file ends after {found} of the {expected} entries declared in the size line")]
-    Truncated {
-        /// The file.
-        file: String,
-        /// The line where the next entry was expected.
-        line: usize,
-        /// Entries declared.
-        expected: u64,
-        /// Entries present.
-        found: u64,
-    },
-    /// A MatrixMarket file has more entries than its size line declares.
-    #[error("{file}:{line}: more entries than the {expected} declared in the size line")]
-    TooManyEntries {
-        /// The file.
-        file: String,
-        /// The first surplus entry's line.
-        line: usize,
-        /// Entries declared.
-        expected: u64,
-    },
-}
-
-impl ReadError {
-    /// The file name the error refers to.
-    pub fn file(&self) -> &str {
-        match self {
-            ReadError::Io { file, .. }
-            | ReadError::Stream { file, .. }
-            | ReadError::Empty { file }
-            | ReadError::Binary { file, .. }
-            | ReadError::MissingHeader { file, .. }
-            | ReadError::BadHeader { file, .. }
-            | ReadError::NotNumber { file, .. }
-            | ReadError::VertexOutOfRange { file, .. }
-            | ReadError::TooManyVertices { file, .. }
-            | ReadError::PartialLine { file, .. }
-            | ReadError::BadLine { file, .. }
-            | ReadError::Truncated { file, .. }
-            | ReadError::TooManyEntries { file, .. } => file,
-        }
-    }
-
-    /// The 1-based line the error refers to, if it refers to one.
-    pub fn line(&self) -> Option<usize> {
-        match self {
-            ReadError::Io { .. } | ReadError::Empty { .. } => None,
-            ReadError::Stream { line, .. }
-            | ReadError::Binary { line, .. }
-            | ReadError::MissingHeader { line, .. }
-            | ReadError::BadHeader { line, .. }
-            | ReadError::NotNumber { line, .. }
-            | ReadError::VertexOutOfRange { line, .. }
-            | ReadError::TooManyVertices { line, .. }
-            | ReadError::PartialLine { line, .. }
-            | ReadError::BadLine { line, .. }
-            | ReadError::Truncated { line, .. }
-            | ReadError::TooManyEntries { line, .. } => Some(*line),
-        }
-    }
-}
-
-/// Why a graph file could not be written.
-#[derive(Debug, Error)]
-#[error("cannot write {file}: {source}")]
-pub struct WriteError {
-    /// The path.
-    pub file: String,
-    /// The operating system's error.
-    #[source]
-    pub source: io::Error,
 }
 
 /// Reads a graph file.
