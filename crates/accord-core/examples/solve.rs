@@ -66,7 +66,12 @@ fn load(spec: &str) -> Graph {
 /// CPU seconds (user + system) of this process, from /proc (10 ms resolution).
 fn cpu_seconds() -> f64 {
     let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
+    let fields: Vec<&str> = stat
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
     let ticks: f64 = fields.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0)
         + fields.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
     ticks / 100.0

@@ -1,0 +1,35 @@
+# One task runner; `make check` is exactly what CI runs (.ci/run).
+PYTHON ?= python3
+export ACCORD_DATA ?= $(abspath ../shared/data)
+
+.PHONY: check fmt-check lint rust-test install py-test fmt bench
+
+## The one test command: formatting, lints, Rust tests, Python package build and pytest.
+check: fmt-check lint rust-test install py-test
+
+fmt-check:
+	cargo fmt --all --check
+	$(PYTHON) -m ruff format --check python tests
+
+lint:
+	cargo clippy --workspace --all-targets --locked -- -D warnings
+	$(PYTHON) -m ruff check python tests
+	$(PYTHON) -m mypy
+
+rust-test:
+	cargo test -p accord-core --release --locked
+
+## Builds the extension in release mode and installs the package (and the `accord` command).
+install:
+	$(PYTHON) -m pip install --no-build-isolation --quiet .
+
+py-test:
+	$(PYTHON) -m pytest -q
+
+fmt:
+	cargo fmt --all
+	$(PYTHON) -m ruff format python tests
+
+## Regenerates BENCHMARK.md (about 20 minutes on 2 cores).
+bench: install
+	$(PYTHON) -m accord.bench maxclique --out BENCHMARK.md
