@@ -4,8 +4,16 @@
 //! solver inside a rayon pool bounded by [`SolveOptions::threads`]. Every returned clique is
 //! verified against the graph before it leaves this module.
 
+pub mod belachew_gillis;
+pub mod bounds;
+pub mod clipper;
+pub mod clipperplus;
+mod continuous;
 mod control;
+pub mod ding;
 pub mod greedy;
+pub mod pelillo;
+pub mod relax;
 
 pub use control::Control;
 
@@ -66,16 +74,42 @@ pub enum CliqueError {
 pub enum Solver {
     /// Degeneracy-ordered greedy (CLIPPER+ Alg. 1).
     Greedy,
+    /// Continuous relaxation with Armijo steps and d homotopy (CLIPPER+ Alg. 2).
+    Relax,
+    /// Greedy, core pruning and relaxation (CLIPPER+ Alg. 3).
+    ClipperPlus,
+    /// Replicator dynamics on the regularised Motzkin–Straus program (Pelillo; Bomze).
+    Pelillo,
+    /// Square-root multiplicative updates on Motzkin–Straus (Ding, Li & Jordan 2008).
+    Ding,
+    /// Symmetric rank-one nonnegative approximation (Belachew & Gillis 2017).
+    BelachewGillis,
+    /// The original CLIPPER relaxation (Lusk, Fathian & How 2021).
+    Clipper,
 }
 
 impl Solver {
     /// Every solver, in the order they are listed to users.
-    pub const ALL: &'static [Solver] = &[Solver::Greedy];
+    pub const ALL: &'static [Solver] = &[
+        Solver::Greedy,
+        Solver::Relax,
+        Solver::ClipperPlus,
+        Solver::Pelillo,
+        Solver::Ding,
+        Solver::BelachewGillis,
+        Solver::Clipper,
+    ];
 
     /// The name used by the Python API and the CLI.
     pub fn name(self) -> &'static str {
         match self {
             Solver::Greedy => "greedy",
+            Solver::Relax => "relax",
+            Solver::ClipperPlus => "clipperplus",
+            Solver::Pelillo => "pelillo",
+            Solver::Ding => "ding",
+            Solver::BelachewGillis => "belachew_gillis",
+            Solver::Clipper => "clipper",
         }
     }
 
@@ -88,6 +122,12 @@ impl Solver {
     pub fn is_exact(self) -> bool {
         match self {
             Solver::Greedy => false,
+            Solver::Relax
+            | Solver::ClipperPlus
+            | Solver::Pelillo
+            | Solver::Ding
+            | Solver::BelachewGillis
+            | Solver::Clipper => false,
         }
     }
 }
@@ -191,6 +231,18 @@ pub fn setting_bool(name: &'static str, v: SettingValue) -> Result<bool, CliqueE
 pub enum SolverConfig {
     /// See [`greedy`].
     Greedy(greedy::GreedySettings),
+    /// See [`relax`].
+    Relax(relax::RelaxSettings),
+    /// See [`clipperplus`].
+    ClipperPlus(clipperplus::ClipperPlusSettings),
+    /// See [`pelillo`].
+    Pelillo(pelillo::PelilloSettings),
+    /// See [`ding`].
+    Ding(ding::DingSettings),
+    /// See [`belachew_gillis`].
+    BelachewGillis(belachew_gillis::BelachewGillisSettings),
+    /// See [`clipper`].
+    Clipper(clipper::ClipperSettings),
 }
 
 impl SolverConfig {
@@ -198,6 +250,12 @@ impl SolverConfig {
     pub fn default_for(solver: Solver) -> SolverConfig {
         match solver {
             Solver::Greedy => SolverConfig::Greedy(Default::default()),
+            Solver::Relax => SolverConfig::Relax(Default::default()),
+            Solver::ClipperPlus => SolverConfig::ClipperPlus(Default::default()),
+            Solver::Pelillo => SolverConfig::Pelillo(Default::default()),
+            Solver::Ding => SolverConfig::Ding(Default::default()),
+            Solver::BelachewGillis => SolverConfig::BelachewGillis(Default::default()),
+            Solver::Clipper => SolverConfig::Clipper(Default::default()),
         }
     }
 
@@ -205,6 +263,12 @@ impl SolverConfig {
     pub fn solver(&self) -> Solver {
         match self {
             SolverConfig::Greedy(_) => Solver::Greedy,
+            SolverConfig::Relax(_) => Solver::Relax,
+            SolverConfig::ClipperPlus(_) => Solver::ClipperPlus,
+            SolverConfig::Pelillo(_) => Solver::Pelillo,
+            SolverConfig::Ding(_) => Solver::Ding,
+            SolverConfig::BelachewGillis(_) => Solver::BelachewGillis,
+            SolverConfig::Clipper(_) => Solver::Clipper,
         }
     }
 
@@ -212,6 +276,12 @@ impl SolverConfig {
     pub fn settings(&self) -> &dyn SolverSettings {
         match self {
             SolverConfig::Greedy(s) => s,
+            SolverConfig::Relax(s) => s,
+            SolverConfig::ClipperPlus(s) => s,
+            SolverConfig::Pelillo(s) => s,
+            SolverConfig::Ding(s) => s,
+            SolverConfig::BelachewGillis(s) => s,
+            SolverConfig::Clipper(s) => s,
         }
     }
 
@@ -219,6 +289,12 @@ impl SolverConfig {
     pub fn settings_mut(&mut self) -> &mut dyn SolverSettings {
         match self {
             SolverConfig::Greedy(s) => s,
+            SolverConfig::Relax(s) => s,
+            SolverConfig::ClipperPlus(s) => s,
+            SolverConfig::Pelillo(s) => s,
+            SolverConfig::Ding(s) => s,
+            SolverConfig::BelachewGillis(s) => s,
+            SolverConfig::Clipper(s) => s,
         }
     }
 
@@ -313,6 +389,12 @@ pub fn max_clique(
     let run = || -> RawClique {
         match config {
             SolverConfig::Greedy(s) => greedy::solve(g, s, &control),
+            SolverConfig::Relax(s) => relax::solve(g, s, &control),
+            SolverConfig::ClipperPlus(s) => clipperplus::solve(g, s, &control),
+            SolverConfig::Pelillo(s) => pelillo::solve(g, s, &control),
+            SolverConfig::Ding(s) => ding::solve(g, s, &control),
+            SolverConfig::BelachewGillis(s) => belachew_gillis::solve(g, s, &control),
+            SolverConfig::Clipper(s) => clipper::solve(g, s, &control),
         }
     };
     let raw = match options.threads {

@@ -1,0 +1,291 @@
+//! Pieces shared by the continuous (relaxation) heuristics: the implicit `M_d` product, an
+//! exact support-is-a-clique test, rounding of a weight vector to a maximal clique, and a small
+//! seeded generator for symmetry-breaking perturbations.
+//!
+//! # The implicit penalty matrix
+//! CLIPPER+ eq. (5) defines `M_d(i, j) = M(i, j)` where `M = A + I` is non-zero and `-d`
+//! elsewhere, i.e. `M_d = M - d M̄` with the complement mask `M̄ = 11ᵀ - M` (`M̄(i, j) = 1`
+//! exactly when `A(i, j) = 0` and `i ≠ j`; the diagonal of `M` is 1, so `M̄` has a zero
+//! diagonal). Hence
+//!
+//! ```text
+//! M_d u = M u - d (11ᵀ u - M u) = (1 + d) (A u + u) - d (1ᵀu) 1,
+//! M̄ u   = (1ᵀu) 1 - A u - u,
+//! ```
+//!
+//! so one product costs one sparse `A u` (O(n + m)) plus O(n) vector work, and `M_d` is never
+//! formed: memory stays O(n + m). The unit test `md_identity_matches_dense` checks the identity
+//! against the dense definition.
+
+use super::{extend_to_maximal, CliqueError};
+use crate::graph::Graph;
+
+/// `out = M_d u` given `au = A u`; returns nothing, `s = 1ᵀu` is passed in.
+#[inline]
+pub(crate) fn md_from_au(d: f64, u: &[f64], au: &[f64], s: f64, out: &mut [f64]) {
+    for ((o, &ui), &ai) in out.iter_mut().zip(u).zip(au) {
+        *o = (1.0 + d) * (ai + ui) - d * s;
+    }
+}
+
+/// `(M̄ u)_i = 1ᵀu - (A u)_i - u_i`.
+#[inline]
+pub(crate) fn mbar_entry(s: f64, ui: f64, aui: f64) -> f64 {
+    s - aui - ui
+}
+
+/// Whether `{i : w_i > eps}` is a clique, by counting support neighbours (exact, integer
+/// arithmetic, O(n + m)). `count` is scratch of length `n`.
+pub(crate) fn support_is_clique(g: &Graph, w: &[f64], eps: f64, count: &mut [u32]) -> bool {
+    let k = w.iter().filter(|&&x| x > eps).count() as u32;
+    for (v, c) in count.iter_mut().enumerate() {
+        if w[v] > eps {
+            *c = g
+                .neighbors(v as u32)
+                .iter()
+                .filter(|&&j| w[j as usize] > eps)
+                .count() as u32;
+            if *c + 1 != k {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Rounds weights to a maximal clique: candidates (in decreasing weight, ties by id) are
+/// added when adjacent to every vertex already chosen, then the clique is completed with
+/// [`extend_to_maximal`] in decreasing weight. If the candidates form a clique they are all
+/// kept, so a clean support is returned unchanged (plus any vertex that extends it).
+/// Returns the clique and whether the candidate set itself was a clique.
+///
+/// O(k² log Δ + n + m) for `k` candidates.
+pub(crate) fn round_to_clique(g: &Graph, w: &[f64], candidates: &[u32]) -> (Vec<u32>, bool) {
+    let mut order: Vec<u32> = candidates.to_vec();
+    order.sort_by(|&a, &b| w[b as usize].total_cmp(&w[a as usize]).then(a.cmp(&b)));
+    let mut clique: Vec<u32> = Vec::new();
+    let mut was_clique = true;
+    for &v in &order {
+        if clique.iter().all(|&c| g.has_edge(c, v)) {
+            clique.push(v);
+        } else {
+            was_clique = false;
+        }
+    }
+    if g.n() > 0 {
+        extend_to_maximal(g, &mut clique, &|v| w[v as usize]);
+    }
+    (clique, was_clique)
+}
+
+/// Vertices with weight above `eps`.
+pub(crate) fn support(w: &[f64], eps: f64) -> Vec<u32> {
+    (0..w.len() as u32)
+        .filter(|&v| w[v as usize] > eps)
+        .collect()
+}
+
+/// The k-core bound `degeneracy + 1` (0 for the empty graph), a valid upper bound on ω that
+/// the heuristics report.
+pub(crate) fn kcore_bound(g: &Graph) -> usize {
+    if g.n() == 0 {
+        0
+    } else {
+        crate::cores::core_decomposition(g).degeneracy as usize + 1
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a tiny, seedable, portable generator. accord-core
+/// has no `rand` dependency; perturbations only need reproducible uniform numbers.
+pub(crate) struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub(crate) fn new(seed: u64) -> SplitMix64 {
+        SplitMix64(seed ^ 0x5851_f42d_4c95_7f2d)
+    }
+
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub(crate) fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// Multiplies every entry by `1 + eps * r_i`, `r_i` uniform in `[-1, 1)` from `seed`: breaks
+/// the symmetry of vertex-transitive graphs (keller, hamming), where a uniform start is a
+/// stationary point with zero projected gradient. Zero entries stay zero.
+pub(crate) fn perturb(x: &mut [f64], eps: f64, seed: u64) {
+    if eps == 0.0 {
+        return;
+    }
+    let mut rng = SplitMix64::new(seed);
+    for xi in x.iter_mut() {
+        *xi *= 1.0 + eps * (2.0 * rng.next_f64() - 1.0);
+    }
+}
+
+/// Euclidean norm.
+#[inline]
+pub(crate) fn norm2(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// `Err(InvalidSetting)` unless `lo <op> v <op> hi` (open or closed ends as given).
+pub(crate) fn check_f64(
+    name: &'static str,
+    v: f64,
+    lo: f64,
+    lo_open: bool,
+    hi: f64,
+    hi_open: bool,
+    reason: &'static str,
+) -> Result<(), CliqueError> {
+    let ok_lo = if lo_open { v > lo } else { v >= lo };
+    let ok_hi = if hi_open { v < hi } else { v <= hi };
+    if v.is_finite() && ok_lo && ok_hi {
+        Ok(())
+    } else {
+        Err(CliqueError::InvalidSetting {
+            name,
+            value: v.to_string(),
+            reason,
+        })
+    }
+}
+
+/// `Err(InvalidSetting)` unless `v >= 1`.
+pub(crate) fn check_count(name: &'static str, v: usize) -> Result<(), CliqueError> {
+    if v >= 1 {
+        Ok(())
+    } else {
+        Err(CliqueError::InvalidSetting {
+            name,
+            value: v.to_string(),
+            reason: "must be at least 1",
+        })
+    }
+}
+
+/// The error for a setting name a solver does not have.
+pub(crate) fn unknown(
+    solver: &'static str,
+    name: &str,
+    fields: &[(&'static str, super::SettingValue, &'static str)],
+) -> CliqueError {
+    CliqueError::UnknownSetting {
+        solver,
+        name: name.to_string(),
+        valid: fields.iter().map(|f| f.0).collect::<Vec<_>>().join(", "),
+    }
+}
+
+/// Multiplicative dynamics on the standard simplex for the (regularised) Motzkin–Straus
+/// program `max xᵀ(A + c I)x, 1ᵀx = 1, x ≥ 0`: `x_i ← x_i ((B x)_i / xᵀBx)^p`, renormalised to
+/// `1ᵀx = 1`, with `B = A + c I` applied as `A x + c x` (O(n + m) per step). `p = 1` is the
+/// replicator (Baum–Eagon) update, `p = ½` the square-root update. Starts at the barycentre
+/// perturbed by `perturbation` (seeded); stops when `‖Δx‖₁ < tol`, after `max_iter` steps or
+/// on the time limit. Returns `x`, the steps taken and whether the time limit stopped it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn simplex_dynamics(
+    g: &Graph,
+    c: f64,
+    p: f64,
+    max_iter: usize,
+    tol: f64,
+    perturbation: f64,
+    seed: u64,
+    control: &super::Control,
+) -> (Vec<f64>, u64, bool) {
+    let n = g.n();
+    let mut x = vec![1.0 / n as f64; n];
+    perturb(&mut x, perturbation, seed);
+    let s: f64 = x.iter().sum();
+    x.iter_mut().for_each(|v| *v /= s);
+    let mut bx = vec![0.0; n];
+    let mut iters = 0u64;
+    let mut timed_out = false;
+    for _ in 0..max_iter {
+        if control.should_stop() {
+            timed_out = true;
+            break;
+        }
+        g.adj_mul(&x, &mut bx);
+        let mut q = 0.0;
+        for i in 0..n {
+            bx[i] += c * x[i];
+            q += x[i] * bx[i];
+        }
+        if q <= 0.0 {
+            break; // no edge carries weight: every support vertex is isolated
+        }
+        let mut total = 0.0;
+        for i in 0..n {
+            let r = bx[i] / q;
+            bx[i] = x[i] * if p == 1.0 { r } else { r.powf(p) };
+            total += bx[i];
+        }
+        let mut change = 0.0;
+        for i in 0..n {
+            let v = bx[i] / total;
+            change += (v - x[i]).abs();
+            x[i] = v;
+        }
+        iters += 1;
+        if change < tol {
+            break;
+        }
+    }
+    (x, iters, timed_out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn md_identity_matches_dense() {
+        let g = Graph::from_edges(5, [(0, 1), (1, 2), (0, 2), (2, 3), (3, 4)]).unwrap();
+        let n = g.n();
+        let u = [0.3, 0.1, 0.5, 0.2, 0.7];
+        let d = 2.5;
+        let mut au = vec![0.0; n];
+        g.adj_mul(&u, &mut au);
+        let s: f64 = u.iter().sum();
+        let mut fast = vec![0.0; n];
+        md_from_au(d, &u, &au, s, &mut fast);
+        for i in 0..n {
+            let mut dense = 0.0;
+            let mut mbar = 0.0;
+            for j in 0..n {
+                let m = if i == j || g.has_edge(i as u32, j as u32) {
+                    1.0
+                } else {
+                    0.0
+                };
+                dense += if m != 0.0 { m } else { -d } * u[j];
+                mbar += (1.0 - m) * u[j];
+            }
+            assert!((dense - fast[i]).abs() < 1e-12);
+            assert!((mbar - mbar_entry(s, u[i], au[i])).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rounding_repairs_a_non_clique() {
+        // path 0-1-2: support {0,1,2} is not a clique; rounding keeps the heaviest edge.
+        let g = Graph::from_edges(3, [(0, 1), (1, 2)]).unwrap();
+        let (c, was) = round_to_clique(&g, &[0.5, 0.9, 0.1], &[0, 1, 2]);
+        assert!(!was);
+        assert_eq!(c, vec![1, 0]);
+        let mut count = vec![0; 3];
+        assert!(!support_is_clique(&g, &[0.5, 0.9, 0.1], 0.0, &mut count));
+        assert!(support_is_clique(&g, &[0.5, 0.9, 0.0], 0.0, &mut count));
+    }
+}

@@ -1,0 +1,475 @@
+//! Continuous-relaxation maximal clique (CLIPPER+ Alg. 2, "Optim" in Table I).
+//!
+//! Maximises `F(u) = uᵀ M_d u` over `u ≥ 0, ‖u‖ = 1` (CLIPPER+ eq. (6)) by projected gradient
+//! ascent with Armijo backtracking, inside a homotopy that raises the penalty `d` on
+//! non-edges until the support of `u` is a clique. `M_d` is never formed; see
+//! [`continuous`](super::continuous) for the identity
+//! `M_d u = (1 + d)(A u + u) - d (1ᵀu) 1`, so each objective/gradient evaluation is one sparse
+//! product, O(n + m) time, and the solver holds O(n) vectors besides the graph.
+//!
+//! Details the paper leaves open, and how they are settled here (following the authors'
+//! released C++ implementation where it exists):
+//! - Retraction (Alg. 2 line 17): clip to the orthant *then* normalise, so the iterate stays on
+//!   the unit sphere (the paper's order, normalise then clip, leaves it off the sphere).
+//! - The projected gradient is `(I - uuᵀ) M_d u`, i.e. the paper's `∇F_⊥` without the factor 2,
+//!   which is absorbed in the step `α`. `α` starts at 1, is carried between iterations and
+//!   outer loops, multiplied by `β` on an Armijo failure and divided by `√β` on success
+//!   (lines 23–24), and clamped to `[alpha_min, alpha_max]` after each line search.
+//! - A line search that fails `max_line_search` times ends the inner loop without moving (the
+//!   iterate is stationary to the line search's resolution at this `d`).
+//! - Start (line 6): `max(ū, 0)` is perturbed multiplicatively by `1 + perturbation · r_i`,
+//!   `r_i` uniform in `[-1, 1)` drawn from `seed`, then normalised, then one power step
+//!   `u ← M u / ‖M u‖` as in the reference code. The perturbation breaks the symmetry of
+//!   vertex-transitive graphs (keller, hamming), where the uniform vector has zero projected
+//!   gradient; an all-zero or non-finite `ū` is replaced by the all-ones vector.
+//! - `d_0` and the increase Δd (line 26) follow the reference rule:
+//!   `Δd = min { (M u)_i / (M̄ u)_i : u_i > eps, (M̄ u)_i > eps }`, the smallest `d` at which a
+//!   constraint-violating entry stops gaining from the objective. The loop ends when the
+//!   support `{i : u_i > eps}` has no internal non-edge (exact integer check), or after
+//!   `max_outer` increases.
+//! - Extraction (line 27): the support is thresholded at `eps` (an absolute threshold on the
+//!   unit-norm `u`; clique entries are `1/√k ≥ 1/√n`, far above it). It is then rounded:
+//!   vertices in decreasing `u` are kept when adjacent to all kept so far, and the result is
+//!   completed with [`extend_to_maximal`](super::extend_to_maximal) in decreasing `u`. A clean
+//!   support is thus returned as is; a support that is not a clique (iteration limits, time
+//!   limit) is repaired and never returned as a clique.
+
+use super::continuous::{
+    check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique,
+    support, support_is_clique, unknown,
+};
+use super::{
+    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
+    SolveStats, SolverSettings,
+};
+use crate::graph::Graph;
+
+/// Settings of the continuous relaxation (CLIPPER+ Alg. 2).
+///
+/// Defaults are those of the paper (σ, β) and of the authors' reference implementation
+/// (iteration limits, tolerances, step clamps).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RelaxSettings {
+    /// Most `d` increases (outer loop, Alg. 2 line 7). Default 1000; at least 1.
+    pub max_outer: usize,
+    /// Most gradient steps per value of `d` (inner loop, line 13). Default 200; at least 1.
+    pub max_inner: usize,
+    /// Most backtracking steps per gradient step (line 15). Default 20; at least 1.
+    pub max_line_search: usize,
+    /// Armijo sufficient-increase constant σ (line 21). Default 0.01; in (0, 1).
+    pub sigma: f64,
+    /// Step reduction factor β (line 23). Default 0.5; in (0, 1).
+    pub beta: f64,
+    /// Smallest step α after a line search. Default 1e-9; in (0, `alpha_max`].
+    pub alpha_min: f64,
+    /// Largest step α after a line search. Default 2; finite, ≥ `alpha_min`.
+    pub alpha_max: f64,
+    /// Inner loop stops when `‖Δu‖` falls below this. Default 1e-8; ≥ 0.
+    pub tol_u: f64,
+    /// Inner loop stops when `|ΔF|` falls below this. Default 1e-9; ≥ 0.
+    pub tol_f: f64,
+    /// Entries of the unit-norm `u` above this are the support. Default 1e-9; in [0, 1).
+    pub eps: f64,
+    /// Relative size of the seeded perturbation of the start vector. Default 1e-3; in [0, 1).
+    pub perturbation: f64,
+    /// Seed of the perturbation. Default 0.
+    pub seed: u64,
+}
+
+impl Default for RelaxSettings {
+    fn default() -> Self {
+        RelaxSettings {
+            max_outer: 1000,
+            max_inner: 200,
+            max_line_search: 20,
+            sigma: 0.01,
+            beta: 0.5,
+            alpha_min: 1e-9,
+            alpha_max: 2.0,
+            tol_u: 1e-8,
+            tol_f: 1e-9,
+            eps: 1e-9,
+            perturbation: 1e-3,
+            seed: 0,
+        }
+    }
+}
+
+impl SolverSettings for RelaxSettings {
+    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
+        use SettingValue::{Float, Int};
+        vec![
+            (
+                "max_outer",
+                Int(self.max_outer as i64),
+                "most d increases (outer loop)",
+            ),
+            (
+                "max_inner",
+                Int(self.max_inner as i64),
+                "most gradient steps per d",
+            ),
+            (
+                "max_line_search",
+                Int(self.max_line_search as i64),
+                "most backtracking steps",
+            ),
+            ("sigma", Float(self.sigma), "Armijo constant, in (0, 1)"),
+            ("beta", Float(self.beta), "step reduction factor, in (0, 1)"),
+            (
+                "alpha_min",
+                Float(self.alpha_min),
+                "smallest step after a line search",
+            ),
+            (
+                "alpha_max",
+                Float(self.alpha_max),
+                "largest step after a line search",
+            ),
+            (
+                "tol_u",
+                Float(self.tol_u),
+                "inner loop stops when |du| < tol_u",
+            ),
+            (
+                "tol_f",
+                Float(self.tol_f),
+                "inner loop stops when |dF| < tol_f",
+            ),
+            (
+                "eps",
+                Float(self.eps),
+                "support threshold on the unit-norm u",
+            ),
+            (
+                "perturbation",
+                Float(self.perturbation),
+                "relative start perturbation",
+            ),
+            (
+                "seed",
+                Int(self.seed as i64),
+                "seed of the start perturbation",
+            ),
+        ]
+    }
+
+    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
+        match name {
+            "max_outer" => self.max_outer = setting_usize("max_outer", v)?,
+            "max_inner" => self.max_inner = setting_usize("max_inner", v)?,
+            "max_line_search" => self.max_line_search = setting_usize("max_line_search", v)?,
+            "sigma" => self.sigma = setting_f64("sigma", v)?,
+            "beta" => self.beta = setting_f64("beta", v)?,
+            "alpha_min" => self.alpha_min = setting_f64("alpha_min", v)?,
+            "alpha_max" => self.alpha_max = setting_f64("alpha_max", v)?,
+            "tol_u" => self.tol_u = setting_f64("tol_u", v)?,
+            "tol_f" => self.tol_f = setting_f64("tol_f", v)?,
+            "eps" => self.eps = setting_f64("eps", v)?,
+            "perturbation" => self.perturbation = setting_f64("perturbation", v)?,
+            "seed" => self.seed = setting_u64("seed", v)?,
+            _ => return Err(unknown("relax", name, &self.fields())),
+        }
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), CliqueError> {
+        check_count("max_outer", self.max_outer)?;
+        check_count("max_inner", self.max_inner)?;
+        check_count("max_line_search", self.max_line_search)?;
+        check_f64(
+            "sigma",
+            self.sigma,
+            0.0,
+            true,
+            1.0,
+            true,
+            "must be in (0, 1)",
+        )?;
+        check_f64("beta", self.beta, 0.0, true, 1.0, true, "must be in (0, 1)")?;
+        check_f64(
+            "alpha_min",
+            self.alpha_min,
+            0.0,
+            true,
+            f64::MAX,
+            false,
+            "must be > 0",
+        )?;
+        check_f64(
+            "alpha_max",
+            self.alpha_max,
+            self.alpha_min,
+            false,
+            f64::MAX,
+            false,
+            "must be finite and >= alpha_min",
+        )?;
+        check_f64(
+            "tol_u",
+            self.tol_u,
+            0.0,
+            false,
+            f64::MAX,
+            false,
+            "must be >= 0",
+        )?;
+        check_f64(
+            "tol_f",
+            self.tol_f,
+            0.0,
+            false,
+            f64::MAX,
+            false,
+            "must be >= 0",
+        )?;
+        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")?;
+        check_f64(
+            "perturbation",
+            self.perturbation,
+            0.0,
+            false,
+            1.0,
+            true,
+            "must be in [0, 1)",
+        )
+    }
+}
+
+/// What one run of the relaxation did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RelaxStats {
+    /// `d` increases performed (outer iterations).
+    pub outer_iterations: u64,
+    /// Accepted gradient steps, over all outer iterations.
+    pub inner_iterations: u64,
+    /// Objective evaluations in line searches (each one sparse product).
+    pub evaluations: u64,
+    /// The final penalty `d`.
+    pub final_d: f64,
+    /// Size of the thresholded support of the final `u`.
+    pub support_size: usize,
+    /// Whether that support was a clique (if not, it was repaired by rounding).
+    pub support_was_clique: bool,
+    /// Whether the time limit stopped the iteration.
+    pub timed_out: bool,
+}
+
+/// Runs CLIPPER+ Alg. 2 on `g` from the initial guess `initial` (length `n`, entries ≥ 0;
+/// see the module docs for how it is perturbed and normalised) and returns a maximal clique
+/// of `g` (vertex ids of `g`, in decreasing `u`) with the run's statistics.
+///
+/// The settings are assumed valid ([`RelaxSettings::validate`]). The result is always a
+/// clique: the support is verified and repaired when needed.
+///
+/// # Panics
+/// If `initial.len() != g.n()` (a programming error).
+///
+/// # Complexity
+/// O(n + m) per objective evaluation; O(n + m) memory.
+///
+/// # Example
+/// ```
+/// use accord_core::graph::Graph;
+/// use accord_core::clique::{relax::{relax_from, RelaxSettings}, Control, is_clique};
+/// let g = Graph::from_edges(5, [(0, 1), (0, 2), (1, 2), (2, 3), (3, 4)]).unwrap();
+/// let (c, stats) = relax_from(&g, &[1.0; 5], &RelaxSettings::default(), &Control::unlimited());
+/// assert!(is_clique(&g, &c) && stats.support_was_clique);
+/// ```
+pub fn relax_from(
+    g: &Graph,
+    initial: &[f64],
+    settings: &RelaxSettings,
+    control: &Control,
+) -> (Vec<u32>, RelaxStats) {
+    let n = g.n();
+    assert_eq!(
+        initial.len(),
+        n,
+        "initial guess must have one entry per vertex"
+    );
+    let mut stats = RelaxStats::default();
+    if n == 0 {
+        stats.support_was_clique = true;
+        return (vec![], stats);
+    }
+    let st = settings;
+    // Alg. 2 line 6: u <- max(ū, 0) / ‖·‖, perturbed (module docs), then one power step.
+    let mut u0: Vec<f64> = initial
+        .iter()
+        .map(|&x| if x.is_finite() { x.max(0.0) } else { 0.0 })
+        .collect();
+    if u0.iter().all(|&x| x == 0.0) {
+        u0.iter_mut().for_each(|x| *x = 1.0);
+    }
+    perturb(&mut u0, st.perturbation, st.seed);
+    let mut u = vec![0.0; n];
+    g.adj_mul(&u0, &mut u);
+    u.iter_mut().zip(&u0).for_each(|(x, &y)| *x += y); // M u0 = A u0 + u0
+    let nrm = norm2(&u);
+    u.iter_mut().for_each(|x| *x /= nrm);
+
+    let mut au = vec![0.0; n];
+    g.adj_mul(&u, &mut au);
+    let mut s: f64 = u.iter().sum();
+    let mut count = vec![0u32; n];
+    let mut d = if support_is_clique(g, &u, st.eps, &mut count) {
+        0.0
+    } else {
+        delta_d(&u, &au, s, st.eps).unwrap_or(0.0)
+    };
+
+    let mut mdu = vec![0.0; n];
+    let mut grad = vec![0.0; n];
+    let mut unew = vec![0.0; n];
+    let mut aunew = vec![0.0; n];
+    let mut mdunew = vec![0.0; n];
+    let mut alpha = 1.0f64;
+    'outer: for _ in 0..st.max_outer {
+        stats.outer_iterations += 1;
+        // lines 8-11: objective and projected gradient at the current d
+        md_from_au(d, &u, &au, s, &mut mdu);
+        let mut f = dot(&u, &mdu);
+        for i in 0..n {
+            grad[i] = mdu[i] - f * u[i];
+        }
+        for _ in 0..st.max_inner {
+            if control.should_stop() {
+                stats.timed_out = true;
+                break 'outer;
+            }
+            let mut accepted = false;
+            let mut fnew = f;
+            let mut snew = 0.0;
+            for _ in 0..st.max_line_search {
+                // lines 16-18: step, retract (clip, then normalise), evaluate
+                for i in 0..n {
+                    unew[i] = (u[i] + alpha * grad[i]).max(0.0);
+                }
+                let nrm = norm2(&unew);
+                if nrm == 0.0 || !nrm.is_finite() {
+                    alpha *= st.beta;
+                    continue;
+                }
+                unew.iter_mut().for_each(|x| *x /= nrm);
+                g.adj_mul(&unew, &mut aunew);
+                snew = unew.iter().sum();
+                md_from_au(d, &unew, &aunew, snew, &mut mdunew);
+                fnew = dot(&unew, &mdunew);
+                stats.evaluations += 1;
+                // line 21: Armijo sufficient increase along the projected gradient
+                let decrease_bound: f64 = grad
+                    .iter()
+                    .zip(unew.iter().zip(&u))
+                    .map(|(gi, (a, b))| gi * (a - b))
+                    .sum();
+                if fnew - f >= st.sigma * decrease_bound {
+                    alpha /= st.beta.sqrt(); // line 24
+                    accepted = true;
+                    break;
+                }
+                alpha *= st.beta; // line 23
+            }
+            alpha = alpha.clamp(st.alpha_min, st.alpha_max);
+            if !accepted {
+                break;
+            }
+            stats.inner_iterations += 1;
+            let du = unew
+                .iter()
+                .zip(&u)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+            let df = fnew - f;
+            // line 25: accept
+            std::mem::swap(&mut u, &mut unew);
+            std::mem::swap(&mut au, &mut aunew);
+            s = snew;
+            f = fnew;
+            for i in 0..n {
+                grad[i] = mdunew[i] - f * u[i];
+            }
+            if du < st.tol_u || df.abs() < st.tol_f {
+                break;
+            }
+        }
+        // line 7: stop once the support is a clique ("binary state")
+        if support_is_clique(g, &u, st.eps, &mut count) {
+            break;
+        }
+        // line 26 with the reference increment rule
+        match delta_d(&u, &au, s, st.eps) {
+            Some(dd) => d += dd,
+            None => break,
+        }
+    }
+    stats.final_d = d;
+    // line 27 with verification and repair
+    let cand = support(&u, st.eps);
+    stats.support_size = cand.len();
+    let (clique, was) = round_to_clique(g, &u, &cand);
+    stats.support_was_clique = was;
+    (clique, stats)
+}
+
+/// `min { (M u)_i / (M̄ u)_i : u_i > eps, (M̄ u)_i > eps }` (`None` if the set is empty).
+fn delta_d(u: &[f64], au: &[f64], s: f64, eps: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..u.len() {
+        let mb = mbar_entry(s, u[i], au[i]);
+        if u[i] > eps && mb > eps {
+            let r = ((au[i] + u[i]) / mb).abs();
+            best = Some(best.map_or(r, |b: f64| b.min(r)));
+        }
+    }
+    best
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The `relax` solver: Alg. 2 on the whole graph from the all-ones start; reports the k-core
+/// bound.
+pub(crate) fn solve(g: &Graph, settings: &RelaxSettings, control: &Control) -> RawClique {
+    let (vertices, st) = relax_from(g, &vec![1.0; g.n()], settings, control);
+    RawClique {
+        vertices,
+        optimal: false,
+        upper_bound: kcore_bound(g),
+        stats: SolveStats {
+            nodes: st.inner_iterations,
+            timed_out: st.timed_out,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clique::{is_clique, is_maximal};
+
+    #[test]
+    fn finds_the_larger_of_two_cliques() {
+        // K4 on 0..4 and a triangle on 4..7 joined by one edge
+        let mut e = vec![(3, 4)];
+        for a in 0..4u32 {
+            for b in a + 1..4 {
+                e.push((a, b));
+            }
+        }
+        e.extend([(4, 5), (5, 6), (4, 6)]);
+        let g = Graph::from_edges(7, e).unwrap();
+        let (c, st) = relax_from(
+            &g,
+            &[1.0; 7],
+            &RelaxSettings::default(),
+            &Control::unlimited(),
+        );
+        let mut c2 = c.clone();
+        c2.sort();
+        assert_eq!(c2, vec![0, 1, 2, 3]);
+        assert!(is_clique(&g, &c) && is_maximal(&g, &c) && st.support_was_clique);
+    }
+}
