@@ -13,7 +13,7 @@
 
 use super::continuous::{
     check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, round_to_clique,
-    support_is_clique, unknown, SplitMix64,
+    support_is_clique, unknown, AdjOp, SplitMix64,
 };
 use super::{
     setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
@@ -158,8 +158,9 @@ pub(crate) fn solve(g: &Graph, st: &ClipperSettings, control: &Control) -> RawCl
     } else {
         u.iter_mut().for_each(|x| *x /= nrm);
     }
+    let op = AdjOp::new(g);
     let mut au = vec![0.0; n];
-    g.adj_mul(&u, &mut au);
+    op.mul(&u, &mut au);
     let mut s: f64 = u.iter().sum();
     let mut count = vec![0u32; n];
     let mut d = delta_d(&u, &au, s, st.eps).unwrap_or(0.0);
@@ -190,7 +191,7 @@ pub(crate) fn solve(g: &Graph, st: &ClipperSettings, control: &Control) -> RawCl
                     continue;
                 }
                 unew.iter_mut().for_each(|x| *x /= nr);
-                g.adj_mul(&unew, &mut aunew);
+                op.mul(&unew, &mut aunew);
                 snew = unew.iter().sum();
                 md_from_au(d, &unew, &aunew, snew, &mut mdunew);
                 fnew = dot(&unew, &mdunew);

@@ -20,6 +20,44 @@
 use super::{extend_to_maximal, CliqueError};
 use crate::graph::Graph;
 
+/// `y = A x` through whichever of `A` and its complement `Ā` is sparser:
+/// `A x = (1ᵀx) 1 - x - Ā x`. DIMACS-style dense graphs (density 0.9) have a complement with a
+/// tenth of the edges, so the product is that much cheaper. `Ā` is only built when it has
+/// fewer than half the edges of `A`, so memory stays O(n + m); building it costs
+/// O(n²) = O(n + m + m̄) = O(n + m) in that case.
+pub(crate) enum AdjOp<'a> {
+    /// Multiply by `A` directly.
+    Direct(&'a Graph),
+    /// Multiply through the complement.
+    Complement(Graph),
+}
+
+impl<'a> AdjOp<'a> {
+    pub(crate) fn new(g: &'a Graph) -> AdjOp<'a> {
+        let n = g.n();
+        let all = n * n.saturating_sub(1) / 2;
+        if n > 0 && 2 * (all - g.m()) < g.m() {
+            AdjOp::Complement(g.complement())
+        } else {
+            AdjOp::Direct(g)
+        }
+    }
+
+    /// `y = A x`.
+    pub(crate) fn mul(&self, x: &[f64], y: &mut [f64]) {
+        match self {
+            AdjOp::Direct(g) => g.adj_mul(x, y),
+            AdjOp::Complement(c) => {
+                c.adj_mul(x, y);
+                let s: f64 = x.iter().sum();
+                for (yi, &xi) in y.iter_mut().zip(x) {
+                    *yi = s - xi - *yi;
+                }
+            }
+        }
+    }
+}
+
 /// `out = M_d u` given `au = A u`; returns nothing, `s = 1ᵀu` is passed in.
 #[inline]
 pub(crate) fn md_from_au(d: f64, u: &[f64], au: &[f64], s: f64, out: &mut [f64]) {
@@ -209,6 +247,7 @@ pub(crate) fn simplex_dynamics(
     let s: f64 = x.iter().sum();
     x.iter_mut().for_each(|v| *v /= s);
     let mut bx = vec![0.0; n];
+    let op = AdjOp::new(g);
     let mut iters = 0u64;
     let mut timed_out = false;
     for _ in 0..max_iter {
@@ -216,7 +255,7 @@ pub(crate) fn simplex_dynamics(
             timed_out = true;
             break;
         }
-        g.adj_mul(&x, &mut bx);
+        op.mul(&x, &mut bx);
         let mut q = 0.0;
         for i in 0..n {
             bx[i] += c * x[i];
@@ -257,6 +296,11 @@ mod tests {
         let d = 2.5;
         let mut au = vec![0.0; n];
         g.adj_mul(&u, &mut au);
+        let mut au2 = vec![0.0; n];
+        AdjOp::Complement(g.complement()).mul(&u, &mut au2);
+        for i in 0..n {
+            assert!((au[i] - au2[i]).abs() < 1e-12);
+        }
         let s: f64 = u.iter().sum();
         let mut fast = vec![0.0; n];
         md_from_au(d, &u, &au, s, &mut fast);

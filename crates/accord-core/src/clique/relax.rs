@@ -36,7 +36,7 @@
 
 use super::continuous::{
     check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique,
-    support, support_is_clique, unknown,
+    support, support_is_clique, unknown, AdjOp,
 };
 use super::{
     setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
@@ -309,8 +309,9 @@ pub fn relax_from(
     let nrm = norm2(&u);
     u.iter_mut().for_each(|x| *x /= nrm);
 
+    let op = AdjOp::new(g);
     let mut au = vec![0.0; n];
-    g.adj_mul(&u, &mut au);
+    op.mul(&u, &mut au);
     let mut s: f64 = u.iter().sum();
     let mut count = vec![0u32; n];
     let mut d = if support_is_clique(g, &u, st.eps, &mut count) {
@@ -352,7 +353,7 @@ pub fn relax_from(
                     continue;
                 }
                 unew.iter_mut().for_each(|x| *x /= nrm);
-                g.adj_mul(&unew, &mut aunew);
+                op.mul(&unew, &mut aunew);
                 snew = unew.iter().sum();
                 md_from_au(d, &unew, &aunew, snew, &mut mdunew);
                 fnew = dot(&unew, &mdunew);

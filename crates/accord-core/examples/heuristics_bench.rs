@@ -1,0 +1,194 @@
+//! Clique size and median time of the heuristic solvers on the DIMACS graphs of CLIPPER+
+//! Table I, and CLIPPER+ on a large sparse graph with a planted clique.
+//!
+//! ```text
+//! cargo run -p accord-core --release --example heuristics_bench            # Table I graphs
+//! cargo run -p accord-core --release --example heuristics_bench -- planted # n = 8000 graph
+//! ```
+//! Data: `$ACCORD_DATA/dimacs` (default `../shared/data/dimacs` from the workspace root).
+
+use accord_core::clique::relax::{relax_from, RelaxSettings};
+use accord_core::clique::{max_clique, Control, SolveOptions, Solver, SolverConfig};
+use accord_core::graph::Graph;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+use std::time::Instant;
+
+const TABLE_I: [(&str, usize); 9] = [
+    ("C125.9", 34),
+    ("C250.9", 42),
+    ("brock200_2", 10),
+    ("brock200_4", 16),
+    ("gen200_p0.9_44", 39),
+    ("gen200_p0.9_55", 55),
+    ("keller4", 9),
+    ("p_hat300-1", 8),
+    ("p_hat300-2", 25),
+];
+
+fn read_clq(path: &PathBuf) -> Graph {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let mut n = 0;
+    let mut edges = vec![];
+    for line in text.lines() {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        match t.first() {
+            Some(&"p") => n = t[2].parse().unwrap(),
+            Some(&"e") => {
+                let u: u32 = t[1].parse().unwrap();
+                let v: u32 = t[2].parse().unwrap();
+                edges.push((u - 1, v - 1));
+            }
+            _ => {}
+        }
+    }
+    Graph::from_edges(n, edges).unwrap()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn peak_rss_mb() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
+fn run(g: &Graph, solver: Solver, reps: usize) -> (usize, f64, bool) {
+    let cfg = SolverConfig::default_for(solver);
+    let opts = SolveOptions {
+        threads: Some(1),
+        ..Default::default()
+    };
+    let mut times = vec![];
+    let mut size = 0;
+    let mut optimal = false;
+    for _ in 0..reps {
+        let t = Instant::now();
+        let r = max_clique(g, &cfg, &opts).expect("solver failed");
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        size = r.size();
+        optimal = r.optimal;
+    }
+    (size, median(times), optimal)
+}
+
+fn planted() {
+    let (n, p, k) = (8000usize, 0.02f64, 30usize);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut edges = vec![];
+    for u in 0..n as u32 {
+        for v in u + 1..n as u32 {
+            if rng.gen_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    let mut ids: Vec<u32> = (0..n as u32).collect();
+    for i in 0..k {
+        let j = rng.gen_range(i..n);
+        ids.swap(i, j);
+    }
+    let planted = &ids[..k];
+    for (i, &a) in planted.iter().enumerate() {
+        for &b in &planted[i + 1..] {
+            edges.push((a, b));
+        }
+    }
+    let g = Graph::from_edges(n, edges).unwrap();
+    let before = peak_rss_mb();
+    let cfg = SolverConfig::default_for(Solver::ClipperPlus);
+    let mut times = vec![];
+    let mut last = None;
+    for _ in 0..5 {
+        let t = Instant::now();
+        let r = max_clique(&g, &cfg, &SolveOptions::default()).unwrap();
+        times.push(t.elapsed().as_secs_f64());
+        last = Some(r);
+    }
+    let r = last.unwrap();
+    let mut pl = planted.to_vec();
+    pl.sort_unstable();
+    println!(
+        "planted n={n} m={} p={p} k={k}: clipperplus size {} (planted found: {}), optimal {}, ub {}, median {:.3} s, relax iterations {}, peak RSS {:.1} MB (before solving {:.1} MB, graph {:.1} MB)",
+        g.m(),
+        r.size(),
+        pl.iter().all(|v| r.vertices.binary_search(v).is_ok()),
+        r.optimal,
+        r.upper_bound,
+        median(times),
+        r.stats.nodes,
+        peak_rss_mb(),
+        before,
+        g.memory_bytes() as f64 / 1048576.0,
+    );
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "planted") {
+        planted();
+        return;
+    }
+    let stats_mode = std::env::args().any(|a| a == "stats");
+    let dir = std::env::var_os("ACCORD_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"))
+        .join("dimacs");
+    let solvers = [
+        Solver::Greedy,
+        Solver::Relax,
+        Solver::ClipperPlus,
+        Solver::Pelillo,
+        Solver::Ding,
+        Solver::BelachewGillis,
+        Solver::Clipper,
+    ];
+    print!("| graph | paper C+ |");
+    for s in &solvers {
+        print!(" {s} |");
+    }
+    println!();
+    println!("|---|---|{}", "---|".repeat(solvers.len()));
+    for (name, paper) in TABLE_I {
+        let g = read_clq(&dir.join(format!("{name}.clq")));
+        if stats_mode {
+            for eps in [1e-9, 1e-6, 1e-4, 1e-3] {
+                let t = Instant::now();
+                let rs = RelaxSettings {
+                    eps,
+                    ..Default::default()
+                };
+                let (c, st) = relax_from(&g, &vec![1.0; g.n()], &rs, &Control::unlimited());
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                println!(
+                    "{name} eps {eps:e}: relax {} in {ms:.2} ms, outer {} inner {} evals {} support {}",
+                    c.len(),
+                    st.outer_iterations,
+                    st.inner_iterations,
+                    st.evaluations,
+                    st.support_size
+                );
+            }
+            continue;
+        }
+        print!("| {name} | {paper} |");
+        for &s in &solvers {
+            let reps = if matches!(s, Solver::Greedy | Solver::ClipperPlus | Solver::Relax) {
+                21
+            } else {
+                5
+            };
+            let (size, ms, opt) = run(&g, s, reps);
+            print!(" {size}{} / {ms:.2} ms |", if opt { "*" } else { "" });
+        }
+        println!();
+    }
+}
