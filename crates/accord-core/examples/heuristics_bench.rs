@@ -7,8 +7,7 @@
 //! ```
 //! Data: `$ACCORD_DATA/dimacs` (default `../shared/data/dimacs` from the workspace root).
 
-use accord_core::clique::relax::{relax_from, RelaxSettings};
-use accord_core::clique::{max_clique, Control, SolveOptions, Solver, SolverConfig};
+use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -160,22 +159,28 @@ fn main() {
     for (name, paper) in TABLE_I {
         let g = read_clq(&dir.join(format!("{name}.clq")));
         if stats_mode {
-            for eps in [1e-9, 1e-6, 1e-4, 1e-3] {
-                let t = Instant::now();
-                let rs = RelaxSettings {
-                    eps,
-                    ..Default::default()
-                };
-                let (c, st) = relax_from(&g, &vec![1.0; g.n()], &rs, &Control::unlimited());
-                let ms = t.elapsed().as_secs_f64() * 1e3;
-                println!(
-                    "{name} eps {eps:e}: relax {} in {ms:.2} ms, outer {} inner {} evals {} support {}",
-                    c.len(),
-                    st.outer_iterations,
-                    st.inner_iterations,
-                    st.evaluations,
-                    st.support_size
-                );
+            // ablation: CLIPPER+ restarts and inner-loop tolerances
+            for (restarts, tol_u, tol_f) in [
+                (0, 1e-8, 1e-9),
+                (2, 1e-8, 1e-9),
+                (0, 1e-6, 1e-7),
+                (2, 1e-6, 1e-7),
+            ] {
+                let mut cfg = SolverConfig::default_for(Solver::ClipperPlus);
+                let st = cfg.settings_mut();
+                st.set("restarts", SettingValue::Int(restarts)).unwrap();
+                st.set("tol_u", SettingValue::Float(tol_u)).unwrap();
+                st.set("tol_f", SettingValue::Float(tol_f)).unwrap();
+                let mut times = vec![];
+                let mut size = 0;
+                for _ in 0..11 {
+                    let t = Instant::now();
+                    size = max_clique(&g, &cfg, &SolveOptions::default())
+                        .unwrap()
+                        .size();
+                    times.push(t.elapsed().as_secs_f64() * 1e3);
+                }
+                println!("{name} restarts {restarts} tol_u {tol_u:e} tol_f {tol_f:e}: {size} in {:.2} ms", median(times));
             }
             continue;
         }

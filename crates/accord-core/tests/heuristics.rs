@@ -89,7 +89,11 @@ fn every_heuristic_returns_a_maximal_clique_within_omega() {
             let r = solve(&g, s, None);
             assert!(is_clique(&g, &r.vertices), "{s} trial {trial}");
             assert!(is_maximal(&g, &r.vertices), "{s} trial {trial} not maximal");
-            assert!(r.size() <= omega, "{s} trial {trial}: {} > ω = {omega}", r.size());
+            assert!(
+                r.size() <= omega,
+                "{s} trial {trial}: {} > ω = {omega}",
+                r.size()
+            );
             assert!(r.upper_bound >= omega, "{s} trial {trial}: bound below ω");
             if r.optimal {
                 assert_eq!(r.size(), omega, "{s} trial {trial} claims optimality");
@@ -98,7 +102,10 @@ fn every_heuristic_returns_a_maximal_clique_within_omega() {
             assert!(r.vertices.windows(2).all(|w| w[0] < w[1]));
         }
     }
-    assert!(optimal_claims > 50, "clipperplus certified only {optimal_claims} graphs");
+    assert!(
+        optimal_claims > 50,
+        "clipperplus certified only {optimal_claims} graphs"
+    );
 }
 
 #[test]

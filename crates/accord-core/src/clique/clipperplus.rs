@@ -14,8 +14,11 @@
 //! On vertex-transitive graphs every vertex of `I \ C` looks alike; the relaxation's seeded
 //! start perturbation (see [`relax`](super::relax)) breaks the tie.
 //!
-//! `restarts` (default 0, so the default is exactly Alg. 3) re-runs step 4 with seeds
-//! `seed + 1, seed + 2, …` and keeps the largest clique; it stops early once the bound is met.
+//! Restarts (our addition; `restarts = 0` is exactly Alg. 3): when the relaxation from the
+//! complement start does not improve on the greedy clique, step 4 is re-run from the all-ones
+//! start on `G[I]` (the start of the stand-alone "Optim" column) with seeds `seed + 1, …`, at
+//! most `restarts` times, keeping the largest clique. Default 1: on brock200_4 the complement
+//! start ends at the greedy size (15) while the all-ones start finds 16.
 
 use super::bounds::coloring_bound;
 use super::continuous::unknown;
@@ -36,7 +39,8 @@ pub struct ClipperPlusSettings {
     /// Use the greedy colouring bound for the early exit (besides the k-core bound).
     /// Default true.
     pub use_coloring_bound: bool,
-    /// Extra relaxation runs with other perturbation seeds. Default 0 (plain Alg. 3); ≤ 1000.
+    /// Extra relaxation runs (all-ones start, other seeds) while the relaxation has not
+    /// improved on the greedy clique. Default 1; 0 is plain Alg. 3; ≤ 1000.
     pub restarts: usize,
 }
 
@@ -45,7 +49,7 @@ impl Default for ClipperPlusSettings {
         ClipperPlusSettings {
             relax: RelaxSettings::default(),
             use_coloring_bound: true,
-            restarts: 0,
+            restarts: 1,
         }
     }
 }
@@ -61,7 +65,7 @@ impl SolverSettings for ClipperPlusSettings {
         f.push((
             "restarts",
             SettingValue::Int(self.restarts as i64),
-            "extra relaxation runs with other seeds",
+            "extra relaxation runs while greedy is not beaten",
         ));
         f
     }
@@ -177,12 +181,16 @@ pub fn clipper_plus(
         .collect();
     let mut best = greedy;
     let mut rs = settings.relax.clone();
+    let ones = vec![1.0; keep.len()];
     for r in 0..=settings.restarts {
-        if best.len() >= ub || (r > 0 && control.should_stop()) {
+        // restarts only while the relaxation has not improved on the greedy clique
+        if best.len() >= ub || (r > 0 && (best.len() > k || control.should_stop())) {
             break;
         }
         rs.seed = settings.relax.seed.wrapping_add(r as u64);
-        let (c, st) = relax_from(&sub, &u0, &rs, control); // line 10
+        // run 0: Alg. 3 line 9; restarts: the all-ones start of Alg. 2 on the pruned graph
+        let start = if r == 0 { &u0 } else { &ones };
+        let (c, st) = relax_from(&sub, start, &rs, control); // line 10
         stats.relax.push(st);
         if c.len() > best.len() {
             best = c.iter().map(|&i| keep[i as usize]).collect(); // line 11

@@ -307,14 +307,14 @@ mod tests {
         for i in 0..n {
             let mut dense = 0.0;
             let mut mbar = 0.0;
-            for j in 0..n {
+            for (j, &uj) in u.iter().enumerate() {
                 let m = if i == j || g.has_edge(i as u32, j as u32) {
                     1.0
                 } else {
                     0.0
                 };
-                dense += if m != 0.0 { m } else { -d } * u[j];
-                mbar += (1.0 - m) * u[j];
+                dense += if m != 0.0 { m } else { -d } * uj;
+                mbar += (1.0 - m) * uj;
             }
             assert!((dense - fast[i]).abs() < 1e-12);
             assert!((mbar - mbar_entry(s, u[i], au[i])).abs() < 1e-12);
