@@ -176,7 +176,7 @@ fn coordinate_min(p: f64, q: f64) -> f64 {
     } else {
         // three real roots (p < 0): trigonometric form
         let m = 2.0 * (-p / 3.0).sqrt();
-        let arg = ((3.0 * q) / (p * m)).clamp(-1.0, 1.0);
+        let arg = (-(3.0 * q) / (p * m)).clamp(-1.0, 1.0);
         let theta = arg.acos() / 3.0;
         for k in 0..3 {
             consider(m * (theta - 2.0 * std::f64::consts::PI * k as f64 / 3.0).cos());
