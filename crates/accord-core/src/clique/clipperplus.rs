@@ -18,7 +18,10 @@
 //! complement start does not improve on the greedy clique, step 4 is re-run from the all-ones
 //! start on `G[I]` (the start of the stand-alone "Optim" column) with seeds `seed + 1, …`, at
 //! most `restarts` times, keeping the largest clique. Default 1: on brock200_4 the complement
-//! start ends at the greedy size (15) while the all-ones start finds 16.
+//! start ends at the greedy size (15) while the all-ones start finds 16. The price: when the
+//! greedy clique is already maximum but not certified (e.g. the planted 30-clique in
+//! G(8000, 0.02)), the restart runs in vain and roughly doubles the time; set `restarts = 0`
+//! for the plain algorithm.
 
 use super::bounds::coloring_bound;
 use super::continuous::unknown;
