@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 import warnings
@@ -47,7 +48,13 @@ def main(argv: list[str] | None = None) -> int:
     warnings.showwarning = _show_warning
     try:
         code: int = args.run(args)
+        sys.stdout.flush()
         return code
+    except BrokenPipeError:
+        # The reader (e.g. `head`) went away: not an error of ours; silence the final flush.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except (OSError, ValueError, _BadArgument) as e:
         return _fail(e, EXIT_BAD_INPUT)
     except accord.AccordError as e:
@@ -229,12 +236,12 @@ def _demo(args: argparse.Namespace) -> int:
         f"({args.inlier_ratio:.0%}), m = {g.m} edges, density {g.density:.4f} "
         f"(made in {made * 1e3:.0f} ms, seed {args.seed})"
     )
-    header = f"{'solver':<12} {'size':>5} {'optimal':>8} {'bound':>6} {'ms':>9}  recovered"
+    header = f"{'solver':<16} {'size':>5} {'optimal':>8} {'bound':>6} {'ms':>9}  recovered"
     print(header)
     print("-" * len(header))
     for row in rows:
         print(
-            f"{row['solver']:<12} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
+            f"{row['solver']:<16} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
             f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}  "
             f"{'yes' if row['recovered'] else 'no'}"
         )
