@@ -33,6 +33,7 @@ from .errors import (
     GraphFormatWarning,
     InternalError,
     InvalidGraphError,
+    ProblemTooLargeError,
     SolverSettingError,
 )
 from .generators import PlantedClique, random_consistency_graph
@@ -49,6 +50,7 @@ __all__ = [
     "InternalError",
     "InvalidGraphError",
     "PlantedClique",
+    "ProblemTooLargeError",
     "SettingValue",
     "SolverSettingError",
     "__version__",

@@ -23,6 +23,7 @@ __all__ = [
     "GraphFormatWarning",
     "InternalError",
     "InvalidGraphError",
+    "ProblemTooLargeError",
     "SolverSettingError",
 ]
 
@@ -41,6 +42,10 @@ class InvalidGraphError(AccordError, ValueError):
 
 class SolverSettingError(AccordError, ValueError):
     """Unknown solver, unknown setting, or a setting/option outside its range."""
+
+
+class ProblemTooLargeError(AccordError, ValueError):
+    """The graph is too large for the chosen solver's memory limit (``mcq`` on 10^5 vertices)."""
 
 
 class InternalError(AccordError):

@@ -40,6 +40,7 @@ pub fn clique_error(py: Python<'_>, e: CliqueError) -> PyErr {
         CliqueError::UnknownSolver(_)
         | CliqueError::UnknownSetting { .. }
         | CliqueError::InvalidSetting { .. } => "SolverSettingError",
+        CliqueError::TooLarge { .. } => "ProblemTooLargeError",
         CliqueError::ThreadPool { .. } | CliqueError::NotAClique { .. } => "InternalError",
     };
     raise(py, class, e.to_string())

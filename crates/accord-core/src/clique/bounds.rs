@@ -33,29 +33,38 @@ use crate::graph::Graph;
 /// assert_eq!(coloring_bound(&g, &[0, 1]), 2);
 /// ```
 pub fn coloring_bound(g: &Graph, order: &[u32]) -> usize {
-    const NONE: u32 = u32::MAX;
+    greedy_coloring(g, order).1
+}
+
+/// Greedy sequential colouring of the vertices in `order` (see [`coloring_bound`]): returns
+/// the colour of every vertex (`1..=k` for listed vertices, 0 for the others) and `k`.
+///
+/// # Complexity
+/// O(n + Σ deg(v) over `order`) time, O(n) memory.
+pub fn greedy_coloring(g: &Graph, order: &[u32]) -> (Vec<u32>, usize) {
+    const NONE: u32 = 0;
     let mut color = vec![NONE; g.n()];
-    // used[c] == stamp  <=>  colour c is taken by a neighbour of the current vertex
+    // used[c] == stamp + 1  <=>  colour c + 1 is taken by a neighbour of the current vertex
     let mut used: Vec<u32> = Vec::new();
     let mut ncolors = 0usize;
     for (stamp, &v) in order.iter().enumerate() {
-        let stamp = stamp as u32;
+        let stamp = stamp as u32 + 1;
         for &w in g.neighbors(v) {
             let c = color[w as usize];
             if c != NONE {
-                used[c as usize] = stamp;
+                used[c as usize - 1] = stamp;
             }
         }
-        // a vertex with k coloured neighbours finds a free colour among 0..=k, so the scan
-        // is bounded by its degree
+        // a vertex with k coloured neighbours finds a free colour among the first k + 1, so
+        // the scan is bounded by its degree
         let c = (0..ncolors).find(|&c| used[c] != stamp).unwrap_or(ncolors);
         if c == ncolors {
             ncolors += 1;
-            used.push(NONE);
+            used.push(0);
         }
-        color[v as usize] = c as u32;
+        color[v as usize] = c as u32 + 1;
     }
-    ncolors
+    (color, ncolors)
 }
 
 #[cfg(test)]

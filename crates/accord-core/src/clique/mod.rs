@@ -14,6 +14,9 @@ mod control;
 pub mod ding;
 pub mod exact;
 pub mod greedy;
+mod listbnb;
+pub mod mcq;
+pub mod parra_bustos;
 pub mod pelillo;
 pub mod relax;
 
@@ -50,6 +53,18 @@ pub enum CliqueError {
         /// What the range is.
         reason: &'static str,
     },
+    /// The solver would need more memory than its settings allow.
+    #[error("solver {solver} needs {bytes} bytes for n = {n} (limit {limit}); use `exact`, which decomposes the graph, or raise the limit")]
+    TooLarge {
+        /// Solver name.
+        solver: &'static str,
+        /// Vertices of the graph.
+        n: usize,
+        /// Bytes needed.
+        bytes: usize,
+        /// The configured limit.
+        limit: usize,
+    },
     /// The rayon pool for `threads` could not be built.
     #[error("could not start {threads} worker threads: {reason}")]
     ThreadPool {
@@ -76,6 +91,10 @@ pub enum CliqueError {
 pub enum Solver {
     /// Exact branch and bound with degeneracy decomposition (the default).
     Exact,
+    /// MCQ (Tomita & Seki 2003), the baseline of 001_…txt.
+    Mcq,
+    /// Alg. 3 of 001_…txt (Parra Bustos et al. 2019): MCQ plus the extra pruning step.
+    ParraBustos,
     /// Degeneracy-ordered greedy (CLIPPER+ Alg. 1).
     Greedy,
     /// Continuous relaxation with Armijo steps and d homotopy (CLIPPER+ Alg. 2).
@@ -96,6 +115,8 @@ impl Solver {
     /// Every solver, in the order they are listed to users.
     pub const ALL: &'static [Solver] = &[
         Solver::Exact,
+        Solver::Mcq,
+        Solver::ParraBustos,
         Solver::Greedy,
         Solver::Relax,
         Solver::ClipperPlus,
@@ -109,6 +130,8 @@ impl Solver {
     pub fn name(self) -> &'static str {
         match self {
             Solver::Exact => "exact",
+            Solver::Mcq => "mcq",
+            Solver::ParraBustos => "parra_bustos",
             Solver::Greedy => "greedy",
             Solver::Relax => "relax",
             Solver::ClipperPlus => "clipperplus",
@@ -127,7 +150,7 @@ impl Solver {
     /// Whether the solver proves optimality when it finishes within its time limit.
     pub fn is_exact(self) -> bool {
         match self {
-            Solver::Exact => true,
+            Solver::Exact | Solver::Mcq | Solver::ParraBustos => true,
             Solver::Greedy => false,
             Solver::Relax
             | Solver::ClipperPlus
@@ -238,6 +261,10 @@ pub fn setting_bool(name: &'static str, v: SettingValue) -> Result<bool, CliqueE
 pub enum SolverConfig {
     /// See [`exact`].
     Exact(exact::ExactSettings),
+    /// See [`mcq`].
+    Mcq(mcq::McqSettings),
+    /// See [`parra_bustos`].
+    ParraBustos(parra_bustos::ParraBustosSettings),
     /// See [`greedy`].
     Greedy(greedy::GreedySettings),
     /// See [`relax`].
@@ -259,6 +286,8 @@ impl SolverConfig {
     pub fn default_for(solver: Solver) -> SolverConfig {
         match solver {
             Solver::Exact => SolverConfig::Exact(Default::default()),
+            Solver::Mcq => SolverConfig::Mcq(Default::default()),
+            Solver::ParraBustos => SolverConfig::ParraBustos(Default::default()),
             Solver::Greedy => SolverConfig::Greedy(Default::default()),
             Solver::Relax => SolverConfig::Relax(Default::default()),
             Solver::ClipperPlus => SolverConfig::ClipperPlus(Default::default()),
@@ -273,6 +302,8 @@ impl SolverConfig {
     pub fn solver(&self) -> Solver {
         match self {
             SolverConfig::Exact(_) => Solver::Exact,
+            SolverConfig::Mcq(_) => Solver::Mcq,
+            SolverConfig::ParraBustos(_) => Solver::ParraBustos,
             SolverConfig::Greedy(_) => Solver::Greedy,
             SolverConfig::Relax(_) => Solver::Relax,
             SolverConfig::ClipperPlus(_) => Solver::ClipperPlus,
@@ -287,6 +318,8 @@ impl SolverConfig {
     pub fn settings(&self) -> &dyn SolverSettings {
         match self {
             SolverConfig::Exact(s) => s,
+            SolverConfig::Mcq(s) => s,
+            SolverConfig::ParraBustos(s) => s,
             SolverConfig::Greedy(s) => s,
             SolverConfig::Relax(s) => s,
             SolverConfig::ClipperPlus(s) => s,
@@ -301,6 +334,8 @@ impl SolverConfig {
     pub fn settings_mut(&mut self) -> &mut dyn SolverSettings {
         match self {
             SolverConfig::Exact(s) => s,
+            SolverConfig::Mcq(s) => s,
+            SolverConfig::ParraBustos(s) => s,
             SolverConfig::Greedy(s) => s,
             SolverConfig::Relax(s) => s,
             SolverConfig::ClipperPlus(s) => s,
@@ -399,9 +434,11 @@ pub fn max_clique(
     }
     let start = Instant::now();
     let control = Control::new(options.time_limit);
-    let run = || -> RawClique {
-        match config {
+    let run = || -> Result<RawClique, CliqueError> {
+        Ok(match config {
             SolverConfig::Exact(s) => exact::solve(g, s, &control),
+            SolverConfig::Mcq(s) => return mcq::solve(g, s, &control),
+            SolverConfig::ParraBustos(s) => return parra_bustos::solve(g, s, &control),
             SolverConfig::Greedy(s) => greedy::solve(g, s, &control),
             SolverConfig::Relax(s) => relax::solve(g, s, &control),
             SolverConfig::ClipperPlus(s) => clipperplus::solve(g, s, &control),
@@ -409,7 +446,7 @@ pub fn max_clique(
             SolverConfig::Ding(s) => ding::solve(g, s, &control),
             SolverConfig::BelachewGillis(s) => belachew_gillis::solve(g, s, &control),
             SolverConfig::Clipper(s) => clipper::solve(g, s, &control),
-        }
+        })
     };
     let raw = match options.threads {
         None => run(),
@@ -421,7 +458,7 @@ pub fn max_clique(
                 reason: e.to_string(),
             })?
             .install(run),
-    };
+    }?;
     finish(g, config.solver(), raw, start)
 }
 
