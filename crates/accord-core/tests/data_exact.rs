@@ -50,7 +50,7 @@ fn dimacs_graphs_reach_known_optima() {
         if SLOW.contains(&name) {
             continue;
         }
-        let g = read_graph(&data.join(format!("dimacs/{name}.clq")), None)
+        let g = read_graph(data.join(format!("dimacs/{name}.clq")), None)
             .unwrap()
             .graph;
         check(name, &g, omega);
@@ -73,7 +73,7 @@ fn snap_graphs_reach_known_optima() {
             continue;
         }
         let omega: usize = cells[5].parse().unwrap();
-        let g = read_graph(&data.join("sparse").join(cells[1]), None)
+        let g = read_graph(data.join("sparse").join(cells[1]), None)
             .unwrap()
             .graph;
         check(cells[1], &g, omega);
