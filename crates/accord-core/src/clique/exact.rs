@@ -111,38 +111,44 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         };
     }
     let cores = core_decomposition(g);
-    let mut initial = greedy_clique(g, &cores, control);
-    if cores.clique_tail > initial.len() {
-        initial = cores.order[n - cores.clique_tail..].to_vec();
-    }
     let ub_cores = cores.degeneracy as usize + 1;
-    if initial.len() >= ub_cores {
-        return RawClique {
-            vertices: initial,
-            optimal: true,
-            upper_bound: ub_cores,
-            stats: SolveStats::default(),
-        };
+    let tail = cores.order[n - cores.clique_tail..].to_vec();
+    if tail.len() >= ub_cores {
+        return certified(tail, ub_cores);
     }
-    let incumbent = Incumbent::new(initial);
     // Global prune: only vertices whose core number allows a clique above the incumbent can
     // root or join an improving subproblem. `keep` is in degeneracy order, so core numbers
     // are non-decreasing along it.
-    let lb0 = incumbent.size();
     let keep: Vec<u32> = cores
         .order
         .iter()
         .copied()
-        .filter(|&v| cores.core[v as usize] as usize >= lb0)
+        .filter(|&v| cores.core[v as usize] as usize >= tail.len())
         .collect();
     let kept = keep.len();
-    let dense = if kept <= settings.bitset_limit {
-        let mut label = vec![u32::MAX; n];
-        Some(BitGraph::induced(g, &keep, &mut label))
-    } else {
-        None
-    };
     let keep_core: Vec<u32> = keep.iter().map(|&v| cores.core[v as usize]).collect();
+    let dense = (kept <= settings.bitset_limit).then(|| {
+        let mut label = vec![u32::MAX; n];
+        BitGraph::induced(g, &keep, &mut label)
+    });
+    // Lower bound: CLIPPER+ Alg. 1, on the bitset rows when they exist (same clique, far
+    // fewer operations on dense graphs).
+    let greedy = match &dense {
+        Some(bg) => bitset_greedy(bg, &keep_core, tail.len(), control)
+            .into_iter()
+            .map(|i| keep[i])
+            .collect(),
+        None => greedy_clique(g, &cores, control),
+    };
+    let initial = if greedy.len() > tail.len() {
+        greedy
+    } else {
+        tail
+    };
+    if initial.len() >= ub_cores {
+        return certified(initial, ub_cores);
+    }
+    let incumbent = Incumbent::new(initial);
     let nodes = AtomicU64::new(0);
     let open_bound = AtomicUsize::new(0);
     // Latest roots first: their subproblems are the smallest.
@@ -193,6 +199,74 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             timed_out,
         },
     }
+}
+
+/// A clique that meets the k-core bound.
+fn certified(vertices: Vec<u32>, upper_bound: usize) -> RawClique {
+    RawClique {
+        vertices,
+        optimal: true,
+        upper_bound,
+        stats: SolveStats::default(),
+    }
+}
+
+/// CLIPPER+ Alg. 1 on the bitset form of the pruned graph (indices in degeneracy order, so
+/// decreasing index = decreasing core number with Alg. 1's tie order). Seeds and candidates
+/// are restricted to core numbers that can beat the incumbent size `start`; each seed's
+/// clique takes the highest remaining candidate and intersects with its row, which is Alg. 1's
+/// scan in sorted order. A seed stops as soon as it cannot beat the incumbent. Returns the
+/// best clique found if it is larger than `start` (else empty).
+fn bitset_greedy(bg: &BitGraph, keep_core: &[u32], start: usize, control: &Control) -> Vec<usize> {
+    let k = bg.n();
+    let w = bg.words();
+    let mut best: Vec<usize> = Vec::new();
+    let mut best_len = start;
+    let mut p = vec![0u64; w];
+    let mut current: Vec<usize> = Vec::new();
+    for (step, i) in (0..k).rev().enumerate() {
+        if (keep_core[i] as usize) < best_len {
+            break;
+        }
+        if step % 256 == 255 && control.should_stop() {
+            break;
+        }
+        let from = keep_core.partition_point(|&c| (c as usize) < best_len);
+        let row = bg.row(i);
+        let mut live = 0usize;
+        for j in 0..w {
+            let lo = j * 64;
+            let mask = if lo + 64 <= from {
+                0
+            } else if lo >= from {
+                !0
+            } else {
+                !0u64 << (from - lo)
+            };
+            p[j] = row[j] & mask;
+            live += p[j].count_ones() as usize;
+        }
+        current.clear();
+        current.push(i);
+        while current.len() + live > best_len {
+            let Some(j) = (0..w).rev().find(|&j| p[j] != 0) else {
+                break;
+            };
+            let s = j * 64 + 63 - p[j].leading_zeros() as usize;
+            current.push(s);
+            let rs = bg.row(s);
+            live = 0;
+            for t in 0..=j {
+                p[t] &= rs[t];
+                live += p[t].count_ones() as usize;
+            }
+        }
+        if current.len() > best_len {
+            best_len = current.len();
+            best.clone_from(&current);
+        }
+    }
+    best
 }
 
 /// Peels `sub` (the subproblem on `later`, all alive) to its `need`-core and compacts it to
