@@ -367,7 +367,11 @@ fn build_from_bitset(
     }
     s.later.clear();
     s.degree.clear();
-    for (j, &x) in s.mask.iter().enumerate() {
+    // More than `count - lb` vertices below the degree threshold leave fewer than lb
+    // candidates after peeling: stop computing degrees as soon as that is certain.
+    let mut low = 0usize;
+    let mut hopeless = false;
+    'scan: for (j, &x) in s.mask.iter().enumerate() {
         let mut x = x;
         while x != 0 {
             let p = (w0 + j) * 64 + x.trailing_zeros() as usize;
@@ -380,7 +384,20 @@ fn build_from_bitset(
                 .map(|(&a, &b)| (a & b).count_ones())
                 .sum();
             s.degree.push(d);
+            if d < need {
+                low += 1;
+                if low > count - lb {
+                    hopeless = true;
+                    break 'scan;
+                }
+            }
         }
+    }
+    if hopeless {
+        for &p in &s.later {
+            s.local[p as usize] = u32::MAX;
+        }
+        return None;
     }
     s.queue.clear();
     for a in 0..s.later.len() {
