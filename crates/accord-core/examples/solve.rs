@@ -1,9 +1,10 @@
-//! Development timing tool: `cargo run --release --example solve -- GRAPH SOLVER [RUNS] [THREADS]`.
+//! Development timing tool:
+//! `cargo run --release --example solve -- GRAPH SOLVER [RUNS] [THREADS] [KEY=VALUE ...]`.
 //!
 //! GRAPH is a DIMACS `.clq` file, a 0-based edge list, or `corr:TAU:FILE` for the consistency
 //! graph of a correspondence file (`xs ys zs xt yt zt` rows; edge iff the pairwise distances
 //! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
-use accord_core::clique::{max_clique, SolveOptions, Solver, SolverConfig};
+use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
 use std::time::Instant;
 
@@ -87,13 +88,26 @@ fn main() {
         time_limit: Some(std::time::Duration::from_secs(60)),
         threads,
     };
+    let mut config = SolverConfig::default_for(solver);
+    for kv in args.iter().skip(5) {
+        let (k, v) = kv.split_once('=').expect("KEY=VALUE");
+        let value = match v {
+            "true" => SettingValue::Bool(true),
+            "false" => SettingValue::Bool(false),
+            _ => v
+                .parse::<i64>()
+                .map(SettingValue::Int)
+                .unwrap_or_else(|_| SettingValue::Float(v.parse().unwrap())),
+        };
+        config.settings_mut().set(k, value).unwrap();
+    }
     let mut times = vec![];
     let mut cpu = vec![];
     let mut last = None;
     for _ in 0..runs {
         let t = Instant::now();
         let c = cpu_seconds();
-        let r = max_clique(&g, &SolverConfig::default_for(solver), &opts).unwrap();
+        let r = max_clique(&g, &config, &opts).unwrap();
         times.push(t.elapsed().as_secs_f64());
         cpu.push(cpu_seconds() - c);
         last = Some(r);

@@ -80,6 +80,7 @@ fn exact_variants_match_brute_force() {
     let variants = [
         ("recolour", SettingValue::Bool(false)),
         ("bitset_limit", SettingValue::Int(0)), // neighbour-list subproblem construction
+        ("infra_chromatic", SettingValue::Bool(true)),
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     for trial in 0..400 {

@@ -53,6 +53,18 @@ impl Incumbent {
     }
 }
 
+/// Which bound refinements the search applies on top of greedy colouring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Bounds {
+    /// Re-NUMBER (Tomita et al. 2010): move a vertex into a class at most k_min by one swap.
+    pub recolour: bool,
+    /// Infra-chromatic pruning (San Segundo, Nikolaev & Batsyn 2015, BBMCX): a vertex v with
+    /// a single neighbour w in class C_i and no common neighbour with w in class C_j makes
+    /// {v} ∪ C_i ∪ C_j hold a clique of at most 2, so v joins the pruned set and both classes
+    /// are frozen (each such triple is disjoint from the others).
+    pub infra: bool,
+}
+
 /// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
 /// subproblem sizes we build, so this keeps time limits within a millisecond or so.
 const CLOCK_EVERY: u64 = 64;
@@ -61,7 +73,7 @@ const CLOCK_EVERY: u64 = 64;
 pub(crate) struct Search<'a> {
     g: &'a BitGraph,
     w: usize,
-    recolour: bool,
+    bounds: Bounds,
     control: &'a Control,
     incumbent: &'a Incumbent,
     /// Original ids of the vertices fixed before this subproblem (they are adjacent to all
@@ -77,6 +89,10 @@ pub(crate) struct Search<'a> {
     uncoloured: Vec<u64>,
     class_cand: Vec<u64>,
     classes: Vec<u64>,
+    /// Per class at most k_min: frozen by an infra-chromatic triple.
+    locked: Vec<bool>,
+    /// Scratch of `prune_into_classes`.
+    single: Vec<u32>,
     current: Vec<u32>,
     /// Nodes explored.
     pub nodes: u64,
@@ -91,7 +107,7 @@ impl<'a> Search<'a> {
         g: &'a BitGraph,
         map: &'a [u32],
         prefix: &[u32],
-        recolour: bool,
+        bounds: Bounds,
         control: &'a Control,
         incumbent: &'a Incumbent,
     ) -> Search<'a> {
@@ -99,7 +115,7 @@ impl<'a> Search<'a> {
         Search {
             g,
             w,
-            recolour,
+            bounds,
             control,
             incumbent,
             prefix: prefix.to_vec(),
@@ -110,6 +126,8 @@ impl<'a> Search<'a> {
             uncoloured: vec![0; w],
             class_cand: vec![0; w],
             classes: Vec::new(),
+            locked: Vec::new(),
+            single: Vec::new(),
             current: Vec::new(),
             nodes: 0,
             root_bound: None,
@@ -145,9 +163,13 @@ impl<'a> Search<'a> {
         let base = depth * n;
         self.uncoloured
             .copy_from_slice(&self.cand[depth * w..(depth + 1) * w]);
-        let use_classes = self.recolour && kmin > 0;
+        let use_classes = (self.bounds.recolour || self.bounds.infra) && kmin > 0;
         if use_classes && self.classes.len() < kmin * w {
             self.classes.resize(kmin * w, 0);
+        }
+        if use_classes {
+            self.locked.clear();
+            self.locked.resize(kmin, false);
         }
         let mut k = 0usize;
         let mut listed = 0usize;
@@ -165,7 +187,7 @@ impl<'a> Search<'a> {
                     let v = wi * 64 + bit;
                     self.class_cand[wi] &= self.class_cand[wi] - 1;
                     self.uncoloured[wi] &= !(1u64 << bit);
-                    if k > kmin && use_classes && self.renumber(v, kmin) {
+                    if k > kmin && use_classes && self.prune_into_classes(v, kmin) {
                         continue;
                     }
                     let row = self.g.row(v);
@@ -187,43 +209,86 @@ impl<'a> Search<'a> {
         (listed, k)
     }
 
-    /// Re-NUMBER: put `v` into a class c1 <= kmin where it has at most one neighbour `u`,
-    /// moving `u` to a later class c2 <= kmin where `u` has none.
-    fn renumber(&mut self, v: usize, kmin: usize) -> bool {
+    /// Tries to keep `v` out of the branching set (classes above `kmin`): Re-NUMBER (put it
+    /// into a class where it has no neighbour, or where it has one neighbour `u` that can move
+    /// to a later class without conflict), then the infra-chromatic test. Each class's
+    /// intersection with N(v) is counted once and shared by both rules.
+    fn prune_into_classes(&mut self, v: usize, kmin: usize) -> bool {
+        const MANY: u32 = u32::MAX;
+        const NONE: u32 = u32::MAX - 1;
         let w = self.w;
         let row_v = self.g.row(v);
-        for c1 in 0..kmin {
-            let class = &self.classes[c1 * w..(c1 + 1) * w];
-            let mut count = 0u32;
-            let mut only = 0usize;
+        // single[c]: the unique neighbour of v in class c, NONE if it has none, MANY if more
+        self.single.clear();
+        for c in 0..kmin {
+            if self.locked[c] {
+                self.single.push(MANY);
+                continue;
+            }
+            let class = &self.classes[c * w..(c + 1) * w];
+            let mut found = NONE;
             for (j, (&a, &b)) in class.iter().zip(row_v).enumerate() {
                 let x = a & b;
                 if x != 0 {
-                    count += x.count_ones();
-                    if count > 1 {
+                    if found != NONE || x.count_ones() > 1 {
+                        found = MANY;
                         break;
                     }
-                    only = j * 64 + x.trailing_zeros() as usize;
+                    found = (j * 64 + x.trailing_zeros() as usize) as u32;
                 }
             }
-            if count == 0 {
-                self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+            if found == NONE && self.bounds.recolour {
+                self.classes[c * w + (v >> 6)] |= 1u64 << (v & 63);
                 return true;
             }
-            if count > 1 {
-                continue;
+            self.single.push(found);
+        }
+        if self.bounds.recolour {
+            for c1 in 0..kmin {
+                let u = self.single[c1];
+                if u >= NONE {
+                    continue;
+                }
+                let u = u as usize;
+                let row_u = self.g.row(u);
+                for c2 in c1 + 1..kmin {
+                    if self.locked[c2] {
+                        continue;
+                    }
+                    let free = self.classes[c2 * w..(c2 + 1) * w]
+                        .iter()
+                        .zip(row_u)
+                        .all(|(&a, &b)| a & b == 0);
+                    if free {
+                        self.classes[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
+                        self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+                        self.classes[c2 * w + (u >> 6)] |= 1u64 << (u & 63);
+                        return true;
+                    }
+                }
             }
-            let row_u = self.g.row(only);
-            for c2 in c1 + 1..kmin {
-                let free = self.classes[c2 * w..(c2 + 1) * w]
-                    .iter()
-                    .zip(row_u)
-                    .all(|(&a, &b)| a & b == 0);
-                if free {
-                    self.classes[c1 * w + (only >> 6)] &= !(1u64 << (only & 63));
-                    self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
-                    self.classes[c2 * w + (only >> 6)] |= 1u64 << (only & 63);
-                    return true;
+        }
+        if self.bounds.infra {
+            for ci in 0..kmin {
+                let u = self.single[ci];
+                if u >= NONE {
+                    continue;
+                }
+                let row_u = self.g.row(u as usize);
+                for cj in 0..kmin {
+                    if cj == ci || self.locked[cj] {
+                        continue;
+                    }
+                    let disjoint = self.classes[cj * w..(cj + 1) * w]
+                        .iter()
+                        .zip(row_v)
+                        .zip(row_u)
+                        .all(|((&c, &a), &b)| c & a & b == 0);
+                    if disjoint {
+                        self.locked[ci] = true;
+                        self.locked[cj] = true;
+                        return true;
+                    }
                 }
             }
         }

@@ -15,7 +15,7 @@
 //! On time-out the best clique is returned with an upper bound: the largest of the
 //! incumbent and the bounds of the subproblems that did not finish.
 
-use super::bnb::{Incumbent, Search};
+use super::bnb::{Bounds, Incumbent, Search};
 use super::greedy::greedy_clique;
 use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
 use crate::cores::{core_decomposition, Cores};
@@ -28,6 +28,11 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 pub struct ExactSettings {
     /// Re-colouring (Re-NUMBER, Tomita et al. 2010) inside the colour bound. Default `true`.
     pub recolour: bool,
+    /// Infra-chromatic pruning (BBMCX, San Segundo et al. 2015) on top of the colour bound.
+    /// Default `false`: measured here it halves the nodes on dense random graphs
+    /// (gen200_p0.9_44, p_hat300-3, brock200_4) but costs as much per node as it saves, and
+    /// slows MANN_a27 by a third.
+    pub infra_chromatic: bool,
     /// Largest pruned graph (vertices) held as a bitset matrix for building subproblems by
     /// word operations; larger graphs build each subproblem from neighbour lists. Memory is
     /// `limit² / 8` bytes at most. Default 20,000 (50 MB); 0 disables the bitset path.
@@ -38,7 +43,17 @@ impl Default for ExactSettings {
     fn default() -> Self {
         ExactSettings {
             recolour: true,
+            infra_chromatic: false,
             bitset_limit: 20_000,
+        }
+    }
+}
+
+impl ExactSettings {
+    fn bounds(&self) -> Bounds {
+        Bounds {
+            recolour: self.recolour,
+            infra: self.infra_chromatic,
         }
     }
 }
@@ -52,6 +67,11 @@ impl SolverSettings for ExactSettings {
                 "re-colour vertices into lower colour classes to tighten bounds",
             ),
             (
+                "infra_chromatic",
+                SettingValue::Bool(self.infra_chromatic),
+                "prune vertices by infra-chromatic (MaxSAT-style) colour-class triples",
+            ),
+            (
                 "bitset_limit",
                 SettingValue::Int(self.bitset_limit as i64),
                 "largest pruned graph held as a bitset matrix (0 = never)",
@@ -61,12 +81,15 @@ impl SolverSettings for ExactSettings {
     fn set(&mut self, name: &str, value: SettingValue) -> Result<(), CliqueError> {
         match name {
             "recolour" => self.recolour = super::setting_bool("recolour", value)?,
+            "infra_chromatic" => {
+                self.infra_chromatic = super::setting_bool("infra_chromatic", value)?
+            }
             "bitset_limit" => self.bitset_limit = super::setting_usize("bitset_limit", value)?,
             _ => {
                 return Err(CliqueError::UnknownSetting {
                     solver: "exact",
                     name: name.to_string(),
-                    valid: "recolour, bitset_limit".into(),
+                    valid: "recolour, infra_chromatic, bitset_limit".into(),
                 })
             }
         }
@@ -171,7 +194,7 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                 };
                 if let Some((sub, map)) = built {
                     let mut search =
-                        Search::new(&sub, &map, &[v], settings.recolour, control, &incumbent);
+                        Search::new(&sub, &map, &[v], settings.bounds(), control, &incumbent);
                     let all = BitSet::full(sub.n(), sub.n());
                     search.run(all.words());
                     nodes.fetch_add(search.nodes, Ordering::Relaxed);
