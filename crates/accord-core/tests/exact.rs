@@ -161,3 +161,38 @@ fn time_limit_returns_a_valid_bound() {
         assert!(r.seconds < 1.0, "{solver} took {} s", r.seconds);
     }
 }
+
+#[test]
+fn exact_variants_and_baselines_agree_on_larger_graphs() {
+    use accord_core::clique::SettingValue;
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    for trial in 0..60 {
+        let n = rng.gen_range(30..=70);
+        let p = [0.5, 0.7, 0.85, 0.95][trial % 4];
+        let g = random_graph(&mut rng, n, p);
+        let reference = max_clique(
+            &g,
+            &SolverConfig::default_for(Solver::Mcq),
+            &SolveOptions::default(),
+        )
+        .unwrap();
+        let mut configs: Vec<SolverConfig> = exact_solvers()
+            .into_iter()
+            .map(SolverConfig::default_for)
+            .collect();
+        for (name, value) in [
+            ("infra_chromatic", SettingValue::Bool(true)),
+            ("recolour", SettingValue::Bool(false)),
+            ("bitset_limit", SettingValue::Int(0)),
+        ] {
+            let mut c = SolverConfig::default_for(Solver::Exact);
+            c.settings_mut().set(name, value).unwrap();
+            configs.push(c);
+        }
+        for c in configs {
+            let r = max_clique(&g, &c, &SolveOptions::default()).unwrap();
+            assert_eq!(r.size(), reference.size(), "trial {trial} {:?}", c);
+            assert!(r.optimal);
+        }
+    }
+}
