@@ -16,6 +16,7 @@
 //! incumbent and the bounds of the subproblems that did not finish.
 
 use super::bnb::{Bounds, Incumbent, Search};
+use super::bounds::greedy_coloring;
 use super::greedy::greedy_clique;
 use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
 use crate::cores::{core_decomposition, Cores};
@@ -100,6 +101,14 @@ impl SolverSettings for ExactSettings {
     }
 }
 
+/// Average degree up to which the greedy lower bound runs on the neighbour lists before the
+/// global prune (above it, on the bitset rows after the prune).
+const SPARSE_AVERAGE_DEGREE: usize = 64;
+
+/// Pruned graphs up to this many vertices go straight to the bitset path (its matrix is at
+/// most 2 MB), whatever the density.
+const SMALL_PRUNED_GRAPH: usize = 4096;
+
 /// Per-thread scratch for building subproblems.
 struct Scratch {
     label: Vec<u32>,
@@ -109,9 +118,32 @@ struct Scratch {
     queue: Vec<u32>,
     mask: Vec<u64>,
     local: Vec<u32>,
+    /// `seen[c] == epoch`: colour c already counted for the current root.
+    seen: Vec<u64>,
+    epoch: u64,
 }
 
 impl Scratch {
+    /// Number of distinct colours among `colours`, stopping once `enough` are seen.
+    fn distinct(&mut self, colours: impl Iterator<Item = u32>, enough: usize) -> usize {
+        self.epoch += 1;
+        let mut count = 0;
+        for c in colours {
+            let c = c as usize;
+            if c >= self.seen.len() {
+                self.seen.resize(c + 1, 0);
+            }
+            if self.seen[c] != self.epoch {
+                self.seen[c] = self.epoch;
+                count += 1;
+                if count >= enough {
+                    break;
+                }
+            }
+        }
+        count
+    }
+
     fn new(n: usize) -> Scratch {
         Scratch {
             label: vec![u32::MAX; n],
@@ -121,6 +153,8 @@ impl Scratch {
             queue: Vec::new(),
             mask: Vec::new(),
             local: Vec::new(),
+            seen: Vec::new(),
+            epoch: 0,
         }
     }
 }
@@ -139,6 +173,30 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     if tail.len() >= ub_cores {
         return certified(tail, ub_cores);
     }
+    // On sparse graphs Alg. 1 on the neighbour lists is cheap and its clique shrinks the
+    // pruned graph below; on dense ones it runs later on the bitset rows instead.
+    let kept_by_tail = cores
+        .core
+        .iter()
+        .filter(|&&c| c as usize >= tail.len())
+        .count();
+    let sparse = 2 * g.m() <= SPARSE_AVERAGE_DEGREE * n && kept_by_tail > SMALL_PRUNED_GRAPH;
+    if std::env::var_os("ACCORD_DEBUG").is_some() {
+        eprintln!(
+            "tail={} kept_by_tail={kept_by_tail} sparse={sparse}",
+            tail.len()
+        );
+    }
+    let mut lower = tail;
+    if sparse {
+        let greedy = greedy_clique(g, &cores, control);
+        if greedy.len() > lower.len() {
+            lower = greedy;
+        }
+        if lower.len() >= ub_cores {
+            return certified(lower, ub_cores);
+        }
+    }
     // Global prune: only vertices whose core number allows a clique above the incumbent can
     // root or join an improving subproblem. `keep` is in degeneracy order, so core numbers
     // are non-decreasing along it.
@@ -146,30 +204,36 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         .order
         .iter()
         .copied()
-        .filter(|&v| cores.core[v as usize] as usize >= tail.len())
+        .filter(|&v| cores.core[v as usize] as usize >= lower.len())
         .collect();
     let kept = keep.len();
     let keep_core: Vec<u32> = keep.iter().map(|&v| cores.core[v as usize]).collect();
+    // Greedy colouring of the pruned graph in smallest-last order: a bound for the whole
+    // graph and, per root, the number of distinct colours among its later neighbours
+    // bounds its subproblem in O(|N⁺(v)|), which discards most roots before any building.
+    let smallest_last: Vec<u32> = keep.iter().rev().copied().collect();
+    let (colour, colours) = greedy_coloring(g, &smallest_last);
     let dense = (kept <= settings.bitset_limit).then(|| {
         let mut label = vec![u32::MAX; n];
         BitGraph::induced(g, &keep, &mut label)
     });
     // Lower bound: CLIPPER+ Alg. 1, on the bitset rows when they exist (same clique, far
     // fewer operations on dense graphs).
-    let greedy = match &dense {
-        Some(bg) => bitset_greedy(bg, &keep_core, tail.len(), control)
+    let greedy = match (&dense, sparse) {
+        (_, true) => vec![],
+        (Some(bg), false) => bitset_greedy(bg, &keep_core, lower.len(), control)
             .into_iter()
             .map(|i| keep[i])
             .collect(),
-        None => greedy_clique(g, &cores, control),
+        (None, false) => greedy_clique(g, &cores, control),
     };
-    let initial = if greedy.len() > tail.len() {
+    let initial = if greedy.len() > lower.len() {
         greedy
     } else {
-        tail
+        lower
     };
-    if initial.len() >= ub_cores {
-        return certified(initial, ub_cores);
+    if initial.len() >= ub_cores.min(colours) {
+        return certified(initial, ub_cores.min(colours));
     }
     let incumbent = Incumbent::new(initial);
     let nodes = AtomicU64::new(0);
@@ -189,8 +253,10 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                     return;
                 }
                 let built = match &dense {
-                    Some(bg) => build_from_bitset(bg, &keep, &keep_core, i, &incumbent, scratch),
-                    None => build_from_csr(g, &cores, v, &incumbent, scratch),
+                    Some(bg) => {
+                        build_from_bitset(bg, &keep, &keep_core, &colour, i, &incumbent, scratch)
+                    }
+                    None => build_from_csr(g, &cores, &colour, v, &incumbent, scratch),
                 };
                 if let Some((sub, map)) = built {
                     let mut search =
@@ -359,10 +425,12 @@ fn peel_and_compact(
 /// still beat the incumbent); degrees inside the subproblem are popcounts of row
 /// intersections and the peeling runs on those rows, so a root that cannot beat the
 /// incumbent costs word operations only. Survivors are compacted into a small bitset graph.
+#[allow(clippy::too_many_arguments)]
 fn build_from_bitset(
     bg: &BitGraph,
     keep: &[u32],
     keep_core: &[u32],
+    colour: &[u32],
     i: usize,
     incumbent: &Incumbent,
     s: &mut Scratch,
@@ -382,6 +450,22 @@ fn build_from_bitset(
     }
     let count: usize = s.mask.iter().map(|x| x.count_ones() as usize).sum();
     if count < lb {
+        return None;
+    }
+    let mask = std::mem::take(&mut s.mask);
+    let members = mask.iter().enumerate().flat_map(|(j, &x)| {
+        let mut x = x;
+        std::iter::from_fn(move || {
+            (x != 0).then(|| {
+                let p = (w0 + j) * 64 + x.trailing_zeros() as usize;
+                x &= x - 1;
+                p
+            })
+        })
+    });
+    let distinct = s.distinct(members.map(|p| colour[keep[p] as usize]), lb);
+    s.mask = mask;
+    if distinct < lb {
         return None;
     }
     let need = lb.saturating_sub(1) as u32;
@@ -487,6 +571,7 @@ fn build_from_bitset(
 fn build_from_csr(
     g: &Graph,
     cores: &Cores,
+    colour: &[u32],
     v: u32,
     incumbent: &Incumbent,
     s: &mut Scratch,
@@ -505,6 +590,12 @@ fn build_from_csr(
             .filter(|&w| pos[w as usize] > pos[v as usize] && core[w as usize] as usize >= lb),
     );
     if s.later.len() < lb {
+        return None;
+    }
+    let later = std::mem::take(&mut s.later);
+    let distinct = s.distinct(later.iter().map(|&w| colour[w as usize]), lb);
+    s.later = later;
+    if distinct < lb {
         return None;
     }
     let sub = BitGraph::induced(g, &s.later, &mut s.label);
