@@ -1,0 +1,20 @@
+"""Benchmarks that regenerate ``BENCHMARK.md``: ``python -m accord.bench maxclique``.
+
+One module per section of the report:
+
+- :mod:`accord.bench.table1` — CLIPPER+ Table I (DIMACS accuracy and time of every solver);
+- :mod:`accord.bench.exact` — exact solving on DIMACS, SNAP and 3DMatch consistency graphs,
+  against the peer times of ``shared/notes/maxclique-algorithms.md`` and the targets;
+- :mod:`accord.bench.scale` — random registration-like graphs up to 50k vertices, time and
+  peak memory per solver, each in its own subprocess;
+- :mod:`accord.bench.bigsparse` — read, k-cores and greedy on a 1 M-vertex, 10 M-edge graph.
+
+:mod:`accord.bench.datasets` loads the benchmark graphs (``ACCORD_DATA``) and builds the
+consistency graphs; :mod:`accord.bench.maxclique` assembles the report.
+"""
+
+from __future__ import annotations
+
+from .__main__ import main
+
+__all__ = ["main"]
