@@ -15,6 +15,6 @@ consistency graphs; :mod:`accord.bench.maxclique` assembles the report.
 
 from __future__ import annotations
 
-from .__main__ import main
+from .cli import main
 
 __all__ = ["main"]

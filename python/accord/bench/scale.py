@@ -89,7 +89,7 @@ def run(*, quick: bool, time_limit: float) -> str:
                         "yes" if found else "no",
                         fmt_seconds(res["seconds"]) + (" (T/O)" if res["timed_out"] else ""),
                         f"{res['peak_mib']:.0f}"
-                        + ("" if solve_mib is None else f" (+{max(solve_mib, 0):.0f})"),
+                        + ("" if solve_mib is None else f" (+{max(solve_mib, 0):.1f})"),
                     ]
                 )
     notes = "".join(f"\n- `{s}`: skipped at larger n — {why}." for s, why in skipped.items())
