@@ -1,0 +1,71 @@
+"""The benchmark command: quick mode end to end, and the consistency-graph builder."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from accord.bench import datasets
+
+
+def test_consistency_edges_match_brute_force() -> None:
+    rng = np.random.default_rng(3)
+    src = rng.random((300, 3))
+    dst = src + 0.02 * rng.standard_normal((300, 3))
+    thresholds = (0.01, 0.05)
+    got = datasets.consistency_edges(src, dst, thresholds, block=64)
+    ds = np.linalg.norm(src[:, None] - src[None], axis=2)
+    dd = np.linalg.norm(dst[:, None] - dst[None], axis=2)
+    for threshold, edges in zip(thresholds, got):
+        i, j = np.nonzero(np.triu(np.abs(ds - dd) <= threshold, 1))
+        want = {(int(a), int(b)) for a, b in zip(i, j)}
+        assert {(int(a), int(b)) for a, b in edges} == want
+
+
+def test_missing_data_is_a_clear_error(tmp_path: Path) -> None:
+    missing = tmp_path / "nowhere"
+    proc = subprocess.run(
+        [sys.executable, "-m", "accord.bench", "maxclique", "--quick", "--data", str(missing)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert "benchmark data folder not found" in proc.stderr
+    assert str(missing) in proc.stderr
+
+
+def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None:
+    out = tmp_path / "bench.md"
+    env = dict(os.environ, ACCORD_DATA=str(data_dir))
+    proc = subprocess.run(
+        [sys.executable, "-m", "accord.bench", "maxclique", "--quick", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "section 1" in proc.stderr  # progress goes to stderr
+    text = out.read_text(encoding="utf-8")
+    for heading in (
+        "## Machine and run",
+        "## 1. CLIPPER+ Table I",
+        "## 2. Exact solving",
+        "## 3. Scale",
+        "## 4. Big sparse graph",
+    ):
+        assert heading in text
+    rows = [line for line in text.splitlines() if line.startswith("| ")]
+    for graph in ("C125.9", "keller4", "brock200_2", "facebook_combined", "reg3dm-t025"):
+        assert any(row.startswith(f"| {graph} |") for row in rows), graph
+    assert any(row.startswith("| **mean r** |") for row in rows)
+    # Quick mode's consistency graph still has the known clique number (τ = 0.025 m: ω = 53).
+    reg = next(row for row in rows if row.startswith("| reg3dm-t025 |"))
+    assert "| 53 |" in reg and "53 ✓" in reg
+    assert any(row.startswith("| 5000 |") for row in rows)
+    assert "**total**" in text
