@@ -28,8 +28,25 @@ __all__ = [
     "md_table",
 ]
 
-REPO = Path(__file__).resolve().parents[3]
-"""The repository root (for an editable install; the git commit is read from here)."""
+
+def _find_repo() -> Path:
+    """The accord checkout: the source tree of an editable install, else the working directory.
+
+    A regular install (``pip install .``, as ``make bench`` does) puts this file in
+    site-packages, so the repository is then found from the directory the command runs in.
+    """
+    source = Path(__file__).resolve().parents[3]
+    if (source / "pyproject.toml").is_file() and (source / "crates").is_dir():
+        return source
+    cwd = Path.cwd()
+    for path in (cwd, *cwd.parents):
+        if (path / "pyproject.toml").is_file() and (path / "crates").is_dir():
+            return path
+    return cwd
+
+
+REPO = _find_repo()
+"""The repository root: the default data folder is ``REPO/../shared/data``, the commit its HEAD."""
 
 _START = time.perf_counter()
 
