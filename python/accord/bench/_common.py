@@ -167,6 +167,8 @@ class Summary:
     optimal: list[bool] = field(default_factory=list)
     timed_out: list[bool] = field(default_factory=list)
     upper_bounds: list[int] = field(default_factory=list)
+    error: str | None = None
+    """The error that stopped the runs (e.g. ``ProblemTooLargeError``), if any."""
 
     @property
     def runs(self) -> int:
@@ -223,17 +225,24 @@ class Runner:
         """At least ``runs`` runs (fewer for slow ones) of ``solver`` on ``graph``, summarised."""
         summary = self._cache.setdefault((key, solver, threads), Summary(solver, threads))
         g: accord.Graph | None = None
-        while summary.runs < runs:
+        while summary.runs < runs and summary.error is None:
             if summary.runs and (summary.any_timeout or max(summary.seconds) > self.long_run):
                 break
             if g is None:
                 g = graph() if callable(graph) else graph
-            r = accord.max_clique(g, solver=solver, time_limit=self.time_limit, threads=threads)
+            try:
+                r = accord.max_clique(g, solver=solver, time_limit=self.time_limit, threads=threads)
+            except accord.AccordError as e:
+                summary.error = type(e).__name__
+                log(f"  {key}: {solver}: {type(e).__name__}: {e}")
+                return summary
             summary.sizes.append(r.size)
             summary.seconds.append(r.seconds)
             summary.optimal.append(r.optimal)
             summary.timed_out.append(r.timed_out)
             summary.upper_bounds.append(r.upper_bound)
+        if summary.error is not None:
+            return summary
         t = "" if threads is None else f" threads={threads}"
         status = "timeout" if summary.any_timeout else ("optimal" if summary.proven else "")
         log(

@@ -35,6 +35,12 @@ def main(argv: list[str] | None = None) -> int:
         help="seconds per run for the other exact columns where `exact` t=1 timed out (default 10)",
     )
     mc.add_argument(
+        "--baseline-limit",
+        type=float,
+        default=20.0,
+        help="seconds per run of the textbook exact baselines mcq and parra_bustos (default 20)",
+    )
+    mc.add_argument(
         "--sections",
         default=",".join(maxclique.SECTIONS),
         help=f"comma-separated subset of {','.join(maxclique.SECTIONS)} (default: all)",
@@ -44,8 +50,8 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [s for s in sections if s not in maxclique.SECTIONS]
     if unknown:
         parser.error(f"unknown section(s) {unknown}; choose from {list(maxclique.SECTIONS)}")
-    if not args.time_limit > 0 or not args.hard_limit > 0:
-        parser.error("--time-limit and --hard-limit must be positive")
+    if min(args.time_limit, args.hard_limit, args.baseline_limit) <= 0:
+        parser.error("--time-limit, --hard-limit and --baseline-limit must be positive")
     command = shlex.join(
         ["python", "-m", "accord.bench", *sys.argv[1:]]
         if argv is None
@@ -57,6 +63,7 @@ def main(argv: list[str] | None = None) -> int:
             data=args.data,
             time_limit=args.time_limit,
             hard_limit=args.hard_limit,
+            baseline_limit=args.baseline_limit,
             sections=sections,
             command=command,
         )

@@ -88,6 +88,8 @@ def known_omega(data: Path) -> dict[str, int]:
 
 def cell(s: Summary) -> str:
     """``size ✓ seconds`` for a proven result, ``size (ub U) T/O`` for a timeout."""
+    if s.error is not None:
+        return f"error: {s.error}"
     if s.proven:
         return f"{s.size} ✓ {fmt_seconds(s.median)}"
     if s.any_timeout:
@@ -95,7 +97,13 @@ def cell(s: Summary) -> str:
     return f"{s.size} ✗ {fmt_seconds(s.median)}"
 
 
-def run(data: Path, runner: Runner, *, quick: bool, hard_limit: float) -> str:
+BASELINES = ("mcq", "parra_bustos")
+"""The textbook exact solvers, run with ``baseline_limit`` (they are not the product)."""
+
+
+def run(
+    data: Path, runner: Runner, *, quick: bool, hard_limit: float, baseline_limit: float
+) -> str:
     """Run the section and return its markdown."""
     available = set(accord.solvers())
     configs = [(s, t) for s, t in CONFIGS if s in available]
@@ -105,6 +113,7 @@ def run(data: Path, runner: Runner, *, quick: bool, hard_limit: float) -> str:
     runs = 1 if quick else 3
     log(f"section 2 (exact solving): {len(graphs)} graphs x {configs}, {runs} run(s)")
     hard = Runner(min(hard_limit, runner.time_limit), runner.long_run)
+    baseline = Runner(min(baseline_limit, runner.time_limit), runner.long_run)
     rows = []
     reduced = []
     for name in graphs:
@@ -115,6 +124,8 @@ def run(data: Path, runner: Runner, *, quick: bool, hard_limit: float) -> str:
             # The headline configuration gets the full limit; when it times out, the others
             # are run with the shorter limit so that the whole benchmark fits its budget.
             use = hard if head is not None and head.any_timeout else runner
+            if use is runner and solver in BASELINES:
+                use = baseline
             s = use.run(name, g, solver, threads=threads, runs=runs)
             if head is None:
                 head = s
@@ -148,13 +159,21 @@ def run(data: Path, runner: Runner, *, quick: bool, hard_limit: float) -> str:
         if reduced
         else ""
     )
+    baselines = [s for s, _ in configs if s in BASELINES]
+    if baselines:
+        reduced_note += (
+            f" The textbook baselines ({', '.join(f'`{s}`' for s in baselines)}) run with a "
+            f"{baseline.time_limit:g} s limit (T/O in their columns means > "
+            f"{baseline.time_limit:g} s) so that the benchmark fits in 20 minutes."
+        )
     out = [
         "## 2. Exact solving",
         "",
         f"Cells: clique size, ✓ if proven optimal, then the median solve time in seconds "
         f"(`result.seconds`, reading excluded) of {runs} run(s), one run when a run exceeds "
-        f"{runner.long_run:g} s; T/O = not proven within {runner.time_limit:g} s (best size and "
-        "proven upper bound shown)."
+        f"{runner.long_run:g} s; T/O = not proven within the limit ({runner.time_limit:g} s "
+        "unless said otherwise; best size and proven upper bound shown); error = the solver "
+        "refused the input (e.g. `ProblemTooLargeError`)."
         + reduced_note
         + (
             f" Not available in this build: {', '.join(f'`{s}`' for s in missing)}."

@@ -37,6 +37,7 @@ def run(
     data: str | None,
     time_limit: float,
     hard_limit: float,
+    baseline_limit: float,
     sections: tuple[str, ...],
     command: str,
 ) -> str:
@@ -50,7 +51,11 @@ def run(
     if "table1" in sections:
         parts.append(table1.run(root, runner, quick=quick))
     if "exact" in sections:
-        parts.append(exact.run(root, runner, quick=quick, hard_limit=hard_limit))
+        parts.append(
+            exact.run(
+                root, runner, quick=quick, hard_limit=hard_limit, baseline_limit=baseline_limit
+            )
+        )
     if "scale" in sections:
         parts.append(scale.run(quick=quick, time_limit=time_limit))
     if "big" in sections:

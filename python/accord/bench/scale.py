@@ -57,18 +57,25 @@ def run(*, quick: bool, time_limit: float) -> str:
                         )
                         rows.append([n, m, k, solver, "skipped", "", "", ""])
                         continue
-                res = run_child(
-                    {
-                        "job": "solve",
-                        "edges": str(path),
-                        "n": n,
-                        "solver": solver,
-                        "threads": None,
-                        "time_limit": time_limit,
-                        "want_vertices": True,
-                    },
-                    timeout=time_limit * 3 + 60,
-                )
+                try:
+                    res = run_child(
+                        {
+                            "job": "solve",
+                            "edges": str(path),
+                            "n": n,
+                            "solver": solver,
+                            "threads": None,
+                            "time_limit": time_limit,
+                            "want_vertices": True,
+                        },
+                        timeout=time_limit * 3 + 60,
+                    )
+                except RuntimeError as e:
+                    error = str(e).strip().splitlines()[-1][:120]
+                    log(f"  n={n}: {solver}: failed: {error}")
+                    skipped[solver] = f"failed at n={n}: {error}"
+                    rows.append([n, m, k, solver, "error", "", "", ""])
+                    continue
                 found = set(planted.tolist()) <= set(res["vertices"])
                 last[solver] = (res["seconds"], m)
                 if res["timed_out"]:
