@@ -67,5 +67,5 @@ def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None
     # Quick mode's consistency graph still has the known clique number (τ = 0.025 m: ω = 53).
     reg = next(row for row in rows if row.startswith("| reg3dm-t025 |"))
     assert "| 53 |" in reg and "53 ✓" in reg
-    assert any(row.startswith("| 5000 |") for row in rows)
+    assert any(row.startswith("| 2000 |") for row in rows)
     assert "**total**" in text

@@ -15,7 +15,7 @@ from ._worker import run_child
 SIZES = ((1_000, 0.05), (5_000, 0.02), (20_000, 0.01), (50_000, 0.005))
 """(n, density of the non-planted pairs): m ≈ density n²/2 stays under ~10 M."""
 
-QUICK_SIZES = SIZES[:2]
+QUICK_SIZES = ((1_000, 0.05), (2_000, 0.03))
 SEED = 20240
 
 
