@@ -80,6 +80,7 @@ fn exact_variants_match_brute_force() {
     let variants = [
         ("recolour", SettingValue::Bool(false)),
         ("bitset_limit", SettingValue::Int(0)), // neighbour-list subproblem construction
+        ("infra_chromatic", SettingValue::Bool(true)),
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     for trial in 0..400 {
@@ -158,5 +159,40 @@ fn time_limit_returns_a_valid_bound() {
         assert!(r.upper_bound > r.size() && r.upper_bound <= 600, "{solver}");
         // honoured well within the 50 ms slack (generous margin for a loaded CI machine)
         assert!(r.seconds < 1.0, "{solver} took {} s", r.seconds);
+    }
+}
+
+#[test]
+fn exact_variants_and_baselines_agree_on_larger_graphs() {
+    use accord_core::clique::SettingValue;
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    for trial in 0..60 {
+        let n = rng.gen_range(30..=70);
+        let p = [0.5, 0.7, 0.85, 0.95][trial % 4];
+        let g = random_graph(&mut rng, n, p);
+        let reference = max_clique(
+            &g,
+            &SolverConfig::default_for(Solver::Mcq),
+            &SolveOptions::default(),
+        )
+        .unwrap();
+        let mut configs: Vec<SolverConfig> = exact_solvers()
+            .into_iter()
+            .map(SolverConfig::default_for)
+            .collect();
+        for (name, value) in [
+            ("infra_chromatic", SettingValue::Bool(true)),
+            ("recolour", SettingValue::Bool(false)),
+            ("bitset_limit", SettingValue::Int(0)),
+        ] {
+            let mut c = SolverConfig::default_for(Solver::Exact);
+            c.settings_mut().set(name, value).unwrap();
+            configs.push(c);
+        }
+        for c in configs {
+            let r = max_clique(&g, &c, &SolveOptions::default()).unwrap();
+            assert_eq!(r.size(), reference.size(), "trial {trial} {:?}", c);
+            assert!(r.optimal);
+        }
     }
 }
