@@ -100,6 +100,10 @@ pub(crate) struct Search<'a> {
     pub root_bound: Option<usize>,
     /// Whether the time limit interrupted the search.
     pub stopped: bool,
+    /// Nodes after which the search gives up (`u64::MAX`: never).
+    pub node_budget: u64,
+    /// Whether the node budget interrupted the search.
+    pub exhausted: bool,
 }
 
 impl<'a> Search<'a> {
@@ -132,6 +136,8 @@ impl<'a> Search<'a> {
             nodes: 0,
             root_bound: None,
             stopped: false,
+            node_budget: u64::MAX,
+            exhausted: false,
         }
     }
 
@@ -301,7 +307,10 @@ impl<'a> Search<'a> {
         if self.nodes % CLOCK_EVERY == 0 && self.control.should_stop() {
             self.stopped = true;
         }
-        if self.stopped {
+        if self.nodes > self.node_budget {
+            self.exhausted = true;
+        }
+        if self.stopped || self.exhausted {
             return;
         }
         self.ensure_depth(depth + 1);
@@ -340,7 +349,7 @@ impl<'a> Search<'a> {
             }
             self.current.pop();
             self.cand[depth * w + (v >> 6)] &= !(1u64 << (v & 63));
-            if self.stopped {
+            if self.stopped || self.exhausted {
                 return;
             }
         }

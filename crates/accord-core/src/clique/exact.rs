@@ -109,6 +109,11 @@ const SPARSE_AVERAGE_DEGREE: usize = 64;
 /// most 2 MB), whatever the density.
 const SMALL_PRUNED_GRAPH: usize = 4096;
 
+/// Nodes after which a subproblem is re-searched in smallest-last order (measured: 30 keeps
+/// most of the gain on dense DIMACS graphs, gen200_p0.9_44 0.50 s -> 0.34 s, while the many
+/// easy registration subproblems never pay for the reordering).
+const SMALLEST_LAST_AFTER: u64 = 30;
+
 /// Per-thread scratch for building subproblems.
 struct Scratch {
     label: Vec<u32>,
@@ -211,8 +216,8 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     // Greedy colouring of the pruned graph in smallest-last order: a bound for the whole
     // graph and, per root, the number of distinct colours among its later neighbours
     // bounds its subproblem in O(|N⁺(v)|), which discards most roots before any building.
-    let smallest_last: Vec<u32> = keep.iter().rev().copied().collect();
-    let (colour, colours) = greedy_coloring(g, &smallest_last);
+    let peeled_last_first: Vec<u32> = keep.iter().rev().copied().collect();
+    let (colour, colours) = greedy_coloring(g, &peeled_last_first);
     let dense = (kept <= settings.bitset_limit).then(|| {
         let mut label = vec![u32::MAX; n];
         BitGraph::induced(g, &keep, &mut label)
@@ -259,14 +264,30 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                     None => build_from_csr(g, &cores, &colour, v, &incumbent, scratch),
                 };
                 if let Some((sub, map)) = built {
+                    let all = BitSet::full(sub.n(), sub.n());
                     let mut search =
                         Search::new(&sub, &map, &[v], settings.bounds(), control, &incumbent);
-                    let all = BitSet::full(sub.n(), sub.n());
+                    // Most subproblems finish in a handful of nodes in the cheap degree order;
+                    // one that exceeds the budget is hard and is searched again from scratch
+                    // in smallest-last order (what it found meanwhile stays in the incumbent).
+                    search.node_budget = SMALLEST_LAST_AFTER;
                     search.run(all.words());
-                    nodes.fetch_add(search.nodes, Ordering::Relaxed);
-                    if search.stopped {
+                    let mut explored = search.nodes;
+                    let mut stopped = search.stopped;
+                    let mut root_bound = search.root_bound;
+                    if search.exhausted && !stopped {
+                        let (sub, map) = smallest_last(&sub, &map);
+                        let mut search =
+                            Search::new(&sub, &map, &[v], settings.bounds(), control, &incumbent);
+                        search.run(all.words());
+                        explored += search.nodes;
+                        stopped = search.stopped;
+                        root_bound = search.root_bound.or(root_bound);
+                    }
+                    nodes.fetch_add(explored, Ordering::Relaxed);
+                    if stopped {
                         // If the root colouring did not finish either, fall back to the size bound.
-                        let b = search.root_bound.unwrap_or(1 + sub.n());
+                        let b = root_bound.unwrap_or(1 + sub.n());
                         open_bound.fetch_max(b, Ordering::Relaxed);
                     }
                 }
@@ -418,6 +439,44 @@ fn peel_and_compact(
     }
     let map = survivors.iter().map(|&i| later[i]).collect();
     Some((small, map))
+}
+
+/// Relabels a subproblem in smallest-last (degeneracy) order, the vertex peeled last first
+/// (ties: the later vertex of the current order is peeled first): the initial order of
+/// BBMC/MCS, under which greedy colouring needs fewer colours. O(k²) selection, used only
+/// for subproblems that turned out hard, where the search dwarfs it.
+fn smallest_last(sub: &BitGraph, map: &[u32]) -> (BitGraph, Vec<u32>) {
+    let k = sub.n();
+    let mut degree: Vec<usize> = (0..k).map(|i| sub.degree(i)).collect();
+    let mut alive = vec![true; k];
+    let mut order = vec![0usize; k];
+    for slot in (0..k).rev() {
+        let v = (0..k)
+            .filter(|&i| alive[i])
+            .min_by_key(|&i| (degree[i], std::cmp::Reverse(i)))
+            .expect("a vertex is left");
+        alive[v] = false;
+        order[slot] = v;
+        for (wi, &word) in sub.row(v).iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let y = wi * 64 + word.trailing_zeros() as usize;
+                word &= word - 1;
+                if alive[y] {
+                    degree[y] -= 1;
+                }
+            }
+        }
+    }
+    let mut out = BitGraph::new(k);
+    for a in 0..k {
+        for b in a + 1..k {
+            if sub.has_edge(order[a], order[b]) {
+                out.add_edge(a, b);
+            }
+        }
+    }
+    (out, order.iter().map(|&i| map[i]).collect())
 }
 
 /// Builds the subproblem of root `keep[i]` from the bitset form of the pruned graph: the
