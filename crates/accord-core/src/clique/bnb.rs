@@ -91,8 +91,9 @@ pub(crate) struct Search<'a> {
     classes: Vec<u64>,
     /// Per class at most k_min: frozen by an infra-chromatic triple.
     locked: Vec<bool>,
-    /// Scratch of `prune_into_classes`.
-    single: Vec<u32>,
+    /// Scratch of `prune_into_classes`: (class, its single neighbour of v), and N(v) ∩ N(u).
+    single: Vec<(u32, u32)>,
+    common: Vec<u64>,
     current: Vec<u32>,
     /// Nodes explored.
     pub nodes: u64,
@@ -132,6 +133,7 @@ impl<'a> Search<'a> {
             classes: Vec::new(),
             locked: Vec::new(),
             single: Vec::new(),
+            common: vec![0; w],
             current: Vec::new(),
             nodes: 0,
             root_bound: None,
@@ -220,42 +222,40 @@ impl<'a> Search<'a> {
     /// to a later class without conflict), then the infra-chromatic test. Each class's
     /// intersection with N(v) is counted once and shared by both rules.
     fn prune_into_classes(&mut self, v: usize, kmin: usize) -> bool {
-        const MANY: u32 = u32::MAX;
-        const NONE: u32 = u32::MAX - 1;
         let w = self.w;
         let row_v = self.g.row(v);
-        // single[c]: the unique neighbour of v in class c, NONE if it has none, MANY if more
+        // Classes where v has exactly one neighbour, with that neighbour, for the
+        // infra-chromatic pass if Re-NUMBER fails.
         self.single.clear();
-        for c in 0..kmin {
-            if self.locked[c] {
-                self.single.push(MANY);
+        for c1 in 0..kmin {
+            if self.locked[c1] {
                 continue;
             }
-            let class = &self.classes[c * w..(c + 1) * w];
-            let mut found = NONE;
+            let class = &self.classes[c1 * w..(c1 + 1) * w];
+            let mut only = usize::MAX;
+            let mut many = false;
             for (j, (&a, &b)) in class.iter().zip(row_v).enumerate() {
                 let x = a & b;
                 if x != 0 {
-                    if found != NONE || x.count_ones() > 1 {
-                        found = MANY;
+                    if only != usize::MAX || x.count_ones() > 1 {
+                        many = true;
                         break;
                     }
-                    found = (j * 64 + x.trailing_zeros() as usize) as u32;
+                    only = j * 64 + x.trailing_zeros() as usize;
                 }
             }
-            if found == NONE && self.bounds.recolour {
-                self.classes[c * w + (v >> 6)] |= 1u64 << (v & 63);
-                return true;
+            if many {
+                continue;
             }
-            self.single.push(found);
-        }
-        if self.bounds.recolour {
-            for c1 in 0..kmin {
-                let u = self.single[c1];
-                if u >= NONE {
-                    continue;
+            if only == usize::MAX {
+                if self.bounds.recolour {
+                    self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+                    return true;
                 }
-                let u = u as usize;
+                continue;
+            }
+            let u = only;
+            if self.bounds.recolour {
                 let row_u = self.g.row(u);
                 for c2 in c1 + 1..kmin {
                     if self.locked[c2] {
@@ -273,28 +273,30 @@ impl<'a> Search<'a> {
                     }
                 }
             }
+            self.single.push((c1 as u32, u as u32));
         }
-        if self.bounds.infra {
-            for ci in 0..kmin {
-                let u = self.single[ci];
-                if u >= NONE {
+        if !self.bounds.infra {
+            return false;
+        }
+        for t in 0..self.single.len() {
+            let (ci, u) = self.single[t];
+            let (ci, u) = (ci as usize, u as usize);
+            let row_u = self.g.row(u);
+            for (j, (&a, &b)) in row_v.iter().zip(row_u).enumerate() {
+                self.common[j] = a & b;
+            }
+            for cj in 0..kmin {
+                if cj == ci || self.locked[cj] {
                     continue;
                 }
-                let row_u = self.g.row(u as usize);
-                for cj in 0..kmin {
-                    if cj == ci || self.locked[cj] {
-                        continue;
-                    }
-                    let disjoint = self.classes[cj * w..(cj + 1) * w]
-                        .iter()
-                        .zip(row_v)
-                        .zip(row_u)
-                        .all(|((&c, &a), &b)| c & a & b == 0);
-                    if disjoint {
-                        self.locked[ci] = true;
-                        self.locked[cj] = true;
-                        return true;
-                    }
+                let disjoint = self.classes[cj * w..(cj + 1) * w]
+                    .iter()
+                    .zip(&self.common)
+                    .all(|(&c, &x)| c & x == 0);
+                if disjoint {
+                    self.locked[ci] = true;
+                    self.locked[cj] = true;
+                    return true;
                 }
             }
         }
