@@ -196,3 +196,18 @@ fn exact_variants_and_baselines_agree_on_larger_graphs() {
         }
     }
 }
+
+#[test]
+fn list_solvers_refuse_graphs_over_their_memory_limit() {
+    use accord_core::clique::{CliqueError, SettingValue};
+    let g = Graph::from_edges(1000, [(0, 1)]).unwrap();
+    for solver in [Solver::Mcq, Solver::ParraBustos] {
+        let mut c = SolverConfig::default_for(solver);
+        c.settings_mut()
+            .set("max_bitset_bytes", SettingValue::Int(1000))
+            .unwrap();
+        let err = max_clique(&g, &c, &SolveOptions::default()).unwrap_err();
+        assert!(matches!(err, CliqueError::TooLarge { n: 1000, .. }), "{err}");
+        assert!(err.to_string().contains("use `exact`"));
+    }
+}
