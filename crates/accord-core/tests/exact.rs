@@ -207,7 +207,10 @@ fn list_solvers_refuse_graphs_over_their_memory_limit() {
             .set("max_bitset_bytes", SettingValue::Int(1000))
             .unwrap();
         let err = max_clique(&g, &c, &SolveOptions::default()).unwrap_err();
-        assert!(matches!(err, CliqueError::TooLarge { n: 1000, .. }), "{err}");
+        assert!(
+            matches!(err, CliqueError::TooLarge { n: 1000, .. }),
+            "{err}"
+        );
         assert!(err.to_string().contains("use `exact`"));
     }
 }

@@ -253,8 +253,16 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             |scratch, i| {
                 let v = keep[i];
                 if control.was_stopped() {
-                    // Not started: its bound is 1 + |N⁺(v)| <= 1 + core(v).
-                    open_bound.fetch_max(keep_core[i] as usize + 1, Ordering::Relaxed);
+                    // Not started: bounded by 1 + the distinct colours of its later neighbours
+                    // (O(deg v), so the bound stays cheap after a time-out).
+                    let pos = &cores.position;
+                    let later = g
+                        .neighbors(v)
+                        .iter()
+                        .filter(|&&w| pos[w as usize] > pos[v as usize])
+                        .map(|&w| colour[w as usize]);
+                    let bound = 1 + scratch.distinct(later, usize::MAX);
+                    open_bound.fetch_max(bound, Ordering::Relaxed);
                     return;
                 }
                 let built = match &dense {
@@ -296,7 +304,13 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     let timed_out = control.was_stopped();
     let best = incumbent.into_clique();
     let upper_bound = if timed_out {
-        best.len().max(open_bound.load(Ordering::Relaxed))
+        // every bound here is valid; the global colouring and k-core bounds cap the per-root ones
+        best.len().max(
+            open_bound
+                .load(Ordering::Relaxed)
+                .min(colours)
+                .min(ub_cores),
+        )
     } else {
         best.len()
     };
