@@ -149,6 +149,22 @@ impl<'a> Search<'a> {
         self.expand(0);
     }
 
+    /// Colours the root of the subproblem restricted to `candidates` without searching it:
+    /// the branching vertices in increasing colour, their colours, and the root's bound
+    /// (prefix + colours). Used to split a hard subproblem into independent branches.
+    pub fn root_colouring(&mut self, candidates: &[u64]) -> (Vec<u32>, Vec<u32>, usize) {
+        self.cand[..self.w].copy_from_slice(candidates);
+        self.ensure_depth(1);
+        let csize = self.prefix.len();
+        let kmin = self.incumbent.size().saturating_sub(csize);
+        let (listed, colours) = self.colour_classes(0, kmin);
+        (
+            self.order[..listed].to_vec(),
+            self.colour[..listed].to_vec(),
+            csize + colours,
+        )
+    }
+
     fn ensure_depth(&mut self, depth: usize) {
         let n = self.g.n();
         if self.cand.len() < (depth + 1) * self.w {

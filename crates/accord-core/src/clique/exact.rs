@@ -285,12 +285,11 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                     let mut root_bound = search.root_bound;
                     if search.exhausted && !stopped {
                         let (sub, map) = smallest_last(&sub, &map);
-                        let mut search =
-                            Search::new(&sub, &map, &[v], settings.bounds(), control, &incumbent);
-                        search.run(all.words());
-                        explored += search.nodes;
-                        stopped = search.stopped;
-                        root_bound = search.root_bound.or(root_bound);
+                        let (more, interrupted, bound) =
+                            search_hard(&sub, &map, v, settings, control, &incumbent);
+                        explored += more;
+                        stopped = interrupted;
+                        root_bound = bound.or(root_bound);
                     }
                     nodes.fetch_add(explored, Ordering::Relaxed);
                     if stopped {
@@ -453,6 +452,72 @@ fn peel_and_compact(
     }
     let map = survivors.iter().map(|&i| later[i]).collect();
     Some((small, map))
+}
+
+/// Searches a hard subproblem rooted at `v`. With one worker thread this is one search;
+/// with more, the root is coloured once and each of its branches (vertex `t` of the colour
+/// order, with the candidates the sequential search would give it: those before `t`,
+/// intersected with N(t)) becomes a rayon task sharing the incumbent, so one dominant
+/// subproblem no longer serialises the solve. Returns (nodes, interrupted, root bound).
+fn search_hard(
+    sub: &BitGraph,
+    map: &[u32],
+    v: u32,
+    settings: &ExactSettings,
+    control: &Control,
+    incumbent: &Incumbent,
+) -> (u64, bool, Option<usize>) {
+    let n = sub.n();
+    let all = BitSet::full(n, n);
+    let mut root = Search::new(sub, map, &[v], settings.bounds(), control, incumbent);
+    if rayon::current_num_threads() == 1 {
+        root.run(all.words());
+        return (root.nodes, root.stopped, root.root_bound);
+    }
+    let (order, colours, bound) = root.root_colouring(all.words());
+    let explored = AtomicU64::new(1);
+    let interrupted = std::sync::atomic::AtomicBool::new(false);
+    (0..order.len())
+        .into_par_iter()
+        .rev()
+        .with_max_len(1)
+        .for_each(|t| {
+            if control.should_stop() {
+                interrupted.store(true, Ordering::Relaxed);
+                return;
+            }
+            if (colours[t] as usize) < incumbent.size() {
+                return; // the colour bound of this branch, as in the sequential loop
+            }
+            let vt = order[t] as usize;
+            let mut cand = all.clone();
+            for &u in &order[t..] {
+                cand.remove(u as usize);
+            }
+            cand.intersect_with(sub.row(vt));
+            if cand.is_empty() {
+                incumbent.offer(&[v, map[vt]]);
+                return;
+            }
+            let mut search = Search::new(
+                sub,
+                map,
+                &[v, map[vt]],
+                settings.bounds(),
+                control,
+                incumbent,
+            );
+            search.run(cand.words());
+            explored.fetch_add(search.nodes, Ordering::Relaxed);
+            if search.stopped {
+                interrupted.store(true, Ordering::Relaxed);
+            }
+        });
+    (
+        explored.load(Ordering::Relaxed),
+        interrupted.load(Ordering::Relaxed),
+        Some(bound),
+    )
 }
 
 /// Relabels a subproblem in smallest-last (degeneracy) order, the vertex peeled last first

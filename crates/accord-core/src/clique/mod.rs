@@ -448,17 +448,16 @@ pub fn max_clique(
             SolverConfig::Clipper(s) => clipper::solve(g, s, &control),
         })
     };
-    let raw = match options.threads {
-        None => run(),
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| CliqueError::ThreadPool {
-                threads: t,
-                reason: e.to_string(),
-            })?
-            .install(run),
-    }?;
+    let raw = crate::parallel::with_threads(options.threads, run).map_err(|e| match e {
+        crate::parallel::ThreadsError::Zero => CliqueError::InvalidSetting {
+            name: "threads",
+            value: "0".into(),
+            reason: "must be at least 1",
+        },
+        crate::parallel::ThreadsError::Spawn { threads, reason } => {
+            CliqueError::ThreadPool { threads, reason }
+        }
+    })??;
     finish(g, config.solver(), raw, start)
 }
 
