@@ -4,10 +4,15 @@
 //! ```text
 //! cargo run -p accord-core --release --example heuristics_bench            # Table I graphs
 //! cargo run -p accord-core --release --example heuristics_bench -- planted # n = 8000 graph
+//! cargo run -p accord-core --release --example heuristics_bench -- cplus   # CLIPPER+ only
 //! ```
+//! `cplus` runs CLIPPER+ alone on the Table I graphs plus hamming8-4, in the calling thread,
+//! and reports the median *CPU* time of the thread (`CLOCK_THREAD_CPUTIME_ID`), which
+//! is stable on a loaded machine where wall-clock time is not, with the relaxation counters.
 //! Data: `$ACCORD_DATA/dimacs` (default `../shared/data/dimacs` from the workspace root).
 
-use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
+use accord_core::clique::clipperplus::{clipper_plus, ClipperPlusSettings};
+use accord_core::clique::{max_clique, Control, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -80,6 +85,65 @@ fn run(g: &Graph, solver: Solver, reps: usize) -> (usize, f64, bool) {
     (size, median(times), optimal)
 }
 
+#[repr(C)]
+struct Timespec {
+    sec: i64,
+    nsec: i64,
+}
+
+extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
+
+/// CPU time of the calling thread in ms (`CLOCK_THREAD_CPUTIME_ID`, Linux x86-64/aarch64
+/// layout; `/proc` counters only advance at scheduler ticks, too coarse for a 2 ms run).
+fn thread_cpu_ms() -> f64 {
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: `ts` is a valid, writable timespec; the libc symbol is linked by std.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    ts.sec as f64 * 1e3 + ts.nsec as f64 / 1e6
+}
+
+fn cplus(dir: &std::path::Path) {
+    let reps: usize = std::env::var("REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(21);
+    println!("| graph | target | size | optimal | CPU median ms | wall median ms | runs | inner | evals |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let mut graphs: Vec<(&str, usize)> = TABLE_I.to_vec();
+    graphs.push(("hamming8-4", 16));
+    let settings = ClipperPlusSettings::default();
+    for (name, target) in graphs {
+        let g = read_clq(&dir.join(format!("{name}.clq")));
+        let mut cpu = vec![];
+        let mut wall = vec![];
+        let mut last = None;
+        for _ in 0..reps {
+            let (c0, t) = (thread_cpu_ms(), Instant::now());
+            let r = clipper_plus(&g, &settings, &Control::unlimited());
+            wall.push(t.elapsed().as_secs_f64() * 1e3);
+            cpu.push(thread_cpu_ms() - c0);
+            last = Some(r);
+        }
+        let (c, optimal, _, st) = last.unwrap();
+        println!(
+            "| {name} | {target} | {}{} | {optimal} | {:.2} | {:.2} | {} | {} | {} |",
+            c.len(),
+            if c.len() < target { " (BELOW)" } else { "" },
+            median(cpu),
+            median(wall),
+            st.relax.len(),
+            st.relax.iter().map(|r| r.inner_iterations).sum::<u64>(),
+            st.relax.iter().map(|r| r.evaluations).sum::<u64>(),
+        );
+    }
+}
+
 fn planted() {
     let (n, p, k) = (8000usize, 0.02f64, 30usize);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -106,24 +170,27 @@ fn planted() {
     let before = peak_rss_mb();
     let cfg = SolverConfig::default_for(Solver::ClipperPlus);
     let mut times = vec![];
+    let mut cpu = vec![];
     let mut last = None;
     for _ in 0..5 {
-        let t = Instant::now();
+        let (c0, t) = (thread_cpu_ms(), Instant::now());
         let r = max_clique(&g, &cfg, &SolveOptions::default()).unwrap();
         times.push(t.elapsed().as_secs_f64());
+        cpu.push((thread_cpu_ms() - c0) / 1e3);
         last = Some(r);
     }
     let r = last.unwrap();
     let mut pl = planted.to_vec();
     pl.sort_unstable();
     println!(
-        "planted n={n} m={} p={p} k={k}: clipperplus size {} (planted found: {}), optimal {}, ub {}, median {:.3} s, relax iterations {}, peak RSS {:.1} MB (before solving {:.1} MB, graph {:.1} MB)",
+        "planted n={n} m={} p={p} k={k}: clipperplus size {} (planted found: {}), optimal {}, ub {}, median {:.3} s (CPU {:.3} s), relax iterations {}, peak RSS {:.1} MB (before solving {:.1} MB, graph {:.1} MB)",
         g.m(),
         r.size(),
         pl.iter().all(|v| r.vertices.binary_search(v).is_ok()),
         r.optimal,
         r.upper_bound,
         median(times),
+        median(cpu),
         r.stats.nodes,
         peak_rss_mb(),
         before,
@@ -141,6 +208,10 @@ fn main() {
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"))
         .join("dimacs");
+    if std::env::args().any(|a| a == "cplus") {
+        cplus(&dir);
+        return;
+    }
     let solvers = [
         Solver::Greedy,
         Solver::Relax,
