@@ -12,7 +12,9 @@
 //! Data: `$ACCORD_DATA/dimacs` (default `../shared/data/dimacs` from the workspace root).
 
 use accord_core::clique::clipperplus::{clipper_plus, ClipperPlusSettings};
+use accord_core::clique::greedy::greedy_clique;
 use accord_core::clique::{max_clique, Control, SettingValue, SolveOptions, Solver, SolverConfig};
+use accord_core::cores::core_decomposition;
 use accord_core::graph::Graph;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -113,8 +115,8 @@ fn cplus(dir: &std::path::Path) {
         .ok()
         .and_then(|r| r.parse().ok())
         .unwrap_or(21);
-    println!("| graph | target | size | optimal | CPU median ms | wall median ms | runs | inner | evals |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| graph | target | size | optimal | CPU median ms | of which cores+greedy | wall median ms | runs | inner | evals | products |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut graphs: Vec<(&str, usize)> = TABLE_I.to_vec();
     graphs.push(("hamming8-4", 16));
     let settings = ClipperPlusSettings::default();
@@ -130,16 +132,25 @@ fn cplus(dir: &std::path::Path) {
             cpu.push(thread_cpu_ms() - c0);
             last = Some(r);
         }
+        let mut greedy = vec![];
+        for _ in 0..reps {
+            let c0 = thread_cpu_ms();
+            let cores = core_decomposition(&g);
+            std::hint::black_box(greedy_clique(&g, &cores, &Control::unlimited()));
+            greedy.push(thread_cpu_ms() - c0);
+        }
         let (c, optimal, _, st) = last.unwrap();
         println!(
-            "| {name} | {target} | {}{} | {optimal} | {:.2} | {:.2} | {} | {} | {} |",
+            "| {name} | {target} | {}{} | {optimal} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} |",
             c.len(),
             if c.len() < target { " (BELOW)" } else { "" },
             median(cpu),
+            median(greedy),
             median(wall),
             st.relax.len(),
             st.relax.iter().map(|r| r.inner_iterations).sum::<u64>(),
             st.relax.iter().map(|r| r.evaluations).sum::<u64>(),
+            st.relax.iter().map(|r| r.products).sum::<u64>(),
         );
     }
 }
