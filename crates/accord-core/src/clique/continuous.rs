@@ -128,12 +128,72 @@ impl<'a> AdjOp<'a> {
     pub(crate) fn mul_auto(&self, x: &[f64], y: &mut [f64], idx: &mut Vec<u32>) -> bool {
         idx.clear();
         idx.extend((0..x.len() as u32).filter(|&j| x[j as usize] != 0.0));
+        self.mul_on_support(idx, x, y)
+    }
+
+    /// `y = A x` by the cheaper kernel for `x` zero outside `idx`. Returns whether the
+    /// scatter was used.
+    pub(crate) fn mul_on_support(&self, idx: &[u32], x: &[f64], y: &mut [f64]) -> bool {
         if self.prefer_scatter(self.scatter_cost(idx)) {
             self.mul_sparse(idx, x, y);
             true
         } else {
             self.mul(x, y);
             false
+        }
+    }
+
+    /// Loads `x` (values `vals` on `idx`, zero elsewhere) into `sc` so that
+    /// [`AdjOp::entry`] returns `(A x)_i` in O(1); O(Σ_{j ∈ idx} deg j). `sc` must be clear
+    /// ([`AdjOp::clear`] undoes this call).
+    pub(crate) fn scatter_into(&self, idx: &[u32], vals: &[f64], sc: &mut Scratch) {
+        let g = self.stored();
+        sc.sum = 0.0;
+        for (&j, &xj) in idx.iter().zip(vals) {
+            sc.x[j as usize] = xj;
+            sc.sum += xj;
+            for &w in g.neighbors(j) {
+                sc.acc[w as usize] += xj;
+            }
+        }
+    }
+
+    /// `(A x)_i` for the `x` loaded by [`AdjOp::scatter_into`].
+    #[inline]
+    pub(crate) fn entry(&self, sc: &Scratch, i: usize) -> f64 {
+        match self {
+            AdjOp::Direct(_) => sc.acc[i],
+            AdjOp::Complement(_) => sc.sum - sc.x[i] - sc.acc[i],
+        }
+    }
+
+    /// Zeroes what [`AdjOp::scatter_into`] wrote for the same `idx`.
+    pub(crate) fn clear(&self, idx: &[u32], sc: &mut Scratch) {
+        let g = self.stored();
+        for &j in idx {
+            sc.x[j as usize] = 0.0;
+            for &w in g.neighbors(j) {
+                sc.acc[w as usize] = 0.0;
+            }
+        }
+        sc.sum = 0.0;
+    }
+}
+
+/// Two zeroed length-`n` vectors for [`AdjOp::scatter_into`]: a sparse `x` and its scattered
+/// neighbour sums.
+pub(crate) struct Scratch {
+    x: Vec<f64>,
+    acc: Vec<f64>,
+    sum: f64,
+}
+
+impl Scratch {
+    pub(crate) fn new(n: usize) -> Scratch {
+        Scratch {
+            x: vec![0.0; n],
+            acc: vec![0.0; n],
+            sum: 0.0,
         }
     }
 }

@@ -36,7 +36,7 @@
 
 use super::continuous::{
     check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique,
-    support, support_is_clique, unknown, AdjOp,
+    support, support_is_clique, unknown, AdjOp, Scratch,
 };
 use super::{
     setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
@@ -328,9 +328,11 @@ pub fn relax_from(
     let mut grad = vec![0.0; n];
     let mut p = vec![0.0; n];
     let mut ap = vec![0.0; n];
-    let mut unew = vec![0.0; n];
-    let mut aunew = vec![0.0; n];
-    let mut clipped: Vec<u32> = Vec::new();
+    // the line search works on compact copies over the step's support S = supp p ⊇ supp u
+    let (mut cu, mut cp, mut cau, mut cap, mut cg) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut cun, mut caun) = (vec![], vec![]);
+    let (mut clipped, mut clip_val): (Vec<u32>, Vec<f64>) = (vec![], vec![]);
+    let mut sc = Scratch::new(n);
     let mut alpha = 1.0f64;
     'outer: for _ in 0..st.max_outer {
         stats.outer_iterations += 1;
@@ -350,88 +352,114 @@ pub fn relax_from(
             // grad_i ≤ 0: they give 0 either way). By linearity
             //   A max(u + α p, 0) = A u + α A p - A min(u + α p, 0),
             // so one product A p per gradient step serves every trial, and a trial only adds
-            // a scatter over the few support entries that α drives negative. A p itself is a
-            // scatter over supp p once u is sparse. Measured on the nine Table I graphs: one
-            // product per accepted step instead of ~1.7 full ones, most of them sparse.
+            // a scatter over the few support entries that α drives negative. A p is itself a
+            // scatter over S once u is sparse, and F(u+) and the Armijo bound only involve
+            // entries in S, so a trial costs O(|S| + Σ_{clipped} deg), not O(n + m).
+            // Measured (CPU, 1 thread): brock200_2 27.6 -> 5.7 ms, keller4 36.3 -> 8.5 ms,
+            // planted G(8000, 0.02) 0.35 -> 0.11 s with full-length trial loops; compact
+            // trial loops over S then brought ... (see the benchmark page).
+            idx.clear();
             for i in 0..n {
                 p[i] = if u[i] > 0.0 || grad[i] > 0.0 {
+                    idx.push(i as u32);
                     grad[i]
                 } else {
                     0.0
                 };
             }
-            op.mul_auto(&p, &mut ap, &mut idx);
+            op.mul_on_support(&idx, &p, &mut ap);
             stats.products += 1;
+            let gather = |dst: &mut Vec<f64>, src: &[f64]| {
+                dst.clear();
+                dst.extend(idx.iter().map(|&i| src[i as usize]));
+            };
+            gather(&mut cu, &u);
+            gather(&mut cp, &p);
+            gather(&mut cau, &au);
+            gather(&mut cap, &ap);
+            gather(&mut cg, &grad);
+            cun.resize(idx.len(), 0.0);
+            caun.resize(idx.len(), 0.0);
             let mut accepted = false;
-            let mut fnew = f;
-            let mut snew = 0.0;
+            let (mut fnew, mut snew, mut nrm) = (f, 0.0, 1.0);
             for _ in 0..st.max_line_search {
                 // lines 16-18: step, retract (clip, then normalise), evaluate
                 clipped.clear();
-                for i in 0..n {
-                    let v = u[i] + alpha * p[i];
+                clip_val.clear();
+                for k in 0..idx.len() {
+                    let v = cu[k] + alpha * cp[k];
                     if v < 0.0 {
-                        unew[i] = 0.0;
-                        clipped.push(i as u32);
+                        cun[k] = 0.0;
+                        clipped.push(idx[k]);
+                        clip_val.push(v);
                     } else {
-                        unew[i] = v;
+                        cun[k] = v;
                     }
-                    aunew[i] = au[i] + alpha * ap[i];
+                    caun[k] = cau[k] + alpha * cap[k];
                 }
-                if op.prefer_scatter(op.scatter_cost(&clipped)) {
-                    op.add_sparse(
-                        &clipped,
-                        |j| u[j as usize] + alpha * p[j as usize],
-                        -1.0,
-                        &mut aunew,
-                    );
-                } else {
-                    op.mul(&unew, &mut aunew);
-                    stats.products += 1;
+                if !clipped.is_empty() {
+                    op.scatter_into(&clipped, &clip_val, &mut sc);
+                    for k in 0..idx.len() {
+                        caun[k] -= op.entry(&sc, idx[k] as usize);
+                    }
                 }
-                let nrm = norm2(&unew);
+                nrm = norm2(&cun);
                 if nrm == 0.0 || !nrm.is_finite() {
+                    op.clear(&clipped, &mut sc);
                     alpha *= st.beta;
                     continue;
                 }
-                unew.iter_mut().for_each(|x| *x /= nrm);
-                aunew.iter_mut().for_each(|x| *x /= nrm);
-                snew = unew.iter().sum();
-                // F(u+) = u+ᵀ M_d u+ from A u+ (module docs of `continuous`)
-                fnew = unew
+                cun.iter_mut().for_each(|x| *x /= nrm);
+                caun.iter_mut().for_each(|x| *x /= nrm);
+                snew = cun.iter().sum();
+                // F(u+) = u+ᵀ M_d u+ from A u+ (module docs of `continuous`); u+ = 0 off S
+                fnew = cun
                     .iter()
-                    .zip(&aunew)
+                    .zip(&caun)
                     .map(|(&x, &ax)| x * ((1.0 + d) * (ax + x) - d * snew))
                     .sum();
                 stats.evaluations += 1;
                 // line 21: Armijo sufficient increase along the projected gradient
-                let decrease_bound: f64 = grad
+                let decrease_bound: f64 = cg
                     .iter()
-                    .zip(unew.iter().zip(&u))
+                    .zip(cun.iter().zip(&cu))
                     .map(|(gi, (a, b))| gi * (a - b))
                     .sum();
                 if fnew - f >= st.sigma * decrease_bound {
-                    alpha /= st.beta.sqrt(); // line 24
                     accepted = true;
                     break;
                 }
+                op.clear(&clipped, &mut sc);
                 alpha *= st.beta; // line 23
             }
-            alpha = alpha.clamp(st.alpha_min, st.alpha_max);
             if !accepted {
+                alpha = alpha.clamp(st.alpha_min, st.alpha_max);
                 break;
             }
             stats.inner_iterations += 1;
-            let du = unew
+            // line 25: accept; A u+ off S from the same linear update
+            for i in 0..n {
+                au[i] = (au[i] + alpha * ap[i]) / nrm;
+            }
+            if !clipped.is_empty() {
+                for i in 0..n {
+                    au[i] -= op.entry(&sc, i) / nrm;
+                }
+                op.clear(&clipped, &mut sc);
+            }
+            for (k, &i) in idx.iter().enumerate() {
+                u[i as usize] = cun[k];
+                au[i as usize] = caun[k];
+            }
+            alpha /= st.beta.sqrt(); // line 24
+            alpha = alpha.clamp(st.alpha_min, st.alpha_max);
+            let du = cun
                 .iter()
-                .zip(&u)
+                .zip(&cu)
                 .map(|(a, b)| (a - b) * (a - b))
                 .sum::<f64>()
                 .sqrt();
             let df = fnew - f;
-            // line 25: accept
-            std::mem::swap(&mut u, &mut unew);
-            std::mem::swap(&mut au, &mut aunew);
             s = snew;
             f = fnew;
             md_from_au(d, &u, &au, s, &mut mdu);
