@@ -191,6 +191,18 @@ fn planted() {
         last = Some(r);
     }
     let r = last.unwrap();
+    let (_, _, _, st) = clipper_plus(&g, &ClipperPlusSettings::default(), &Control::unlimited());
+    for (i, rs) in st.relax.iter().enumerate() {
+        println!(
+            "relaxation {i} on n = {}: outer {}, inner {}, evaluations {}, products {}, support {}",
+            st.pruned_n,
+            rs.outer_iterations,
+            rs.inner_iterations,
+            rs.evaluations,
+            rs.products,
+            rs.support_size
+        );
+    }
     let mut pl = planted.to_vec();
     pl.sort_unstable();
     println!(

@@ -21,7 +21,11 @@
 //! start ends at the greedy size (15) while the all-ones start finds 16. The price: when the
 //! greedy clique is already maximum but not certified (e.g. the planted 30-clique in
 //! G(8000, 0.02)), the restart runs in vain and roughly doubles the time; set `restarts = 0`
-//! for the plain algorithm.
+//! for the plain algorithm. No restart follows a run that ended on the greedy clique itself
+//! (the same vertex set): it started with zero weight on C and still converged onto C, so the
+//! all-ones start, which only adds weight on C, is drawn there too. This is what happens on the
+//! planted 30-clique (G(8000, 0.02)), where the restart halved the speed in vain; on the Table I
+//! graphs every first run ends on a different clique, so their restarts are kept.
 
 use super::bounds::coloring_bound;
 use super::continuous::unknown;
@@ -182,12 +186,18 @@ pub fn clipper_plus(
         .iter()
         .map(|&v| if in_greedy[v as usize] { 0.0 } else { 1.0 })
         .collect();
+    let mut greedy_sorted = greedy.clone();
+    greedy_sorted.sort_unstable();
     let mut best = greedy;
     let mut rs = settings.relax.clone();
     let ones = vec![1.0; keep.len()];
+    let mut back_on_greedy = false;
     for r in 0..=settings.restarts {
-        // restarts only while the relaxation has not improved on the greedy clique
-        if best.len() >= ub || (r > 0 && (best.len() > k || control.should_stop())) {
+        // restarts only while the relaxation has not improved on the greedy clique, and not
+        // after a run that converged onto the greedy clique itself (module docs)
+        if best.len() >= ub
+            || (r > 0 && (best.len() > k || back_on_greedy || control.should_stop()))
+        {
             break;
         }
         rs.seed = settings.relax.seed.wrapping_add(r as u64);
@@ -195,6 +205,9 @@ pub fn clipper_plus(
         let start = if r == 0 { &u0 } else { &ones };
         let (c, st) = relax_from(&sub, start, &rs, control); // line 10
         stats.relax.push(st);
+        let mut found: Vec<u32> = c.iter().map(|&i| keep[i as usize]).collect();
+        found.sort_unstable();
+        back_on_greedy = found == greedy_sorted;
         if c.len() > best.len() {
             best = c.iter().map(|&i| keep[i as usize]).collect(); // line 11
         }
