@@ -115,11 +115,19 @@ fn cplus(dir: &std::path::Path) {
         .ok()
         .and_then(|r| r.parse().ok())
         .unwrap_or(21);
-    println!("| graph | target | size | optimal | CPU median ms | of which cores+greedy | wall median ms | runs | inner | evals | products |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| graph | target | size | optimal | CPU median ms | of which cores+greedy | wall median ms | runs | inner | evals | products | outer |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut graphs: Vec<(&str, usize)> = TABLE_I.to_vec();
     graphs.push(("hamming8-4", 16));
-    let settings = ClipperPlusSettings::default();
+    // TOL_U / TOL_F override the inner-loop tolerances (ablation of the reference defaults)
+    let mut settings = ClipperPlusSettings::default();
+    let env_f64 = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(t) = env_f64("TOL_U") {
+        settings.relax.tol_u = t;
+    }
+    if let Some(t) = env_f64("TOL_F") {
+        settings.relax.tol_f = t;
+    }
     for (name, target) in graphs {
         let g = read_clq(&dir.join(format!("{name}.clq")));
         let mut cpu = vec![];
@@ -141,7 +149,7 @@ fn cplus(dir: &std::path::Path) {
         }
         let (c, optimal, _, st) = last.unwrap();
         println!(
-            "| {name} | {target} | {}{} | {optimal} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} |",
+            "| {name} | {target} | {}{} | {optimal} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {} |",
             c.len(),
             if c.len() < target { " (BELOW)" } else { "" },
             median(cpu),
@@ -151,6 +159,7 @@ fn cplus(dir: &std::path::Path) {
             st.relax.iter().map(|r| r.inner_iterations).sum::<u64>(),
             st.relax.iter().map(|r| r.evaluations).sum::<u64>(),
             st.relax.iter().map(|r| r.products).sum::<u64>(),
+            st.relax.iter().map(|r| r.outer_iterations).sum::<u64>(),
         );
     }
 }
