@@ -4,8 +4,13 @@
 //! ascent with Armijo backtracking, inside a homotopy that raises the penalty `d` on
 //! non-edges until the support of `u` is a clique. `M_d` is never formed; see
 //! [`continuous`](super::continuous) for the identity
-//! `M_d u = (1 + d)(A u + u) - d (1ᵀu) 1`, so each objective/gradient evaluation is one sparse
-//! product, O(n + m) time, and the solver holds O(n) vectors besides the graph.
+//! `M_d u = (1 + d)(A u + u) - d (1ᵀu) 1`, and the solver holds O(n) vectors besides the graph.
+//!
+//! Cost: one product `A p` per gradient step, for the step direction `p` (a scatter over
+//! `supp p` once the iterate is sparse, O(n + Σ_{j ∈ supp p} deg j), else a full O(n + m)
+//! gather). Line-search trials reuse it by linearity and cost O(|supp p|) plus a scatter over
+//! the entries they clip; see the comments in [`relax_from`]. `A u` is carried along and
+//! recomputed exactly once per `d`.
 //!
 //! Details the paper leaves open, and how they are settled here (following the authors'
 //! released C++ implementation where it exists):
@@ -243,7 +248,7 @@ pub struct RelaxStats {
     pub outer_iterations: u64,
     /// Accepted gradient steps, over all outer iterations.
     pub inner_iterations: u64,
-    /// Objective evaluations in line searches (each O(n) given the step's product).
+    /// Objective evaluations in line searches (each O(|supp p|) given the step's product).
     pub evaluations: u64,
     /// Products `A x` computed, full or over a sparse support.
     pub products: u64,
@@ -268,7 +273,8 @@ pub struct RelaxStats {
 /// If `initial.len() != g.n()` (a programming error).
 ///
 /// # Complexity
-/// O(n + m) per objective evaluation; O(n + m) memory.
+/// O(n + m) per gradient step (O(n + Σ_{j ∈ supp p} deg j) once `u` is sparse), O(|supp p|)
+/// plus a scatter over clipped entries per line-search trial; O(n + m) memory.
 ///
 /// # Example
 /// ```
@@ -355,9 +361,10 @@ pub fn relax_from(
             // a scatter over the few support entries that α drives negative. A p is itself a
             // scatter over S once u is sparse, and F(u+) and the Armijo bound only involve
             // entries in S, so a trial costs O(|S| + Σ_{clipped} deg), not O(n + m).
-            // Measured (CPU, 1 thread): brock200_2 27.6 -> 5.7 ms, keller4 36.3 -> 8.5 ms,
-            // planted G(8000, 0.02) 0.35 -> 0.11 s with full-length trial loops; compact
-            // trial loops over S then brought ... (see the benchmark page).
+            // Measured (median thread CPU time of CLIPPER+, `heuristics_bench -- cplus`):
+            // with full-length trial loops brock200_2 27.6 -> 5.7 ms, keller4 36.3 -> 8.5 ms,
+            // p_hat300-2 36.1 -> 9.5 ms, planted G(8000, 0.02) 0.35 -> 0.11 s; the compact
+            // trial loops over S then gave brock200_2 4.1, keller4 6.7, p_hat300-2 8.4 ms.
             idx.clear();
             for i in 0..n {
                 p[i] = if u[i] > 0.0 || grad[i] > 0.0 {
