@@ -483,6 +483,55 @@ mod tests {
     }
 
     #[test]
+    fn gather_scatter_and_entry_kernels_agree() {
+        // a 0.8-dense graph, so AdjOp::new picks the complement; check both variants
+        let n = 23u32;
+        let mut rng = SplitMix64::new(9);
+        let edges: Vec<(u32, u32)> = (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .filter(|_| rng.next_f64() < 0.8)
+            .collect();
+        let g = Graph::from_edges(n as usize, edges).unwrap();
+        assert!(matches!(AdjOp::new(&g), AdjOp::Complement(_)));
+        let mut rng = SplitMix64::new(3);
+        let x: Vec<f64> = (0..n)
+            .map(|_| {
+                let r = rng.next_f64();
+                if r < 0.6 {
+                    0.0
+                } else {
+                    r - 0.8
+                }
+            })
+            .collect();
+        let mut reference = vec![0.0; n as usize];
+        g.adj_mul(&x, &mut reference);
+        for op in [AdjOp::Direct(&g), AdjOp::Complement(g.complement())] {
+            let mut y = vec![0.0; n as usize];
+            op.mul(&x, &mut y);
+            let mut z = vec![1.0; n as usize];
+            let mut idx = vec![];
+            op.mul_sparse(
+                &{ (0..n).filter(|&j| x[j as usize] != 0.0).collect::<Vec<_>>() },
+                &x,
+                &mut z,
+            );
+            let mut w = vec![0.0; n as usize];
+            op.mul_auto(&x, &mut w, &mut idx);
+            let vals: Vec<f64> = idx.iter().map(|&j| x[j as usize]).collect();
+            let mut sc = Scratch::new(n as usize);
+            op.scatter_into(&idx, &vals, &mut sc);
+            for i in 0..n as usize {
+                for got in [y[i], z[i], w[i], op.entry(&sc, i)] {
+                    assert!((got - reference[i]).abs() < 1e-12);
+                }
+            }
+            op.clear(&idx, &mut sc);
+            assert!(sc.x.iter().chain(&sc.acc).all(|&v| v == 0.0) && sc.sum == 0.0);
+        }
+    }
+
+    #[test]
     fn rounding_repairs_a_non_clique() {
         // path 0-1-2: support {0,1,2} is not a clique; rounding keeps the heaviest edge.
         let g = Graph::from_edges(3, [(0, 1), (1, 2)]).unwrap();
