@@ -28,12 +28,16 @@ use crate::graph::Graph;
 ///
 /// Two kernels: a row-wise gather over the whole stored graph ([`AdjOp::mul`]) and a scatter
 /// over the support of a sparse `x` ([`AdjOp::mul_sparse`], O(n + Σ_{j ∈ supp x} deg j)).
-/// [`AdjOp::mul_auto`] picks the cheaper from the support's degree sum.
+/// [`AdjOp::mul_auto`] picks the cheaper from the support's degree sum. The relaxation also
+/// uses a dense variant for small graphs of middling density ([`AdjOp::new_dense`]).
 pub(crate) enum AdjOp<'a> {
     /// Multiply by `A` directly.
     Direct(&'a Graph),
     /// Multiply through the complement.
     Complement(Graph),
+    /// Multiply by a dense row-major 0/1 copy of `A` (`n` rows of `n`); see
+    /// [`AdjOp::new_dense`].
+    Dense(usize, Vec<f64>),
 }
 
 /// A scatter touches each stored neighbour of the support once, as the gather touches each
@@ -52,16 +56,46 @@ impl<'a> AdjOp<'a> {
         }
     }
 
-    /// The graph whose adjacency lists are walked.
+    /// Like [`AdjOp::new`], but a small graph of middling density (`n ≤ DENSE_MAX_N`, at
+    /// least a third of all pairs adjacent, not dense enough for the complement) gets a dense
+    /// 0/1 copy of `A`: its products are straight-line SIMD loops over `n²` entries instead of
+    /// an indexed gather over `2m ≥ n²/3`, and its memory, 8n² ≤ 12·(2m) bytes, stays O(m).
+    /// Measured (CLIPPER+ median thread CPU time, with the α rule of `relax`): keller4
+    /// 6.8 -> 5.5 ms, brock200_4 5.4 -> 4.4, brock200_2 4.1 -> 3.7, hamming8-4 3.3 -> 2.9.
+    pub(crate) fn new_dense(g: &'a Graph) -> AdjOp<'a> {
+        let n = g.n();
+        match AdjOp::new(g) {
+            AdjOp::Direct(g) if n <= DENSE_MAX_N && 3 * 2 * g.m() >= n * n => {
+                let mut a = vec![0.0; n * n];
+                for v in 0..n {
+                    for &w in g.neighbors(v as u32) {
+                        a[v * n + w as usize] = 1.0;
+                    }
+                }
+                AdjOp::Dense(n, a)
+            }
+            op => op,
+        }
+    }
+
+    /// The graph whose adjacency lists are walked (not called for `Dense`).
     fn stored(&self) -> &Graph {
         match self {
             AdjOp::Direct(g) => g,
             AdjOp::Complement(c) => c,
+            AdjOp::Dense(..) => unreachable!("dense operator has no adjacency lists"),
         }
     }
 
     /// `y = A x` (full gather, O(n + m)).
     pub(crate) fn mul(&self, x: &[f64], y: &mut [f64]) {
+        if let AdjOp::Dense(n, a) = self {
+            assert!(x.len() == *n && y.len() == *n);
+            for (row, out) in a.chunks_exact(*n).zip(y.iter_mut()) {
+                *out = dense_dot(row, x);
+            }
+            return;
+        }
         let g = self.stored();
         assert_eq!(x.len(), g.n());
         assert_eq!(y.len(), g.n());
@@ -85,6 +119,15 @@ impl<'a> AdjOp<'a> {
     /// `y += c A x` for the vector `x` with entries `val(j)` on `idx` and zero elsewhere
     /// (scatter, O(Σ_{j ∈ idx} deg j), plus O(n) through the complement).
     pub(crate) fn add_sparse(&self, idx: &[u32], val: impl Fn(u32) -> f64, c: f64, y: &mut [f64]) {
+        if let AdjOp::Dense(n, a) = self {
+            // A is symmetric: column j is row j
+            for &j in idx {
+                let xj = c * val(j);
+                let row = &a[j as usize * n..(j as usize + 1) * n];
+                y.iter_mut().zip(row).for_each(|(yi, &aij)| *yi += xj * aij);
+            }
+            return;
+        }
         let g = self.stored();
         match self {
             AdjOp::Direct(_) => {
@@ -108,17 +151,25 @@ impl<'a> AdjOp<'a> {
                 }
                 y.iter_mut().for_each(|v| *v += s);
             }
+            AdjOp::Dense(..) => unreachable!(),
         }
     }
 
     /// Stored entries a scatter over `idx` walks.
     pub(crate) fn scatter_cost(&self, idx: &[u32]) -> usize {
+        if let AdjOp::Dense(n, _) = self {
+            return idx.len() * n;
+        }
         let g = self.stored();
         idx.iter().map(|&j| g.degree(j)).sum()
     }
 
     /// Whether a scatter over a support with `cost` stored entries beats the full gather.
     pub(crate) fn prefer_scatter(&self, cost: usize) -> bool {
+        if let AdjOp::Dense(n, _) = self {
+            // row axpys and row dots run at the same speed: scatter while |supp| < n
+            return cost < n * n;
+        }
         let g = self.stored();
         cost * SCATTER_FACTOR < 2 * g.m() + g.n()
     }
@@ -147,6 +198,13 @@ impl<'a> AdjOp<'a> {
     /// [`AdjOp::entry`] returns `(A x)_i` in O(1); O(Σ_{j ∈ idx} deg j). `sc` must be clear
     /// ([`AdjOp::clear`] undoes this call).
     pub(crate) fn scatter_into(&self, idx: &[u32], vals: &[f64], sc: &mut Scratch) {
+        if let AdjOp::Dense(..) = self {
+            for (&j, &xj) in idx.iter().zip(vals) {
+                sc.x[j as usize] = xj;
+            }
+            self.add_sparse(idx, |j| sc.x[j as usize], 1.0, &mut sc.acc);
+            return;
+        }
         let g = self.stored();
         sc.sum = 0.0;
         for (&j, &xj) in idx.iter().zip(vals) {
@@ -162,13 +220,20 @@ impl<'a> AdjOp<'a> {
     #[inline]
     pub(crate) fn entry(&self, sc: &Scratch, i: usize) -> f64 {
         match self {
-            AdjOp::Direct(_) => sc.acc[i],
+            AdjOp::Direct(_) | AdjOp::Dense(..) => sc.acc[i],
             AdjOp::Complement(_) => sc.sum - sc.x[i] - sc.acc[i],
         }
     }
 
     /// Zeroes what [`AdjOp::scatter_into`] wrote for the same `idx`.
     pub(crate) fn clear(&self, idx: &[u32], sc: &mut Scratch) {
+        if let AdjOp::Dense(..) = self {
+            if !idx.is_empty() {
+                idx.iter().for_each(|&j| sc.x[j as usize] = 0.0);
+                sc.acc.iter_mut().for_each(|v| *v = 0.0);
+            }
+            return;
+        }
         let g = self.stored();
         for &j in idx {
             sc.x[j as usize] = 0.0;
@@ -196,6 +261,27 @@ impl Scratch {
             sum: 0.0,
         }
     }
+}
+
+/// Largest `n` given a dense operator by [`AdjOp::new_dense`] (8 MB of matrix at most).
+const DENSE_MAX_N: usize = 1024;
+
+/// `Σ_k a_k x_k` with eight independent accumulators (vectorised by the compiler).
+#[inline]
+fn dense_dot(a: &[f64], x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ac, xc) = (a.chunks_exact(8), x.chunks_exact(8));
+    let (ar, xr) = (ac.remainder(), xc.remainder());
+    for (ca, cx) in ac.zip(xc) {
+        for k in 0..8 {
+            acc[k] += ca[k] * cx[k];
+        }
+    }
+    let mut t = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    for (&ak, &xk) in ar.iter().zip(xr) {
+        t += ak * xk;
+    }
+    t
 }
 
 /// `Σ_{w ∈ row} x_w` with four independent accumulators: a single running sum is one
@@ -506,7 +592,18 @@ mod tests {
             .collect();
         let mut reference = vec![0.0; n as usize];
         g.adj_mul(&x, &mut reference);
-        for op in [AdjOp::Direct(&g), AdjOp::Complement(g.complement())] {
+        let mut dense = vec![0.0; (n * n) as usize];
+        for v in 0..n {
+            for &w in g.neighbors(v) {
+                dense[(v * n + w) as usize] = 1.0;
+            }
+        }
+        let ops = [
+            AdjOp::Direct(&g),
+            AdjOp::Complement(g.complement()),
+            AdjOp::Dense(n as usize, dense),
+        ];
+        for op in ops {
             let mut y = vec![0.0; n as usize];
             op.mul(&x, &mut y);
             let mut z = vec![1.0; n as usize];

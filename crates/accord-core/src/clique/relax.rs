@@ -21,7 +21,8 @@
 //!   outer loops, multiplied by `β` on an Armijo failure and divided by `√β` on success
 //!   (lines 23–24), and clamped to `[alpha_min, alpha_max]` after each line search.
 //! - A line search that fails `max_line_search` times ends the inner loop without moving (the
-//!   iterate is stationary to the line search's resolution at this `d`).
+//!   iterate is stationary to the line search's resolution at this `d`), and `α` goes back to
+//!   its value before that search.
 //! - Start (line 6): `max(ū, 0)` is perturbed multiplicatively by `1 + perturbation · r_i`,
 //!   `r_i` uniform in `[-1, 1)` drawn from `seed`, then normalised, then one power step
 //!   `u ← M u / ‖M u‖` as in the reference code. The perturbation breaks the symmetry of
@@ -311,7 +312,7 @@ pub fn relax_from(
         u0.iter_mut().for_each(|x| *x = 1.0);
     }
     perturb(&mut u0, st.perturbation, st.seed);
-    let op = AdjOp::new(g);
+    let op = AdjOp::new_dense(g);
     let mut u = vec![0.0; n];
     op.mul(&u0, &mut u);
     u.iter_mut().zip(&u0).for_each(|(x, &y)| *x += y); // M u0 = A u0 + u0
@@ -388,6 +389,7 @@ pub fn relax_from(
             cun.resize(idx.len(), 0.0);
             caun.resize(idx.len(), 0.0);
             let mut accepted = false;
+            let alpha_before = alpha;
             let (mut fnew, mut snew, mut nrm) = (f, 0.0, 1.0);
             for _ in 0..st.max_line_search {
                 // lines 16-18: step, retract (clip, then normalise), evaluate
@@ -440,7 +442,11 @@ pub fn relax_from(
                 alpha *= st.beta; // line 23
             }
             if !accepted {
-                alpha = alpha.clamp(st.alpha_min, st.alpha_max);
+                // A failed search says u is stationary at this d, not that α is too large
+                // for the next d: keep the step size it started from. (Shrinking it by β^20
+                // and clamping left α at alpha_min, where rounding fails every later search:
+                // p_hat300-2 then ran all 1000 d increases, 20 evaluations each.)
+                alpha = alpha_before;
                 break;
             }
             stats.inner_iterations += 1;
