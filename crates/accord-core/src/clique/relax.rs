@@ -21,8 +21,8 @@
 //!   outer loops, multiplied by `β` on an Armijo failure and divided by `√β` on success
 //!   (lines 23–24), and clamped to `[alpha_min, alpha_max]` after each line search.
 //! - A line search that fails `max_line_search` times ends the inner loop without moving (the
-//!   iterate is stationary to the line search's resolution at this `d`), and `α` goes back to
-//!   its value before that search.
+//!   iterate is stationary to the line search's resolution at this `d`), and the next `d`
+//!   starts again from `α = 1` (clamped).
 //! - Start (line 6): `max(ū, 0)` is perturbed multiplicatively by `1 + perturbation · r_i`,
 //!   `r_i` uniform in `[-1, 1)` drawn from `seed`, then normalised, then one power step
 //!   `u ← M u / ‖M u‖` as in the reference code. The perturbation breaks the symmetry of
@@ -389,7 +389,6 @@ pub fn relax_from(
             cun.resize(idx.len(), 0.0);
             caun.resize(idx.len(), 0.0);
             let mut accepted = false;
-            let alpha_before = alpha;
             let (mut fnew, mut snew, mut nrm) = (f, 0.0, 1.0);
             for _ in 0..st.max_line_search {
                 // lines 16-18: step, retract (clip, then normalise), evaluate
@@ -442,11 +441,13 @@ pub fn relax_from(
                 alpha *= st.beta; // line 23
             }
             if !accepted {
-                // A failed search says u is stationary at this d, not that α is too large
-                // for the next d: keep the step size it started from. (Shrinking it by β^20
-                // and clamping left α at alpha_min, where rounding fails every later search:
-                // p_hat300-2 then ran all 1000 d increases, 20 evaluations each.)
-                alpha = alpha_before;
+                // A failed search says u is stationary at this d, not that α suits the next
+                // d: start that one from α = 1, the value of Alg. 2 line 6. (Leaving α at
+                // β^20 · α, clamped to alpha_min, let rounding fail every later search:
+                // p_hat300-2 ran all 1000 d increases, 20 evaluations each; keeping α from
+                // before the failed search fixed that, and α = 1 also took fewer d increases,
+                // e.g. C250.9 54 -> 25, gen200_p0.9_44 57 -> 21, keller4 68 -> 44.)
+                alpha = 1.0f64.clamp(st.alpha_min, st.alpha_max);
                 break;
             }
             stats.inner_iterations += 1;
