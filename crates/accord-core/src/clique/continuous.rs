@@ -25,12 +25,25 @@ use crate::graph::Graph;
 /// tenth of the edges, so the product is that much cheaper. `Ā` is only built when it has
 /// fewer than half the edges of `A`, so memory stays O(n + m); building it costs
 /// O(n²) = O(n + m + m̄) = O(n + m) in that case.
+///
+/// Two kernels: a row-wise gather over the whole stored graph ([`AdjOp::mul`]) and a scatter
+/// over the support of a sparse `x` ([`AdjOp::mul_sparse`], O(n + Σ_{j ∈ supp x} deg j)).
+/// [`AdjOp::mul_auto`] picks the cheaper from the support's degree sum. The relaxation also
+/// uses a dense variant for small graphs of middling density ([`AdjOp::new_dense`]).
 pub(crate) enum AdjOp<'a> {
     /// Multiply by `A` directly.
     Direct(&'a Graph),
     /// Multiply through the complement.
     Complement(Graph),
+    /// Multiply by a dense row-major 0/1 copy of `A` (`n` rows of `n`); see
+    /// [`AdjOp::new_dense`].
+    Dense(usize, Vec<f64>),
 }
+
+/// A scatter touches each stored neighbour of the support once, as the gather touches each
+/// stored entry once, but pays a read-modify-write per entry; it is used when its entry count
+/// is below `1 / SCATTER_FACTOR` of the gather's.
+const SCATTER_FACTOR: usize = 2;
 
 impl<'a> AdjOp<'a> {
     pub(crate) fn new(g: &'a Graph) -> AdjOp<'a> {
@@ -43,19 +56,253 @@ impl<'a> AdjOp<'a> {
         }
     }
 
-    /// `y = A x`.
-    pub(crate) fn mul(&self, x: &[f64], y: &mut [f64]) {
-        match self {
-            AdjOp::Direct(g) => g.adj_mul(x, y),
-            AdjOp::Complement(c) => {
-                c.adj_mul(x, y);
-                let s: f64 = x.iter().sum();
-                for (yi, &xi) in y.iter_mut().zip(x) {
-                    *yi = s - xi - *yi;
+    /// Like [`AdjOp::new`], but a small graph of middling density (`n ≤ DENSE_MAX_N`, at
+    /// least a third of all pairs adjacent, not dense enough for the complement) gets a dense
+    /// 0/1 copy of `A`: its products are straight-line SIMD loops over `n²` entries instead of
+    /// an indexed gather over `2m ≥ n²/3`, and its memory, 8n² ≤ 12·(2m) bytes, stays O(m).
+    /// Measured (CLIPPER+ median thread CPU time, with the α rule of `relax`): keller4
+    /// 6.8 -> 5.5 ms, brock200_4 5.4 -> 4.4, brock200_2 4.1 -> 3.7, hamming8-4 3.3 -> 2.9.
+    pub(crate) fn new_dense(g: &'a Graph) -> AdjOp<'a> {
+        let n = g.n();
+        match AdjOp::new(g) {
+            AdjOp::Direct(g) if n <= DENSE_MAX_N && 3 * 2 * g.m() >= n * n => {
+                let mut a = vec![0.0; n * n];
+                for v in 0..n {
+                    for &w in g.neighbors(v as u32) {
+                        a[v * n + w as usize] = 1.0;
+                    }
                 }
+                AdjOp::Dense(n, a)
+            }
+            op => op,
+        }
+    }
+
+    /// The graph whose adjacency lists are walked (not called for `Dense`).
+    fn stored(&self) -> &Graph {
+        match self {
+            AdjOp::Direct(g) => g,
+            AdjOp::Complement(c) => c,
+            AdjOp::Dense(..) => unreachable!("dense operator has no adjacency lists"),
+        }
+    }
+
+    /// `y = A x` (full gather, O(n + m)).
+    pub(crate) fn mul(&self, x: &[f64], y: &mut [f64]) {
+        if let AdjOp::Dense(n, a) = self {
+            assert!(x.len() == *n && y.len() == *n);
+            for (row, out) in a.chunks_exact(*n).zip(y.iter_mut()) {
+                *out = dense_dot(row, x);
+            }
+            return;
+        }
+        let g = self.stored();
+        assert_eq!(x.len(), g.n());
+        assert_eq!(y.len(), g.n());
+        for (v, out) in y.iter_mut().enumerate() {
+            *out = row_sum(g.neighbors(v as u32), x);
+        }
+        if let AdjOp::Complement(_) = self {
+            let s: f64 = x.iter().sum();
+            for (yi, &xi) in y.iter_mut().zip(x) {
+                *yi = s - xi - *yi;
             }
         }
     }
+
+    /// `y = A x` for `x` zero outside `idx` (scatter, O(n + Σ_{j ∈ idx} deg j)).
+    pub(crate) fn mul_sparse(&self, idx: &[u32], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        self.add_sparse(idx, |j| x[j as usize], 1.0, y);
+    }
+
+    /// `y += c A x` for the vector `x` with entries `val(j)` on `idx` and zero elsewhere
+    /// (scatter, O(Σ_{j ∈ idx} deg j), plus O(n) through the complement).
+    pub(crate) fn add_sparse(&self, idx: &[u32], val: impl Fn(u32) -> f64, c: f64, y: &mut [f64]) {
+        if let AdjOp::Dense(n, a) = self {
+            // A is symmetric: column j is row j
+            for &j in idx {
+                let xj = c * val(j);
+                let row = &a[j as usize * n..(j as usize + 1) * n];
+                y.iter_mut().zip(row).for_each(|(yi, &aij)| *yi += xj * aij);
+            }
+            return;
+        }
+        let g = self.stored();
+        match self {
+            AdjOp::Direct(_) => {
+                for &j in idx {
+                    let xj = c * val(j);
+                    for &w in g.neighbors(j) {
+                        y[w as usize] += xj;
+                    }
+                }
+            }
+            AdjOp::Complement(_) => {
+                // A x = (1ᵀx) 1 - x - Ā x
+                let mut s = 0.0;
+                for &j in idx {
+                    let xj = c * val(j);
+                    s += xj;
+                    y[j as usize] -= xj;
+                    for &w in g.neighbors(j) {
+                        y[w as usize] -= xj;
+                    }
+                }
+                y.iter_mut().for_each(|v| *v += s);
+            }
+            AdjOp::Dense(..) => unreachable!(),
+        }
+    }
+
+    /// Stored entries a scatter over `idx` walks.
+    pub(crate) fn scatter_cost(&self, idx: &[u32]) -> usize {
+        if let AdjOp::Dense(n, _) = self {
+            return idx.len() * n;
+        }
+        let g = self.stored();
+        idx.iter().map(|&j| g.degree(j)).sum()
+    }
+
+    /// Whether a scatter over a support with `cost` stored entries beats the full gather.
+    pub(crate) fn prefer_scatter(&self, cost: usize) -> bool {
+        if let AdjOp::Dense(n, _) = self {
+            // row axpys and row dots run at the same speed: scatter while |supp| < n
+            return cost < n * n;
+        }
+        let g = self.stored();
+        cost * SCATTER_FACTOR < 2 * g.m() + g.n()
+    }
+
+    /// `y = A x` by the cheaper kernel; `idx` is scratch (left holding `supp x`).
+    /// Returns whether the scatter was used.
+    pub(crate) fn mul_auto(&self, x: &[f64], y: &mut [f64], idx: &mut Vec<u32>) -> bool {
+        idx.clear();
+        idx.extend((0..x.len() as u32).filter(|&j| x[j as usize] != 0.0));
+        self.mul_on_support(idx, x, y)
+    }
+
+    /// `y = A x` by the cheaper kernel for `x` zero outside `idx`. Returns whether the
+    /// scatter was used.
+    pub(crate) fn mul_on_support(&self, idx: &[u32], x: &[f64], y: &mut [f64]) -> bool {
+        if self.prefer_scatter(self.scatter_cost(idx)) {
+            self.mul_sparse(idx, x, y);
+            true
+        } else {
+            self.mul(x, y);
+            false
+        }
+    }
+
+    /// Loads `x` (values `vals` on `idx`, zero elsewhere) into `sc` so that
+    /// [`AdjOp::entry`] returns `(A x)_i` in O(1); O(Σ_{j ∈ idx} deg j). `sc` must be clear
+    /// ([`AdjOp::clear`] undoes this call).
+    pub(crate) fn scatter_into(&self, idx: &[u32], vals: &[f64], sc: &mut Scratch) {
+        if let AdjOp::Dense(..) = self {
+            for (&j, &xj) in idx.iter().zip(vals) {
+                sc.x[j as usize] = xj;
+            }
+            self.add_sparse(idx, |j| sc.x[j as usize], 1.0, &mut sc.acc);
+            return;
+        }
+        let g = self.stored();
+        sc.sum = 0.0;
+        for (&j, &xj) in idx.iter().zip(vals) {
+            sc.x[j as usize] = xj;
+            sc.sum += xj;
+            for &w in g.neighbors(j) {
+                sc.acc[w as usize] += xj;
+            }
+        }
+    }
+
+    /// `(A x)_i` for the `x` loaded by [`AdjOp::scatter_into`].
+    #[inline]
+    pub(crate) fn entry(&self, sc: &Scratch, i: usize) -> f64 {
+        match self {
+            AdjOp::Direct(_) | AdjOp::Dense(..) => sc.acc[i],
+            AdjOp::Complement(_) => sc.sum - sc.x[i] - sc.acc[i],
+        }
+    }
+
+    /// Zeroes what [`AdjOp::scatter_into`] wrote for the same `idx`.
+    pub(crate) fn clear(&self, idx: &[u32], sc: &mut Scratch) {
+        if let AdjOp::Dense(..) = self {
+            if !idx.is_empty() {
+                idx.iter().for_each(|&j| sc.x[j as usize] = 0.0);
+                sc.acc.iter_mut().for_each(|v| *v = 0.0);
+            }
+            return;
+        }
+        let g = self.stored();
+        for &j in idx {
+            sc.x[j as usize] = 0.0;
+            for &w in g.neighbors(j) {
+                sc.acc[w as usize] = 0.0;
+            }
+        }
+        sc.sum = 0.0;
+    }
+}
+
+/// Two zeroed length-`n` vectors for [`AdjOp::scatter_into`]: a sparse `x` and its scattered
+/// neighbour sums.
+pub(crate) struct Scratch {
+    x: Vec<f64>,
+    acc: Vec<f64>,
+    sum: f64,
+}
+
+impl Scratch {
+    pub(crate) fn new(n: usize) -> Scratch {
+        Scratch {
+            x: vec![0.0; n],
+            acc: vec![0.0; n],
+            sum: 0.0,
+        }
+    }
+}
+
+/// Largest `n` given a dense operator by [`AdjOp::new_dense`] (8 MB of matrix at most).
+const DENSE_MAX_N: usize = 1024;
+
+/// `Σ_k a_k x_k` with eight independent accumulators (vectorised by the compiler).
+#[inline]
+fn dense_dot(a: &[f64], x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ac, xc) = (a.chunks_exact(8), x.chunks_exact(8));
+    let (ar, xr) = (ac.remainder(), xc.remainder());
+    for (ca, cx) in ac.zip(xc) {
+        for k in 0..8 {
+            acc[k] += ca[k] * cx[k];
+        }
+    }
+    let mut t = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    for (&ak, &xk) in ar.iter().zip(xr) {
+        t += ak * xk;
+    }
+    t
+}
+
+/// `Σ_{w ∈ row} x_w` with four independent accumulators: a single running sum is one
+/// dependent `addsd` per entry (4-cycle latency), which made the product latency-bound —
+/// the gather ran at ~4 cycles per entry and was ~85% of CLIPPER+'s time on Table I graphs.
+#[inline]
+fn row_sum(row: &[u32], x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let chunks = row.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        acc[0] += x[c[0] as usize];
+        acc[1] += x[c[1] as usize];
+        acc[2] += x[c[2] as usize];
+        acc[3] += x[c[3] as usize];
+    }
+    let mut t = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for &w in rest {
+        t += x[w as usize];
+    }
+    t
 }
 
 /// `out = M_d u` given `au = A u`; returns nothing, `s = 1ᵀu` is passed in.
@@ -318,6 +565,66 @@ mod tests {
             }
             assert!((dense - fast[i]).abs() < 1e-12);
             assert!((mbar - mbar_entry(s, u[i], au[i])).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn gather_scatter_and_entry_kernels_agree() {
+        // a 0.8-dense graph, so AdjOp::new picks the complement; check both variants
+        let n = 23u32;
+        let mut rng = SplitMix64::new(9);
+        let edges: Vec<(u32, u32)> = (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .filter(|_| rng.next_f64() < 0.8)
+            .collect();
+        let g = Graph::from_edges(n as usize, edges).unwrap();
+        assert!(matches!(AdjOp::new(&g), AdjOp::Complement(_)));
+        let mut rng = SplitMix64::new(3);
+        let x: Vec<f64> = (0..n)
+            .map(|_| {
+                let r = rng.next_f64();
+                if r < 0.6 {
+                    0.0
+                } else {
+                    r - 0.8
+                }
+            })
+            .collect();
+        let mut reference = vec![0.0; n as usize];
+        g.adj_mul(&x, &mut reference);
+        let mut dense = vec![0.0; (n * n) as usize];
+        for v in 0..n {
+            for &w in g.neighbors(v) {
+                dense[(v * n + w) as usize] = 1.0;
+            }
+        }
+        let ops = [
+            AdjOp::Direct(&g),
+            AdjOp::Complement(g.complement()),
+            AdjOp::Dense(n as usize, dense),
+        ];
+        for op in ops {
+            let mut y = vec![0.0; n as usize];
+            op.mul(&x, &mut y);
+            let mut z = vec![1.0; n as usize];
+            let mut idx = vec![];
+            op.mul_sparse(
+                &{ (0..n).filter(|&j| x[j as usize] != 0.0).collect::<Vec<_>>() },
+                &x,
+                &mut z,
+            );
+            let mut w = vec![0.0; n as usize];
+            op.mul_auto(&x, &mut w, &mut idx);
+            let vals: Vec<f64> = idx.iter().map(|&j| x[j as usize]).collect();
+            let mut sc = Scratch::new(n as usize);
+            op.scatter_into(&idx, &vals, &mut sc);
+            for i in 0..n as usize {
+                for got in [y[i], z[i], w[i], op.entry(&sc, i)] {
+                    assert!((got - reference[i]).abs() < 1e-12);
+                }
+            }
+            op.clear(&idx, &mut sc);
+            assert!(sc.x.iter().chain(&sc.acc).all(|&v| v == 0.0) && sc.sum == 0.0);
         }
     }
 

@@ -4,8 +4,13 @@
 //! ascent with Armijo backtracking, inside a homotopy that raises the penalty `d` on
 //! non-edges until the support of `u` is a clique. `M_d` is never formed; see
 //! [`continuous`](super::continuous) for the identity
-//! `M_d u = (1 + d)(A u + u) - d (1ᵀu) 1`, so each objective/gradient evaluation is one sparse
-//! product, O(n + m) time, and the solver holds O(n) vectors besides the graph.
+//! `M_d u = (1 + d)(A u + u) - d (1ᵀu) 1`, and the solver holds O(n) vectors besides the graph.
+//!
+//! Cost: one product `A p` per gradient step, for the step direction `p` (a scatter over
+//! `supp p` once the iterate is sparse, O(n + Σ_{j ∈ supp p} deg j), else a full O(n + m)
+//! gather). Line-search trials reuse it by linearity and cost O(|supp p|) plus a scatter over
+//! the entries they clip; see the comments in [`relax_from`]. `A u` is carried along and
+//! recomputed exactly once per `d`.
 //!
 //! Details the paper leaves open, and how they are settled here (following the authors'
 //! released C++ implementation where it exists):
@@ -16,7 +21,8 @@
 //!   outer loops, multiplied by `β` on an Armijo failure and divided by `√β` on success
 //!   (lines 23–24), and clamped to `[alpha_min, alpha_max]` after each line search.
 //! - A line search that fails `max_line_search` times ends the inner loop without moving (the
-//!   iterate is stationary to the line search's resolution at this `d`).
+//!   iterate is stationary to the line search's resolution at this `d`), and the next `d`
+//!   starts again from `α = 1` (clamped).
 //! - Start (line 6): `max(ū, 0)` is perturbed multiplicatively by `1 + perturbation · r_i`,
 //!   `r_i` uniform in `[-1, 1)` drawn from `seed`, then normalised, then one power step
 //!   `u ← M u / ‖M u‖` as in the reference code. The perturbation breaks the symmetry of
@@ -36,7 +42,7 @@
 
 use super::continuous::{
     check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique,
-    support, support_is_clique, unknown, AdjOp,
+    support, support_is_clique, unknown, AdjOp, Scratch,
 };
 use super::{
     setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
@@ -243,8 +249,10 @@ pub struct RelaxStats {
     pub outer_iterations: u64,
     /// Accepted gradient steps, over all outer iterations.
     pub inner_iterations: u64,
-    /// Objective evaluations in line searches (each one sparse product).
+    /// Objective evaluations in line searches (each O(|supp p|) given the step's product).
     pub evaluations: u64,
+    /// Products `A x` computed, full or over a sparse support.
+    pub products: u64,
     /// The final penalty `d`.
     pub final_d: f64,
     /// Size of the thresholded support of the final `u`.
@@ -266,7 +274,8 @@ pub struct RelaxStats {
 /// If `initial.len() != g.n()` (a programming error).
 ///
 /// # Complexity
-/// O(n + m) per objective evaluation; O(n + m) memory.
+/// O(n + m) per gradient step (O(n + Σ_{j ∈ supp p} deg j) once `u` is sparse), O(|supp p|)
+/// plus a scatter over clipped entries per line-search trial; O(n + m) memory.
 ///
 /// # Example
 /// ```
@@ -303,15 +312,17 @@ pub fn relax_from(
         u0.iter_mut().for_each(|x| *x = 1.0);
     }
     perturb(&mut u0, st.perturbation, st.seed);
+    let op = AdjOp::new_dense(g);
     let mut u = vec![0.0; n];
-    g.adj_mul(&u0, &mut u);
+    op.mul(&u0, &mut u);
     u.iter_mut().zip(&u0).for_each(|(x, &y)| *x += y); // M u0 = A u0 + u0
     let nrm = norm2(&u);
     u.iter_mut().for_each(|x| *x /= nrm);
 
-    let op = AdjOp::new(g);
+    let mut idx: Vec<u32> = Vec::with_capacity(n); // support scratch of the sparse products
     let mut au = vec![0.0; n];
     op.mul(&u, &mut au);
+    stats.products += 1;
     let mut s: f64 = u.iter().sum();
     let mut count = vec![0u32; n];
     let mut d = if support_is_clique(g, &u, st.eps, &mut count) {
@@ -322,9 +333,13 @@ pub fn relax_from(
 
     let mut mdu = vec![0.0; n];
     let mut grad = vec![0.0; n];
-    let mut unew = vec![0.0; n];
-    let mut aunew = vec![0.0; n];
-    let mut mdunew = vec![0.0; n];
+    let mut p = vec![0.0; n];
+    let mut ap = vec![0.0; n];
+    // the line search works on compact copies over the step's support S = supp p ⊇ supp u
+    let (mut cu, mut cp, mut cau, mut cap, mut cg) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut cun, mut caun) = (vec![], vec![]);
+    let (mut clipped, mut clip_val): (Vec<u32>, Vec<f64>) = (vec![], vec![]);
+    let mut sc = Scratch::new(n);
     let mut alpha = 1.0f64;
     'outer: for _ in 0..st.max_outer {
         stats.outer_iterations += 1;
@@ -339,62 +354,140 @@ pub fn relax_from(
                 stats.timed_out = true;
                 break 'outer;
             }
+            // Every trial point of the line search is max(u + α p, 0) / ‖·‖ with the step
+            // direction p = ∇F_⊥ less the entries that clip for every α > 0 (u_i = 0 and
+            // grad_i ≤ 0: they give 0 either way). By linearity
+            //   A max(u + α p, 0) = A u + α A p - A min(u + α p, 0),
+            // so one product A p per gradient step serves every trial, and a trial only adds
+            // a scatter over the few support entries that α drives negative. A p is itself a
+            // scatter over S once u is sparse, and F(u+) and the Armijo bound only involve
+            // entries in S, so a trial costs O(|S| + Σ_{clipped} deg), not O(n + m).
+            // Measured (median thread CPU time of CLIPPER+, `heuristics_bench -- cplus`):
+            // with full-length trial loops brock200_2 27.6 -> 5.7 ms, keller4 36.3 -> 8.5 ms,
+            // p_hat300-2 36.1 -> 9.5 ms, planted G(8000, 0.02) 0.35 -> 0.11 s; the compact
+            // trial loops over S then gave brock200_2 4.1, keller4 6.7, p_hat300-2 8.4 ms.
+            idx.clear();
+            for i in 0..n {
+                p[i] = if u[i] > 0.0 || grad[i] > 0.0 {
+                    idx.push(i as u32);
+                    grad[i]
+                } else {
+                    0.0
+                };
+            }
+            op.mul_on_support(&idx, &p, &mut ap);
+            stats.products += 1;
+            let gather = |dst: &mut Vec<f64>, src: &[f64]| {
+                dst.clear();
+                dst.extend(idx.iter().map(|&i| src[i as usize]));
+            };
+            gather(&mut cu, &u);
+            gather(&mut cp, &p);
+            gather(&mut cau, &au);
+            gather(&mut cap, &ap);
+            gather(&mut cg, &grad);
+            cun.resize(idx.len(), 0.0);
+            caun.resize(idx.len(), 0.0);
             let mut accepted = false;
-            let mut fnew = f;
-            let mut snew = 0.0;
+            let (mut fnew, mut snew, mut nrm) = (f, 0.0, 1.0);
             for _ in 0..st.max_line_search {
                 // lines 16-18: step, retract (clip, then normalise), evaluate
-                for i in 0..n {
-                    unew[i] = (u[i] + alpha * grad[i]).max(0.0);
+                clipped.clear();
+                clip_val.clear();
+                for k in 0..idx.len() {
+                    let v = cu[k] + alpha * cp[k];
+                    if v < 0.0 {
+                        cun[k] = 0.0;
+                        clipped.push(idx[k]);
+                        clip_val.push(v);
+                    } else {
+                        cun[k] = v;
+                    }
+                    caun[k] = cau[k] + alpha * cap[k];
                 }
-                let nrm = norm2(&unew);
+                if !clipped.is_empty() {
+                    op.scatter_into(&clipped, &clip_val, &mut sc);
+                    for k in 0..idx.len() {
+                        caun[k] -= op.entry(&sc, idx[k] as usize);
+                    }
+                }
+                nrm = norm2(&cun);
                 if nrm == 0.0 || !nrm.is_finite() {
+                    op.clear(&clipped, &mut sc);
                     alpha *= st.beta;
                     continue;
                 }
-                unew.iter_mut().for_each(|x| *x /= nrm);
-                op.mul(&unew, &mut aunew);
-                snew = unew.iter().sum();
-                md_from_au(d, &unew, &aunew, snew, &mut mdunew);
-                fnew = dot(&unew, &mdunew);
+                cun.iter_mut().for_each(|x| *x /= nrm);
+                caun.iter_mut().for_each(|x| *x /= nrm);
+                snew = cun.iter().sum();
+                // F(u+) = u+ᵀ M_d u+ from A u+ (module docs of `continuous`); u+ = 0 off S
+                fnew = cun
+                    .iter()
+                    .zip(&caun)
+                    .map(|(&x, &ax)| x * ((1.0 + d) * (ax + x) - d * snew))
+                    .sum();
                 stats.evaluations += 1;
                 // line 21: Armijo sufficient increase along the projected gradient
-                let decrease_bound: f64 = grad
+                let decrease_bound: f64 = cg
                     .iter()
-                    .zip(unew.iter().zip(&u))
+                    .zip(cun.iter().zip(&cu))
                     .map(|(gi, (a, b))| gi * (a - b))
                     .sum();
                 if fnew - f >= st.sigma * decrease_bound {
-                    alpha /= st.beta.sqrt(); // line 24
                     accepted = true;
                     break;
                 }
+                op.clear(&clipped, &mut sc);
                 alpha *= st.beta; // line 23
             }
-            alpha = alpha.clamp(st.alpha_min, st.alpha_max);
             if !accepted {
+                // A failed search says u is stationary at this d, not that α suits the next
+                // d: start that one from α = 1, the value of Alg. 2 line 6. (Leaving α at
+                // β^20 · α, clamped to alpha_min, let rounding fail every later search:
+                // p_hat300-2 ran all 1000 d increases, 20 evaluations each; keeping α from
+                // before the failed search fixed that, and α = 1 also took fewer d increases,
+                // e.g. C250.9 54 -> 25, gen200_p0.9_44 57 -> 21, keller4 68 -> 44.)
+                alpha = 1.0f64.clamp(st.alpha_min, st.alpha_max);
                 break;
             }
             stats.inner_iterations += 1;
-            let du = unew
+            // line 25: accept; A u+ off S from the same linear update
+            for i in 0..n {
+                au[i] = (au[i] + alpha * ap[i]) / nrm;
+            }
+            if !clipped.is_empty() {
+                for i in 0..n {
+                    au[i] -= op.entry(&sc, i) / nrm;
+                }
+                op.clear(&clipped, &mut sc);
+            }
+            for (k, &i) in idx.iter().enumerate() {
+                u[i as usize] = cun[k];
+                au[i as usize] = caun[k];
+            }
+            alpha /= st.beta.sqrt(); // line 24
+            alpha = alpha.clamp(st.alpha_min, st.alpha_max);
+            let du = cun
                 .iter()
-                .zip(&u)
+                .zip(&cu)
                 .map(|(a, b)| (a - b) * (a - b))
                 .sum::<f64>()
                 .sqrt();
             let df = fnew - f;
-            // line 25: accept
-            std::mem::swap(&mut u, &mut unew);
-            std::mem::swap(&mut au, &mut aunew);
             s = snew;
             f = fnew;
+            md_from_au(d, &u, &au, s, &mut mdu);
             for i in 0..n {
-                grad[i] = mdunew[i] - f * u[i];
+                grad[i] = mdu[i] - f * u[i];
             }
             if du < st.tol_u || df.abs() < st.tol_f {
                 break;
             }
         }
+        // A u was carried through the linear updates above; recompute it exactly (a scatter
+        // over the now small support) so rounding cannot build up across outer iterations.
+        op.mul_auto(&u, &mut au, &mut idx);
+        stats.products += 1;
         // line 7: stop once the support is a clique ("binary state")
         if support_is_clique(g, &u, st.eps, &mut count) {
             break;
