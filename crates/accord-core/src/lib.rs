@@ -10,3 +10,4 @@
 pub mod clique;
 pub mod cores;
 pub mod graph;
+pub mod pointcloud;
