@@ -2,12 +2,15 @@
 //!
 //! - [`graph`]: undirected graphs in CSR form, bitset subgraphs, readers and writers;
 //! - [`cores`]: k-core numbers and the degeneracy order;
-//! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`].
+//! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`];
+//! - [`pointcloud`]: point clouds, their file formats and voxel down-sampling;
+//! - [`geometry`]: rigid transforms, closed-form alignment, GNC-TLS and ICP refinement.
 #![warn(missing_docs)]
 // Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
 #![allow(clippy::needless_range_loop)]
 
 pub mod clique;
 pub mod cores;
+pub mod geometry;
 pub mod graph;
 pub mod pointcloud;
