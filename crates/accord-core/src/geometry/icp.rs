@@ -38,9 +38,9 @@ pub struct IcpSettings {
     /// Most iterations. Default 50; at least 1.
     pub max_iterations: usize,
     /// Converged when an iteration's rotation increment is below this, in radians, and its
-    /// translation increment below `translation_tolerance`. Default 1e-6; ≥ 0.
+    /// translation increment below `translation_tolerance`. Default 1e-5 (0.0006°); ≥ 0.
     pub rotation_tolerance: f64,
-    /// See `rotation_tolerance`; in the clouds' units. Default 1e-6; ≥ 0.
+    /// See `rotation_tolerance`; in the clouds' units. Default 1e-5 (10 µm for metres); ≥ 0.
     pub translation_tolerance: f64,
     /// Worker threads for the nearest-neighbour queries; `None`: the current rayon pool.
     pub threads: Option<usize>,
@@ -52,8 +52,8 @@ impl IcpSettings {
         IcpSettings {
             max_correspondence_distance,
             max_iterations: 50,
-            rotation_tolerance: 1e-6,
-            translation_tolerance: 1e-6,
+            rotation_tolerance: 1e-5,
+            translation_tolerance: 1e-5,
             threads: None,
         }
     }
