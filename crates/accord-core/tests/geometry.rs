@@ -184,7 +184,15 @@ fn rigid_algebra() {
     assert!(
         (id.rotation - Matrix3::identity()).abs().max() < 1e-12 && id.translation.norm() < 1e-12
     );
-    assert_eq!(Rigid::from_matrix(&a.to_matrix()).unwrap(), a);
+    let back = Rigid::from_matrix(&a.to_matrix()).unwrap();
+    assert!((back.rotation - a.rotation).abs().max() < 1e-14 && back.translation == a.translation);
+    // A printed ground truth (6 digits) is accepted and projected onto the rotations.
+    let printed = a
+        .to_matrix()
+        .map(|row| row.map(|x| (x * 1e6).round() / 1e6));
+    let r = Rigid::from_matrix(&printed).unwrap().rotation;
+    assert!((r.transpose() * r - Matrix3::identity()).abs().max() < 1e-14);
+    assert!((r.determinant() - 1.0).abs() < 1e-14 && (r - a.rotation).abs().max() < 2e-6);
     let mut m = a.to_matrix();
     m[3][0] = 1.0;
     assert!(matches!(

@@ -17,7 +17,7 @@ fn parse_format(py: Python<'_>, format: Option<&str>) -> PyResult<Option<GraphFo
 
 /// An OS error as Python's `OSError(errno, strerror, filename)`, which picks the subclass
 /// (`FileNotFoundError`, `PermissionError`, ...) from the errno.
-fn os_error(file: &str, source: &std::io::Error) -> PyErr {
+pub(crate) fn os_error(file: &str, source: &std::io::Error) -> PyErr {
     match source.raw_os_error() {
         Some(errno) => PyOSError::new_err((errno, source.to_string(), file.to_string())),
         None => PyOSError::new_err(format!("{file}: {source}")),

@@ -9,8 +9,10 @@ mod clique;
 mod convert;
 mod cores;
 mod errors;
+mod geometry;
 mod graph;
 mod io;
+mod pointcloud;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -25,5 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(clique::is_clique, m)?)?;
     m.add_function(wrap_pyfunction!(io::read_graph, m)?)?;
     m.add_function(wrap_pyfunction!(io::write_graph, m)?)?;
+    geometry::register(m)?;
+    pointcloud::register(m)?;
     Ok(())
 }

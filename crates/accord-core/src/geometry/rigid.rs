@@ -29,8 +29,10 @@ impl Default for Rigid {
     }
 }
 
-/// Largest deviation from orthonormality accepted by [`Rigid::from_matrix`] (‖RᵀR − I‖∞).
-pub const RIGID_TOLERANCE: f64 = 1e-6;
+/// Largest deviation from orthonormality accepted by [`Rigid::from_matrix`] (‖RᵀR − I‖∞):
+/// ground-truth files print rotations with 6–8 digits, so exact orthonormality cannot be
+/// asked for.
+pub const RIGID_TOLERANCE: f64 = 1e-4;
 
 impl Rigid {
     /// The identity.
@@ -59,7 +61,9 @@ impl Rigid {
         }
     }
 
-    /// A transform from a homogeneous 4x4 matrix (row-major `m[row][col]`).
+    /// A transform from a homogeneous 4x4 matrix (row-major `m[row][col]`). A rotation block
+    /// within [`RIGID_TOLERANCE`] of orthonormal is replaced by the nearest rotation (the
+    /// orthogonal polar factor, from its SVD), so the result is exactly rigid.
     ///
     /// # Errors
     /// [`GeometryError::NonFinite`] for NaN/inf entries, [`GeometryError::NotRigid`] if the
@@ -93,8 +97,10 @@ impl Rigid {
                 "the rotation block is a reflection (det = {det:.6})"
             )));
         }
+        let svd = r.svd(true, true);
+        let rotation = svd.u.unwrap() * svd.v_t.unwrap();
         Ok(Rigid {
-            rotation: r,
+            rotation,
             translation: Vector3::new(m[0][3], m[1][3], m[2][3]),
         })
     }
