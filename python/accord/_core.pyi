@@ -10,13 +10,25 @@ __all__ = [
     "Graph",
     "__version__",
     "core_decomposition",
+    "estimate_rigid",
+    "gnc_defaults",
+    "icp_defaults",
     "is_clique",
     "max_clique",
+    "point_cloud_formats",
     "read_graph",
+    "read_point_cloud",
+    "refine_gnc",
+    "refine_icp",
+    "registration_success",
     "solver_is_exact",
     "solver_settings",
     "solvers",
+    "success_presets",
+    "transform_errors",
+    "voxel_downsample",
     "write_graph",
+    "write_point_cloud",
 ]
 __version__: str
 
@@ -60,3 +72,42 @@ def max_clique(
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
 def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
 def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...
+
+_F64 = npt.NDArray[np.float64]
+
+def estimate_rigid(src: _F64, dst: _F64, weights: _F64 | None) -> _F64: ...
+def gnc_defaults() -> list[tuple[str, float]]: ...
+def icp_defaults() -> list[tuple[str, float]]: ...
+def refine_gnc(
+    src: _F64,
+    dst: _F64,
+    t0: _F64 | None,
+    noise_bound: float,
+    gnc_factor: float,
+    max_iterations: int,
+    cost_threshold: float,
+) -> tuple[_F64, npt.NDArray[np.int64], _F64, int, bool, float, float]: ...
+def refine_icp(
+    source: _F64,
+    target: _F64,
+    t0: _F64,
+    target_normals: _F64 | None,
+    max_distance: float,
+    max_iterations: int,
+    rotation_tolerance: float,
+    translation_tolerance: float,
+    threads: int | None,
+) -> tuple[_F64, str, int, bool, int, float, float, float]: ...
+def transform_errors(t_est: _F64, t_gt: _F64) -> tuple[float, float]: ...
+def registration_success(
+    t_est: _F64, t_gt: _F64, max_rotation_deg: float, max_translation: float
+) -> bool: ...
+def success_presets() -> list[tuple[str, float, float]]: ...
+def point_cloud_formats() -> list[str]: ...
+def read_point_cloud(
+    path: str | PathLike[str], format: str | None, drop_non_finite: bool
+) -> tuple[_F64, _F64 | None, str, int]: ...
+def write_point_cloud(
+    path: str | PathLike[str], points: _F64, normals: _F64 | None, format: str | None
+) -> str: ...
+def voxel_downsample(points: _F64, normals: _F64 | None, voxel: float) -> tuple[_F64, _F64 | None]: ...

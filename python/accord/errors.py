@@ -19,10 +19,12 @@ from __future__ import annotations
 
 __all__ = [
     "AccordError",
+    "GeometryError",
     "GraphFormatError",
     "GraphFormatWarning",
     "InternalError",
     "InvalidGraphError",
+    "PointCloudFormatError",
     "ProblemTooLargeError",
     "SolverSettingError",
 ]
@@ -46,6 +48,21 @@ class SolverSettingError(AccordError, ValueError):
 
 class ProblemTooLargeError(AccordError, ValueError):
     """The graph is too large for the chosen solver's memory limit (``mcq`` on 10^5 vertices)."""
+
+
+class PointCloudFormatError(AccordError, ValueError):
+    """A point-cloud file is malformed or unsupported, or its format is unknown.
+
+    The message starts with ``file:line:`` (text) or ``file:byte N:`` (binary data).
+    """
+
+
+class GeometryError(AccordError, ValueError):
+    """Geometric input is invalid or degenerate.
+
+    Too few, collinear or non-finite points, mismatched lengths, non-positive weights, a
+    matrix that is not rigid, or a setting out of range.
+    """
 
 
 class InternalError(AccordError):
