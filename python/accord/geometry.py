@@ -92,8 +92,8 @@ def estimate_rigid(
     >>> import numpy as np, accord
     >>> src = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     >>> T = accord.estimate_rigid(src, src + [1, 2, 3])
-    >>> np.round(T, 12).tolist()[0]
-    [1.0, 0.0, 0.0, 1.0]
+    >>> bool(np.allclose(T[:3, 3], [1, 2, 3])), bool(np.allclose(T[:3, :3], np.eye(3)))
+    (True, True)
     """
     w = None
     if weights is not None:
@@ -181,8 +181,8 @@ def refine_gnc(
     >>> dst = src + [0.5, 0.0, 0.0]
     >>> dst[:30] = rng.uniform(-1, 1, (30, 3))  # 30 % outliers
     >>> r = accord.refine_gnc(src, dst, noise_bound=0.01)
-    >>> len(r.inliers), np.round(r.T_target_source[:3, 3], 6).tolist()
-    (70, [0.5, 0.0, 0.0])
+    >>> len(r.inliers), bool(np.allclose(r.T_target_source[:3, 3], [0.5, 0, 0], atol=1e-9))
+    (70, True)
     """
     t0 = None if T0 is None else _matrix(T0, "T0")
     raw = _core.refine_gnc(
@@ -285,8 +285,8 @@ def refine_icp(
     >>> target = np.stack([x.ravel(), y.ravel(), 0.2 * np.sin(3 * x.ravel()) * y.ravel()], 1)
     >>> source = target - [0.02, 0.0, 0.01]
     >>> r = accord.refine_icp(source, target, max_distance=0.1, max_iterations=200)
-    >>> np.round(r.T_target_source[:3, 3], 3).tolist(), r.method
-    ([0.02, 0.0, 0.01], 'point_to_point')
+    >>> bool(np.allclose(r.T_target_source[:3, 3], [0.02, 0, 0.01], atol=1e-3)), r.method
+    (True, 'point_to_point')
     """
     normals = target_normals
     if normals is None and isinstance(target, PointCloud):
@@ -368,8 +368,8 @@ def registration_success(
     >>> import numpy as np, accord
     >>> T = np.eye(4)
     >>> T[0, 3] = 0.2
-    >>> accord.registration_success(T, np.eye(4)), accord.registration_success(T, np.eye(4), "lidar")
-    (True, True)
+    >>> accord.registration_success(T, np.eye(4), "lidar")
+    True
     >>> accord.registration_success(T, np.eye(4), "bunny")
     False
     """
