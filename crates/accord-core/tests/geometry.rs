@@ -212,13 +212,11 @@ fn rigid_algebra() {
         .contains("orthonormal"));
 }
 
+/// Ground truth, source points, target points, inlier flags.
+type Problem = (Rigid, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<bool>);
+
 /// `n` pairs of which `round(n * outlier_ratio)` are outliers uniform in the cloud's box.
-fn outlier_problem(
-    rng: &mut ChaCha8Rng,
-    n: usize,
-    outlier_ratio: f64,
-    sigma: f64,
-) -> (Rigid, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<bool>) {
+fn outlier_problem(rng: &mut ChaCha8Rng, n: usize, outlier_ratio: f64, sigma: f64) -> Problem {
     let truth = random_rigid(rng, std::f64::consts::PI, 1.0);
     let src = random_points(rng, n, 1.0);
     let mut dst = truth.apply_all(&src);

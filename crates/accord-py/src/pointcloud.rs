@@ -54,6 +54,14 @@ pub fn point_cloud_formats() -> Vec<&'static str> {
     PointCloudFormat::ALL.iter().map(|f| f.name()).collect()
 }
 
+/// `(points, normals or None, format name, dropped)`.
+type ReadRaw<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Option<Bound<'py, PyArray2<f64>>>,
+    &'static str,
+    usize,
+);
+
 /// `(points, normals or None, format name, dropped)` read from `path` (GIL released).
 #[pyfunction]
 #[pyo3(signature = (path, format, drop_non_finite))]
@@ -62,12 +70,7 @@ pub fn read_point_cloud<'py>(
     path: PathBuf,
     format: Option<&str>,
     drop_non_finite: bool,
-) -> PyResult<(
-    Bound<'py, PyArray2<f64>>,
-    Option<Bound<'py, PyArray2<f64>>>,
-    &'static str,
-    usize,
-)> {
+) -> PyResult<ReadRaw<'py>> {
     let options = ReadOptions {
         format: parse_format(py, format)?,
         non_finite: if drop_non_finite {
