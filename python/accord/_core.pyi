@@ -86,6 +86,7 @@ def refine_gnc(
     gnc_factor: float,
     max_iterations: int,
     cost_threshold: float,
+    warm_start_bound: float,
 ) -> tuple[_F64, npt.NDArray[np.int64], _F64, int, bool, float, float]: ...
 def refine_icp(
     source: _F64,

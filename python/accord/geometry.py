@@ -140,6 +140,7 @@ def refine_gnc(
     gnc_factor: float = 1.4,
     max_iterations: int = 100,
     cost_threshold: float = 1e-6,
+    warm_start_bound: float = 5.0,
 ) -> GncResult:
     """Robustly refine a rigid transform on putative correspondences (GNC-TLS).
 
@@ -147,7 +148,9 @@ def refine_gnc(
     the TEASER++ schedule): ``mu`` starts at ``c^2 / (2 r_max^2 - c^2)`` and grows by
     ``gnc_factor``; the loop stops when the weighted cost changes by less than
     ``cost_threshold * c^2``, or the weights are binary and unchanged. A final
-    least-squares fit uses the pairs within ``noise_bound``.
+    least-squares fit uses the pairs within ``noise_bound``. With a start ``T0``, pairs
+    farther than ``warm_start_bound * noise_bound`` from its prediction start with weight 0,
+    so a good start survives heavy outlier rates.
 
     Parameters
     ----------
@@ -163,6 +166,8 @@ def refine_gnc(
         At least 1.
     cost_threshold : float
         Relative convergence threshold, >= 0.
+    warm_start_bound : float
+        In noise bounds, > 1 (``math.inf``: ignore ``T0`` beyond the first residuals).
 
     Returns
     -------
@@ -193,6 +198,7 @@ def refine_gnc(
         float(gnc_factor),
         _count(max_iterations, "max_iterations"),
         float(cost_threshold),
+        float(warm_start_bound),
     )
     return GncResult(*raw)
 

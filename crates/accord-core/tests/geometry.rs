@@ -531,6 +531,62 @@ fn icp_on_real_bunny_scans_from_a_perturbed_ground_truth() {
 }
 
 #[test]
+fn gnc_on_the_real_3dmatch_correspondences_of_mac() {
+    // 5,678 putative pairs, 210 (3.7 %) within 10 cm of the ground truth.
+    let Some(data) = common::data_dir() else {
+        return;
+    };
+    let dir = data.join("registration/3dmatch_mac_correspondences");
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(dir.join("corr_data.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let src: Vec<[f64; 3]> = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
+    let dst: Vec<[f64; 3]> = rows.iter().map(|r| [r[3], r[4], r[5]]).collect();
+    let v: Vec<f64> = std::fs::read_to_string(dir.join("GTmat.txt"))
+        .unwrap()
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let truth =
+        Rigid::from_matrix(&[0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| v[4 * i + j]))).unwrap();
+    let inliers: Vec<usize> = (0..src.len())
+        .filter(|&i| {
+            let p = truth.apply(src[i]);
+            (0..3).map(|c| (p[c] - dst[i][c]).powi(2)).sum::<f64>() < 0.01
+        })
+        .collect();
+    assert_eq!(inliers.len(), 210);
+    // A start from 10 inliers (what a clique of consistent pairs gives): GNC keeps it.
+    let (s10, d10): (Vec<_>, Vec<_>) = inliers[..10].iter().map(|&i| (src[i], dst[i])).unzip();
+    let start = estimate_rigid(&s10, &d10, None).unwrap();
+    // These 10 are clustered: the start is poor (measured RE 27°, TE 59 cm).
+    assert!(!SuccessCriteria::THREEDMATCH.success(&start, &truth));
+    let r = refine_gnc(&src, &dst, Some(&start), &GncSettings::new(0.1)).unwrap();
+    let (re, te) = (
+        rotation_error_deg(&r.transform, &truth),
+        translation_error(&r.transform, &truth),
+    );
+    eprintln!(
+        "MAC 3DMatch pair, GNC from 10 inliers: RE {re:.3} deg, TE {:.2} cm, {} inliers",
+        te * 100.0,
+        r.inliers.len()
+    );
+    assert!(SuccessCriteria::THREEDMATCH.success(&r.transform, &truth));
+    // Measured: RE 4.3°, TE 2.8 cm, 232 pairs within 10 cm (least squares on the 210 true
+    // inliers: RE 0.8°, TE 0.9 cm).
+    assert!(re < 5.0 && te < 0.05, "RE {re}, TE {te}");
+    // Without the warm start the start is forgotten among 96 % outliers.
+    let cold = GncSettings {
+        warm_start_bound: f64::INFINITY,
+        ..GncSettings::new(0.1)
+    };
+    let r = refine_gnc(&src, &dst, Some(&start), &cold).unwrap();
+    assert!(!SuccessCriteria::THREEDMATCH.success(&r.transform, &truth));
+}
+
+#[test]
 fn icp_on_the_real_lidar_pair_from_identity() {
     let Some(data) = common::data_dir() else {
         return;

@@ -93,6 +93,7 @@ pub fn gnc_defaults() -> Vec<(&'static str, f64)> {
         ("gnc_factor", s.gnc_factor),
         ("max_iterations", s.max_iterations as f64),
         ("cost_threshold", s.cost_threshold),
+        ("warm_start_bound", s.warm_start_bound),
     ]
 }
 
@@ -119,7 +120,7 @@ type GncRaw<'py> = (
 
 /// `(T, inliers, weights, iterations, converged, cost, seconds)` of GNC-TLS (GIL released).
 #[pyfunction]
-#[pyo3(signature = (src, dst, t0, noise_bound, gnc_factor, max_iterations, cost_threshold))]
+#[pyo3(signature = (src, dst, t0, noise_bound, gnc_factor, max_iterations, cost_threshold, warm_start_bound))]
 #[allow(clippy::too_many_arguments)]
 pub fn refine_gnc<'py>(
     py: Python<'py>,
@@ -130,6 +131,7 @@ pub fn refine_gnc<'py>(
     gnc_factor: f64,
     max_iterations: usize,
     cost_threshold: f64,
+    warm_start_bound: f64,
 ) -> PyResult<GncRaw<'py>> {
     let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
     let t0 = t0.as_ref().map(|t| rigid_in(py, t, "T0")).transpose()?;
@@ -138,6 +140,7 @@ pub fn refine_gnc<'py>(
         gnc_factor,
         max_iterations,
         cost_threshold,
+        warm_start_bound,
     };
     let r = py
         .detach(|| geometry::refine_gnc(&s, &d, t0.as_ref(), &settings))

@@ -11,6 +11,11 @@
 //! - Start: the given `T0`, else the unweighted least-squares fit on all pairs.
 //! - `μ₀ = c̄² / (2 r²ₘₐₓ − c̄²)` from the start's residuals (Yang et al. Remark 5); if every
 //!   residual is already within `c̄`, the answer is the least-squares fit on all pairs.
+//! - Warm start: with a given `T0`, `μ₀` is at least `1 / (b² − 1)`, `b` =
+//!   [`GncSettings::warm_start_bound`], so pairs farther than `b c̄` from `T0`'s prediction
+//!   have weight 0 from the first iteration. Without this, a start among 96 % outliers is
+//!   forgotten at once (the first, almost convex, step is the least-squares fit on
+//!   everything); measured on the 3DMatch pair of MAC: RE 83° without, see the tests with.
 //! - Each iteration: TLS weights from the current residuals and `μ`, weighted fit, `μ ← κ μ`
 //!   (`κ` = [`GncSettings::gnc_factor`], 1.4 as TEASER++).
 //! - Stop when the weighted cost `Σ wᵢ rᵢ²` changes by less than
@@ -39,6 +44,10 @@ pub struct GncSettings {
     /// Convergence threshold on the change of the weighted cost, relative to `c̄²`.
     /// Default 1e-6; ≥ 0.
     pub cost_threshold: f64,
+    /// With a start `T0`: pairs farther than this many noise bounds from `T0`'s prediction
+    /// start with weight 0 (see the module documentation). Default 5; > 1 (may be
+    /// infinite: no warm start).
+    pub warm_start_bound: f64,
 }
 
 impl GncSettings {
@@ -49,6 +58,7 @@ impl GncSettings {
             gnc_factor: 1.4,
             max_iterations: 100,
             cost_threshold: 1e-6,
+            warm_start_bound: 5.0,
         }
     }
 
@@ -83,6 +93,9 @@ impl GncSettings {
                 self.cost_threshold.to_string(),
                 "finite and >= 0",
             );
+        }
+        if self.warm_start_bound.is_nan() || self.warm_start_bound <= 1.0 {
+            return bad("warm_start_bound", self.warm_start_bound.to_string(), "> 1");
         }
         Ok(())
     }
@@ -175,6 +188,10 @@ pub fn refine_gnc(
     if max_r2 > c2 {
         converged = false;
         let mut mu = c2 / (2.0 * max_r2 - c2);
+        if t0.is_some() {
+            let b2 = settings.warm_start_bound * settings.warm_start_bound;
+            mu = mu.max(1.0 / (b2 - 1.0));
+        }
         let mut prev_cost = f64::INFINITY;
         while iterations < settings.max_iterations {
             iterations += 1;
