@@ -163,3 +163,18 @@ def test_lidar_pair_icp_from_identity(data_dir: Path) -> None:
     assert accord.registration_success(r.T_target_source, T_gt, "lidar")
     assert accord.rotation_error_deg(r.T_target_source, T_gt) < 0.5
     assert accord.translation_error(r.T_target_source, T_gt) < 0.1
+
+
+def test_gnc_warm_start_on_real_3dmatch_correspondences(data_dir: Path) -> None:
+    d = data_dir / "registration" / "3dmatch_mac_correspondences"
+    pairs = np.loadtxt(d / "corr_data.txt")
+    T_gt = np.loadtxt(d / "GTmat.txt")
+    src, dst = pairs[:, :3], pairs[:, 3:]
+    inlier = np.linalg.norm(accord.transform_points(T_gt, src) - dst, axis=1) < 0.1
+    assert inlier.sum() == 210
+    start = accord.estimate_rigid(src[inlier][:10], dst[inlier][:10])
+    assert not accord.registration_success(start, T_gt)
+    r = accord.refine_gnc(src, dst, start, noise_bound=0.1)
+    assert accord.registration_success(r.T_target_source, T_gt, "3dmatch")
+    cold = accord.refine_gnc(src, dst, start, noise_bound=0.1, warm_start_bound=np.inf)
+    assert not accord.registration_success(cold.T_target_source, T_gt)
