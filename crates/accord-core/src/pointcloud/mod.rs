@@ -511,8 +511,15 @@ pub(crate) fn show(token: &[u8]) -> String {
     }
 }
 
-/// Shortest round-trip text of `x` (Rust's `Display` for `f64` is exact).
-pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
+/// One text row: the values separated by spaces, in shortest round-trip form (Rust's
+/// `Display` for `f64` reads back as the same value), and a newline.
+pub(crate) fn push_row<'a>(out: &mut Vec<u8>, values: impl Iterator<Item = &'a f64>) {
     use std::io::Write;
-    let _ = write!(out, "{x}");
+    for (j, x) in values.enumerate() {
+        if j > 0 {
+            out.push(b' ');
+        }
+        let _ = write!(out, "{x}");
+    }
+    out.push(b'\n');
 }

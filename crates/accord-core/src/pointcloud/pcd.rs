@@ -4,7 +4,7 @@
 
 use super::PointCloudError;
 use super::{
-    header_lines, lines_from, parse_f64, push_f64, show, Location, PcdEncoding, PointCloud, Sink,
+    header_lines, lines_from, parse_f64, push_row, show, Location, PcdEncoding, PointCloud, Sink,
 };
 
 #[derive(Clone, Copy, Debug)]
@@ -292,15 +292,7 @@ pub(crate) fn write(cloud: &PointCloud, encoding: PcdEncoding) -> Vec<u8> {
         let normal = cloud.normals.as_ref().map(|v| v[i]);
         let values = p.iter().chain(normal.iter().flatten());
         match encoding {
-            PcdEncoding::Ascii => {
-                for (j, &x) in values.enumerate() {
-                    if j > 0 {
-                        out.push(b' ');
-                    }
-                    push_f64(&mut out, x);
-                }
-                out.push(b'\n');
-            }
+            PcdEncoding::Ascii => push_row(&mut out, values),
             PcdEncoding::Binary => values.for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
         }
     }

@@ -3,7 +3,7 @@
 
 use super::PointCloudError;
 use super::{
-    header_lines, lines_from, parse_f64, push_f64, show, Location, PlyEncoding, PointCloud, Sink,
+    header_lines, lines_from, parse_f64, push_row, show, Location, PlyEncoding, PointCloud, Sink,
 };
 
 /// A PLY scalar type.
@@ -534,15 +534,7 @@ pub(crate) fn write(cloud: &PointCloud, encoding: PlyEncoding) -> Vec<u8> {
         let n = cloud.normals.as_ref().map(|n| n[i]);
         let values = p.iter().chain(n.iter().flatten());
         match encoding {
-            PlyEncoding::Ascii => {
-                for (j, &x) in values.enumerate() {
-                    if j > 0 {
-                        out.push(b' ');
-                    }
-                    push_f64(&mut out, x);
-                }
-                out.push(b'\n');
-            }
+            PlyEncoding::Ascii => push_row(&mut out, values),
             PlyEncoding::BinaryLittleEndian => {
                 values.for_each(|x| out.extend_from_slice(&x.to_le_bytes()))
             }

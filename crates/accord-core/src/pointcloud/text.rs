@@ -2,7 +2,7 @@
 //! starting a comment; `x y z` in the first three columns (further columns, such as colour or
 //! intensity, are ignored), or `x y z nx ny nz` for XYZN.
 
-use super::{lines_from, parse_f64, push_f64, show, Location, PointCloud, PointCloudError, Sink};
+use super::{lines_from, parse_f64, push_row, show, Location, PointCloud, PointCloudError, Sink};
 
 /// Reads an XYZ (or, with `normals`, XYZN) file into `sink`.
 pub(crate) fn read(
@@ -67,13 +67,7 @@ pub(crate) fn write(cloud: &PointCloud) -> Vec<u8> {
     let mut out = Vec::with_capacity(cloud.len() * 60);
     for (i, p) in cloud.points.iter().enumerate() {
         let n = cloud.normals.as_ref().map(|v| v[i]);
-        for (j, &x) in p.iter().chain(n.iter().flatten()).enumerate() {
-            if j > 0 {
-                out.push(b' ');
-            }
-            push_f64(&mut out, x);
-        }
-        out.push(b'\n');
+        push_row(&mut out, p.iter().chain(n.iter().flatten()));
     }
     out
 }
