@@ -101,6 +101,14 @@ fn hand_written_ply_files() {
     let ascii = b"ply\r\nformat ascii 1.0\r\ncomment x\r\nelement camera 1\r\nproperty float f\r\nelement vertex 2\r\nproperty short x\r\nproperty uchar y\r\nproperty double z\r\nproperty list uchar int tags\r\nproperty float nx\r\nproperty float ny\r\nproperty float nz\r\nelement face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n7.5\r\n-3 200 0.25 2 9 9 0 0 1\r\n\r\n4 5 6 0 1 0 0\r\n3 0 1 1\r\n";
     let c = parse(ascii, PointCloudFormat::Ply(PlyEncoding::Ascii)).unwrap();
     assert_eq!(c.points, vec![[-3.0, 200.0, 0.25], [4.0, 5.0, 6.0]]);
+    // A Latin-1 comment (not UTF-8) does not fail the header.
+    let latin1 = b"ply\nformat ascii 1.0\ncomment caf\xe9\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n";
+    assert_eq!(
+        parse(latin1, PointCloudFormat::Ply(PlyEncoding::Ascii))
+            .unwrap()
+            .len(),
+        1
+    );
     assert_eq!(c.normals, Some(vec![[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]));
     // binary big endian: a list element before the vertices, int32/uint16/float x y z.
     let mut be = b"ply\nformat binary_big_endian 1.0\nelement meta 2\nproperty list uchar ushort ids\nproperty char c\nelement vertex 2\nproperty int x\nproperty ushort y\nproperty float z\nproperty uchar alpha\nend_header\n".to_vec();

@@ -47,8 +47,8 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
     let mut data = None;
     for (line, raw, next) in header_lines(bytes) {
         let at = Location::Line(line);
-        let text = std::str::from_utf8(raw)
-            .map_err(|_| sink.malformed(at, "the header holds bytes that are not text"))?;
+        // Lossy: comments written in Latin-1 must not fail the read; keywords are ASCII.
+        let text = String::from_utf8_lossy(raw);
         let text = text.split('#').next().unwrap_or("");
         let words: Vec<&str> = text.split_whitespace().collect();
         let Some((&key, rest)) = words.split_first() else {

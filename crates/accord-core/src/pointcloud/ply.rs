@@ -118,8 +118,9 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
     let mut encoding = None;
     let mut elements: Vec<Element> = Vec::new();
     for (line, raw, offset) in header_lines(bytes) {
-        let text = std::str::from_utf8(raw)
-            .map_err(|_| bad(line, "the header holds bytes that are not text".into()))?;
+        // Lossy: comments written in Latin-1 must not fail the read; keywords are ASCII.
+        let text = String::from_utf8_lossy(raw);
+        let text = text.as_ref();
         let words: Vec<&str> = text.split_whitespace().collect();
         if line == 1 {
             if text.trim_end() != "ply" {
