@@ -2,11 +2,15 @@
 //!
 //! - [`graph`]: undirected graphs in CSR form, bitset subgraphs, readers and writers;
 //! - [`cores`]: k-core numbers and the degeneracy order;
-//! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`].
+//! - [`clique`]: maximum-clique solvers, exact and heuristic, behind [`clique::max_clique`];
+//! - [`consistency`]: invariants and the parallel consistency-graph builder;
+//! - [`features`]: normals, FPFH descriptors, descriptor matching.
 #![warn(missing_docs)]
 // Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
 #![allow(clippy::needless_range_loop)]
 
 pub mod clique;
+pub mod consistency;
 pub mod cores;
+pub mod features;
 pub mod graph;

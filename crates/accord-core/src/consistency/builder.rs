@@ -1,0 +1,296 @@
+//! The parallel consistency-graph builder.
+//!
+//! The pairs `i < j` are visited row by row. Rows are cut into chunks of about equal pair
+//! count that rayon processes in parallel; inside a chunk, blocks of [`BuildSettings::row_block`]
+//! rows sweep the columns in tiles of [`BuildSettings::col_tile`] associations, so a tile's
+//! coordinates stay in L1/L2 while every row of the block reads them. Each chunk keeps its own
+//! edge buffer (column ids per row, plus weights) and the chunks are concatenated in row
+//! order, so the edges come out in lexicographic `(i, j)` order whatever the thread count.
+//! Beyond the output edges, memory is O(N + chunks · row_block · col_tile): no N × N matrix
+//! and no list of all N(N−1)/2 pairwise quantities (as TEASER++ and MAC keep).
+
+use super::{ConsistencyError, Invariant};
+use crate::graph::Graph;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Settings of [`build_graph`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BuildSettings {
+    /// Worker threads; `None` (default) uses rayon's global pool, `Some(t)` a pool of `t >= 1`.
+    pub threads: Option<usize>,
+    /// Keep the weights of the edges ([`ConsistencyGraph::weights`]). Default `false`.
+    pub weighted: bool,
+    /// Rows that share a column tile. Default 8; `>= 1`.
+    pub row_block: usize,
+    /// Columns per tile. Default 1024 (48 KiB of coordinates for two point sets); `>= 1`.
+    pub col_tile: usize,
+}
+
+impl Default for BuildSettings {
+    fn default() -> Self {
+        BuildSettings {
+            threads: None,
+            weighted: false,
+            row_block: 8,
+            col_tile: 1024,
+        }
+    }
+}
+
+impl BuildSettings {
+    /// Checks the ranges documented on the fields.
+    ///
+    /// # Errors
+    /// [`ConsistencyError::InvalidSetting`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), ConsistencyError> {
+        let bad = |name, value: usize, reason| {
+            Err(ConsistencyError::InvalidSetting {
+                name,
+                value: value as f64,
+                reason,
+            })
+        };
+        if self.threads == Some(0) {
+            return bad("threads", 0, "must be >= 1 (or None for all cores)");
+        }
+        if self.row_block == 0 {
+            return bad("row_block", 0, "must be >= 1");
+        }
+        if self.col_tile == 0 {
+            return bad("col_tile", 0, "must be >= 1");
+        }
+        Ok(())
+    }
+}
+
+/// A consistency graph and, when asked for, the weight of each edge.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConsistencyGraph {
+    /// One vertex per association, one edge per consistent pair.
+    pub graph: Graph,
+    /// `weights[k]` is the weight of the k-th edge of `graph.edges()` (lexicographic
+    /// `(u, v)`, `u < v`); `None` unless [`BuildSettings::weighted`].
+    pub weights: Option<Vec<f64>>,
+    /// Seconds spent testing pairs (the parallel sweep).
+    pub seconds_pairs: f64,
+    /// Seconds spent assembling the CSR graph from the edge buffers.
+    pub seconds_graph: f64,
+}
+
+/// The edges found in rows `first..first + counts.len()`.
+struct Chunk {
+    first: usize,
+    counts: Vec<u32>,
+    cols: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+impl Chunk {
+    fn edges(&self) -> impl Iterator<Item = (u32, u32)> + Clone + '_ {
+        let mut start = 0usize;
+        self.counts.iter().enumerate().flat_map(move |(r, &c)| {
+            let i = (self.first + r) as u32;
+            let row = &self.cols[start..start + c as usize];
+            start += c as usize;
+            row.iter().map(move |&j| (i, j))
+        })
+    }
+}
+
+/// Builds the consistency graph of `inv`: an edge `{i, j}` for every pair with
+/// `inv.score(i, j) > 0`.
+///
+/// # Errors
+/// [`ConsistencyError::TooFew`] if `inv` has fewer than 2 associations,
+/// [`ConsistencyError::TooMany`] past `u32` vertex ids, an invalid setting, or
+/// [`ConsistencyError::ThreadPool`].
+///
+/// # Complexity
+/// O(N²) score evaluations split over the threads; O(N + m) memory for m edges (8 bytes per
+/// edge while sweeping, 12 more per weighted edge, then the CSR graph).
+///
+/// # Example
+/// ```
+/// use accord_core::consistency::{build_graph, BuildSettings, DistanceSettings, PairwiseDistance};
+/// let src = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]];
+/// let dst = [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 2.0, 0.0]];
+/// let inv = PairwiseDistance::new(&src, &dst, &DistanceSettings::gaussian(0.5, 0.5)).unwrap();
+/// let settings = BuildSettings { weighted: true, threads: Some(2), ..Default::default() };
+/// let cg = build_graph(&inv, &settings).unwrap();
+/// assert_eq!(cg.graph.edges().collect::<Vec<_>>(), vec![(0, 1)]);
+/// assert_eq!(cg.weights, Some(vec![1.0]));
+/// ```
+pub fn build_graph<I: Invariant + ?Sized>(
+    inv: &I,
+    settings: &BuildSettings,
+) -> Result<ConsistencyGraph, ConsistencyError> {
+    settings.validate()?;
+    let n = inv.len();
+    if n < 2 {
+        return Err(ConsistencyError::TooFew { n });
+    }
+    if n > crate::graph::MAX_VERTICES {
+        return Err(ConsistencyError::TooMany {
+            n,
+            max: crate::graph::MAX_VERTICES,
+        });
+    }
+    let run = || build_in_pool(inv, settings);
+    match settings.threads {
+        None => Ok(run()),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| ConsistencyError::ThreadPool {
+                threads: t,
+                reason: e.to_string(),
+            })
+            .map(|pool| pool.install(run)),
+    }
+}
+
+fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> ConsistencyGraph {
+    let n = inv.len();
+    let t0 = Instant::now();
+    let chunks: Vec<Chunk> = row_chunks(n, 256)
+        .into_par_iter()
+        .map(|(lo, hi)| sweep(inv, lo, hi, settings))
+        .collect();
+    let seconds_pairs = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let edges = chunks.iter().flat_map(Chunk::edges);
+    let graph = Graph::from_edges(n, edges).expect("edge ids are < n <= MAX_VERTICES");
+    let weights = settings.weighted.then(|| {
+        let mut w = Vec::with_capacity(graph.m());
+        for c in &chunks {
+            w.extend_from_slice(&c.weights);
+        }
+        w
+    });
+    ConsistencyGraph {
+        graph,
+        weights,
+        seconds_pairs,
+        seconds_graph: t1.elapsed().as_secs_f64(),
+    }
+}
+
+/// Splits rows `0..n` into about `target` ranges of about equal pair count (row `i` has
+/// `n − 1 − i` pairs). The cut does not affect the output order, only the load balance.
+fn row_chunks(n: usize, target: usize) -> Vec<(usize, usize)> {
+    let total = n * (n - 1) / 2;
+    let per = total.div_ceil(target).max(1);
+    let mut out = Vec::with_capacity(target + 1);
+    let (mut lo, mut acc) = (0usize, 0usize);
+    for i in 0..n {
+        acc += n - 1 - i;
+        if acc >= per {
+            out.push((lo, i + 1));
+            lo = i + 1;
+            acc = 0;
+        }
+    }
+    if lo < n {
+        out.push((lo, n));
+    }
+    out
+}
+
+/// Tests the pairs of rows `lo..hi` (tiled), returning their edges in `(i, j)` order.
+fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSettings) -> Chunk {
+    let n = inv.len();
+    let (rb, ct) = (st.row_block, st.col_tile);
+    let mut chunk = Chunk {
+        first: lo,
+        counts: Vec::with_capacity(hi - lo),
+        cols: Vec::new(),
+        weights: Vec::new(),
+    };
+    let mut buf = vec![0.0f64; ct];
+    let mut rows: Vec<(Vec<u32>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); rb];
+    let mut b0 = lo;
+    while b0 < hi {
+        let b1 = (b0 + rb).min(hi);
+        let mut t0 = b0 + 1;
+        while t0 < n {
+            let t1 = (t0 + ct).min(n);
+            for i in b0..b1 {
+                let j0 = t0.max(i + 1);
+                if j0 >= t1 {
+                    continue;
+                }
+                let out = &mut buf[..t1 - j0];
+                inv.score_row(i, j0, out);
+                let (cols, ws) = &mut rows[i - b0];
+                for (k, &s) in out.iter().enumerate() {
+                    if s > 0.0 {
+                        cols.push((j0 + k) as u32);
+                        if st.weighted {
+                            ws.push(s);
+                        }
+                    }
+                }
+            }
+            t0 = t1;
+        }
+        for (cols, ws) in rows.iter_mut().take(b1 - b0) {
+            chunk.counts.push(cols.len() as u32);
+            chunk.cols.append(cols);
+            chunk.weights.append(ws);
+        }
+        b0 = b1;
+    }
+    chunk
+}
+
+/// The naive reference: every pair `i < j` in order on one thread, `inv.score` directly.
+/// For tests and for checking a custom [`Invariant::score_row`].
+///
+/// # Errors
+/// [`ConsistencyError::TooFew`] or [`ConsistencyError::TooMany`], as [`build_graph`].
+///
+/// # Complexity
+/// O(N²) time on one thread.
+pub fn reference_graph<I: Invariant + ?Sized>(
+    inv: &I,
+) -> Result<(Graph, Vec<f64>), ConsistencyError> {
+    let n = inv.len();
+    if n < 2 {
+        return Err(ConsistencyError::TooFew { n });
+    }
+    if n > crate::graph::MAX_VERTICES {
+        return Err(ConsistencyError::TooMany {
+            n,
+            max: crate::graph::MAX_VERTICES,
+        });
+    }
+    let mut edges = Vec::new();
+    let mut weights = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let s = inv.score(i, j);
+            if s > 0.0 {
+                edges.push((i as u32, j as u32));
+                weights.push(s);
+            }
+        }
+    }
+    let g = Graph::from_edges(n, edges).expect("ids < n");
+    Ok((g, weights))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_cover_all_rows() {
+        for n in [2, 3, 10, 1000] {
+            let c = row_chunks(n, 7);
+            assert_eq!(c[0].0, 0);
+            assert_eq!(c.last().unwrap().1, n);
+            assert!(c.windows(2).all(|w| w[0].1 == w[1].0 && w[0].0 < w[0].1));
+        }
+    }
+}
