@@ -107,8 +107,9 @@ impl Chunk {
 /// [`ConsistencyError::ThreadPool`].
 ///
 /// # Complexity
-/// O(N²) score evaluations split over the threads; O(N + m) memory for m edges (8 bytes per
-/// edge while sweeping, 12 more per weighted edge, then the CSR graph).
+/// O(N²) score evaluations split over the threads; O(N + m) memory for m edges: 4 bytes per
+/// edge (+ 8 per weight) from the sweep, an 8-byte edge array while the CSR graph (8 bytes
+/// per edge) is built.
 ///
 /// # Example
 /// ```
@@ -159,10 +160,27 @@ fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> Co
         .collect();
     let seconds_pairs = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let edges = chunks.iter().flat_map(Chunk::edges);
-    let graph = Graph::from_edges(n, edges).expect("edge ids are < n <= MAX_VERTICES");
+    // Flatten the chunks into one edge array in parallel: `Graph::from_edges` walks its input
+    // twice, and a slice iterator is several times faster to walk than nested row iterators.
+    let m: usize = chunks.iter().map(|c| c.cols.len()).sum();
+    let mut edges = vec![(0u32, 0u32); m];
+    let mut parts = Vec::with_capacity(chunks.len());
+    let mut rest = edges.as_mut_slice();
+    for c in &chunks {
+        let (head, tail) = rest.split_at_mut(c.cols.len());
+        parts.push((c, head));
+        rest = tail;
+    }
+    parts.into_par_iter().for_each(|(c, out)| {
+        for (slot, e) in out.iter_mut().zip(c.edges()) {
+            *slot = e;
+        }
+    });
+    let graph =
+        Graph::from_edges(n, edges.iter().copied()).expect("edge ids are < n <= MAX_VERTICES");
+    drop(edges);
     let weights = settings.weighted.then(|| {
-        let mut w = Vec::with_capacity(graph.m());
+        let mut w = Vec::with_capacity(m);
         for c in &chunks {
             w.extend_from_slice(&c.weights);
         }
