@@ -26,9 +26,18 @@ from .clique import (
     solver_settings,
     solvers,
 )
+from .consistency import (
+    WeightedGraph,
+    all_to_all,
+    consistency_graph,
+    consistency_graph_from_invariant,
+    point_normal_consistency_graph,
+)
 from .cores import CoreDecomposition, core_decomposition, core_numbers, degeneracy_order
 from .errors import (
     AccordError,
+    ConsistencyError,
+    FeatureError,
     GraphFormatError,
     GraphFormatWarning,
     InternalError,
@@ -36,6 +45,7 @@ from .errors import (
     ProblemTooLargeError,
     SolverSettingError,
 )
+from .features import estimate_normals, fpfh, match_features
 from .generators import PlantedClique, random_consistency_graph
 from .graph import Graph
 from .io import read_graph, write_graph
@@ -43,7 +53,9 @@ from .io import read_graph, write_graph
 __all__ = [
     "AccordError",
     "CliqueResult",
+    "ConsistencyError",
     "CoreDecomposition",
+    "FeatureError",
     "Graph",
     "GraphFormatError",
     "GraphFormatWarning",
@@ -53,12 +65,20 @@ __all__ = [
     "ProblemTooLargeError",
     "SettingValue",
     "SolverSettingError",
+    "WeightedGraph",
     "__version__",
+    "all_to_all",
+    "consistency_graph",
+    "consistency_graph_from_invariant",
     "core_decomposition",
     "core_numbers",
     "degeneracy_order",
+    "estimate_normals",
+    "fpfh",
     "is_clique",
+    "match_features",
     "max_clique",
+    "point_normal_consistency_graph",
     "random_consistency_graph",
     "read_graph",
     "solver_is_exact",

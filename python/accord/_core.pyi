@@ -9,9 +9,15 @@ import numpy.typing as npt
 __all__ = [
     "Graph",
     "__version__",
+    "all_to_all",
     "core_decomposition",
+    "distance_graph",
+    "estimate_normals",
+    "fpfh",
     "is_clique",
+    "match_features",
     "max_clique",
+    "point_normal_graph",
     "read_graph",
     "solver_is_exact",
     "solver_settings",
@@ -60,3 +66,50 @@ def max_clique(
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
 def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
 def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...
+def distance_graph(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    epsilon: float,
+    min_distance: float,
+    sigma: float | None,
+    endpoints: npt.NDArray[np.int64] | None,
+    threads: int | None,
+) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
+def point_normal_graph(
+    src: npt.NDArray[np.float64],
+    src_normals: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    dst_normals: npt.NDArray[np.float64],
+    epsilon: float,
+    max_angle: float,
+    min_distance: float,
+    oriented: bool,
+    sigmas: tuple[float, float] | None,
+    endpoints: npt.NDArray[np.int64] | None,
+    threads: int | None,
+) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
+def all_to_all(n_src: int, n_dst: int) -> npt.NDArray[np.int64]: ...
+def estimate_normals(
+    points: npt.NDArray[np.float64],
+    k: int | None,
+    radius: float | None,
+    viewpoint: tuple[float, float, float] | None,
+    threads: int | None,
+) -> npt.NDArray[np.float64]: ...
+def fpfh(
+    points: npt.NDArray[np.float64],
+    normals: npt.NDArray[np.float64],
+    radius: float,
+    max_neighbors: int | None,
+    squared_weights: bool,
+    threads: int | None,
+) -> npt.NDArray[np.float64]: ...
+def match_features(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    k: int,
+    mutual: bool,
+    ratio: float | None,
+    method: str,
+    threads: int | None,
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]: ...

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 __all__ = [
     "AccordError",
+    "ConsistencyError",
+    "FeatureError",
     "GraphFormatError",
     "GraphFormatWarning",
     "InternalError",
@@ -46,6 +48,14 @@ class SolverSettingError(AccordError, ValueError):
 
 class ProblemTooLargeError(AccordError, ValueError):
     """The graph is too large for the chosen solver's memory limit (``mcq`` on 10^5 vertices)."""
+
+
+class ConsistencyError(AccordError, ValueError):
+    """Bad associations or invariant settings (shapes, NaN, fewer than 2 associations, ...)."""
+
+
+class FeatureError(AccordError, ValueError):
+    """Bad input to normal estimation, FPFH or descriptor matching (shapes, NaN, settings)."""
 
 
 class InternalError(AccordError):

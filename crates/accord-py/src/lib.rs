@@ -6,9 +6,11 @@
 use pyo3::prelude::*;
 
 mod clique;
+mod consistency;
 mod convert;
 mod cores;
 mod errors;
+mod features;
 mod graph;
 mod io;
 
@@ -25,5 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(clique::is_clique, m)?)?;
     m.add_function(wrap_pyfunction!(io::read_graph, m)?)?;
     m.add_function(wrap_pyfunction!(io::write_graph, m)?)?;
+    consistency::register(m)?;
+    features::register(m)?;
     Ok(())
 }
