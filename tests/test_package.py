@@ -15,6 +15,7 @@ import accord
 
 MODULES = ["accord", "accord.graph", "accord.cores", "accord.clique", "accord.errors"]
 MODULES += ["accord.generators", "accord.io", "accord.cli"]
+MODULES += ["accord.consistency", "accord.features"]
 
 
 def test_public_names_are_exported_and_documented() -> None:

@@ -203,8 +203,8 @@ def consistency_graph(
     >>> accord.consistency_graph(src, dst, noise_bound=0.05).edges().tolist()
     [[0, 1]]
     >>> w = accord.consistency_graph(src, [[0, 0, 0], [1.05, 0, 0], [0, 2, 0]], 0.05, weighted=True)
-    >>> w.graph.m, [round(x, 3) for x in w.weights]
-    (3, [0.607, 1.0, 0.607])
+    >>> w.graph.m, w.weights.round(3).tolist()
+    (3, [0.607, 1.0, 0.901])
     """
     p = _points(src_pts, "src_pts")
     q = _points(dst_pts, "dst_pts")

@@ -392,7 +392,7 @@ fn bad_input_is_rejected() {
             &zero,
             &PointNormalSettings::binary(0.1, 0.1)
         ),
-        Err(ConsistencyError::NonFinite { index: 0, .. })
+        Err(ConsistencyError::ZeroNormal { index: 0, .. })
     ));
 }
 

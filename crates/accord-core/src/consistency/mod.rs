@@ -78,6 +78,14 @@ pub enum ConsistencyError {
         /// The first bad row.
         index: usize,
     },
+    /// A normal is the zero vector (it has no direction).
+    #[error("{what} row {index} is zero (a normal needs a direction)")]
+    ZeroNormal {
+        /// Which array.
+        what: &'static str,
+        /// The first zero row.
+        index: usize,
+    },
     /// More associations than `u32` vertex ids can name.
     #[error("{n} associations exceed the limit of {max} (vertex ids are u32)")]
     TooMany {

@@ -101,7 +101,7 @@ fn unit_normals(
             if l > 0.0 {
                 Ok([v[0] / l, v[1] / l, v[2] / l])
             } else {
-                Err(ConsistencyError::NonFinite { what, index })
+                Err(ConsistencyError::ZeroNormal { what, index })
             }
         })
         .collect()
@@ -129,7 +129,7 @@ impl PointNormal {
     ///
     /// # Errors
     /// [`ConsistencyError::LengthMismatch`], [`ConsistencyError::TooFew`],
-    /// [`ConsistencyError::NonFinite`] (also for a zero normal), an invalid setting.
+    /// [`ConsistencyError::NonFinite`], [`ConsistencyError::ZeroNormal`], an invalid setting.
     pub fn new(
         points_src: &[[f64; 3]],
         normals_src: &[[f64; 3]],
