@@ -103,7 +103,9 @@ def test_matching_agrees_with_brute_force(dim: int) -> None:
             for ratio in [None, 0.9]:
                 expect = brute(a, b, k, mutual, ratio)
                 for method in methods:
-                    got = accord.match_features(a, b, k=k, mutual=mutual, ratio=ratio, method=method)
+                    got = accord.match_features(
+                        a, b, k=k, mutual=mutual, ratio=ratio, method=method
+                    )
                     assert got.dtype == np.int64 and got.shape[1] == 2
                     assert got.tolist() == expect, (k, mutual, ratio, method)
 

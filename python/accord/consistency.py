@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import math
 import operator
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any, Callable, Iterator, Literal, Optional, Union, overload
+from typing import Any, Callable, Literal, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -90,7 +91,7 @@ def _points(data: object, what: str) -> npt.NDArray[np.float64]:
     return np.ascontiguousarray(a)
 
 
-def _threads(threads: object) -> Optional[int]:
+def _threads(threads: object) -> int | None:
     if threads is None:
         return None
     if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
@@ -107,7 +108,7 @@ def _nonneg(value: object, what: str) -> float:
     return x
 
 
-def _endpoints(endpoints: object, n: int) -> Optional[npt.NDArray[np.int64]]:
+def _endpoints(endpoints: object, n: int) -> npt.NDArray[np.int64] | None:
     if endpoints is None:
         return None
     e = np.asarray(endpoints)
@@ -126,9 +127,9 @@ def consistency_graph(
     *,
     min_distance: float = ...,
     weighted: Literal[False] = ...,
-    sigma: Optional[float] = ...,
-    endpoints: Optional[ArrayLike] = ...,
-    threads: Optional[int] = ...,
+    sigma: float | None = ...,
+    endpoints: ArrayLike | None = ...,
+    threads: int | None = ...,
 ) -> Graph: ...
 @overload
 def consistency_graph(
@@ -138,9 +139,9 @@ def consistency_graph(
     *,
     min_distance: float = ...,
     weighted: Literal[True],
-    sigma: Optional[float] = ...,
-    endpoints: Optional[ArrayLike] = ...,
-    threads: Optional[int] = ...,
+    sigma: float | None = ...,
+    endpoints: ArrayLike | None = ...,
+    threads: int | None = ...,
 ) -> WeightedGraph: ...
 def consistency_graph(
     src_pts: ArrayLike,
@@ -149,10 +150,10 @@ def consistency_graph(
     *,
     min_distance: float = 0.0,
     weighted: bool = False,
-    sigma: Optional[float] = None,
-    endpoints: Optional[ArrayLike] = None,
-    threads: Optional[int] = None,
-) -> Union[Graph, WeightedGraph]:
+    sigma: float | None = None,
+    endpoints: ArrayLike | None = None,
+    threads: int | None = None,
+) -> Graph | WeightedGraph:
     """Build the pairwise-distance consistency graph of point associations.
 
     Associations ``i`` and ``j`` are joined iff ``c = | ||p_i - p_j|| - ||q_i - q_j|| |`` is at
@@ -167,9 +168,9 @@ def consistency_graph(
     min_distance : float, default 0.0
         Pairs closer than this in either cloud are not edges.
     weighted : bool, default False
-        Also return CLIPPER's weight ``exp(-c² / 2σ²)`` of every edge; the edges are the same.
+        Also return CLIPPER's weight ``exp(-c² / 2sigma²)`` of every edge; the edges are the same.
     sigma : float, optional
-        σ of the weights; default ``noise_bound`` (half the threshold, CLIPPER's ratio).
+        sigma of the weights; default ``noise_bound`` (half the threshold, CLIPPER's ratio).
     endpoints : array_like of int, shape (n, 2), optional
         The (source, target) point indices of each association, e.g. from :func:`all_to_all`
         or :func:`match_features`. When given, associations sharing a source or a target
@@ -210,7 +211,7 @@ def consistency_graph(
     q = _points(dst_pts, "dst_pts")
     beta = _nonneg(noise_bound, "noise_bound")
     dmin = _nonneg(min_distance, "min_distance")
-    s: Optional[float] = None
+    s: float | None = None
     if weighted:
         s = beta if sigma is None else _nonneg(sigma, "sigma")
     elif sigma is not None:
@@ -235,8 +236,8 @@ def point_normal_consistency_graph(
     *,
     min_distance: float = 0.0,
     oriented: bool = True,
-    endpoints: Optional[ArrayLike] = None,
-    threads: Optional[int] = None,
+    endpoints: ArrayLike | None = None,
+    threads: int | None = None,
 ) -> Graph:
     """Build the consistency graph of oriented-point associations ``(p, n) <-> (q, m)``.
 
@@ -279,21 +280,16 @@ def point_normal_consistency_graph(
     >>> accord.point_normal_consistency_graph(p, n, p, [[0, 0, 1], [1, 0, 0]], 0.01, 0.1).m
     0
     """
-    arrays = [
-        _points(x, w)
-        for x, w in [
-            (src_pts, "src_pts"),
-            (src_normals, "src_normals"),
-            (dst_pts, "dst_pts"),
-            (dst_normals, "dst_normals"),
-        ]
-    ]
+    p = _points(src_pts, "src_pts")
+    n = _points(src_normals, "src_normals")
+    q = _points(dst_pts, "dst_pts")
+    m = _points(dst_normals, "dst_normals")
     beta = _nonneg(noise_bound, "noise_bound")
     angle = _nonneg(max_angle, "max_angle")
     dmin = _nonneg(min_distance, "min_distance")
-    e = _endpoints(endpoints, len(arrays[0]))
+    e = _endpoints(endpoints, len(p))
     g, _, _, _ = _core.point_normal_graph(
-        *arrays, 2.0 * beta, angle, dmin, bool(oriented), None, e, _threads(threads)
+        p, n, q, m, 2.0 * beta, angle, dmin, bool(oriented), None, e, _threads(threads)
     )
     return Graph._wrap(g)
 

@@ -22,7 +22,6 @@ True
 from __future__ import annotations
 
 import math
-from typing import Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -34,7 +33,7 @@ from .graph import ArrayLike
 __all__ = ["estimate_normals", "fpfh", "match_features"]
 
 
-def _array(data: object, what: str, width: Optional[int]) -> npt.NDArray[np.float64]:
+def _array(data: object, what: str, width: int | None) -> npt.NDArray[np.float64]:
     try:
         a = np.asarray(data, dtype=np.float64)
     except (TypeError, ValueError) as e:
@@ -60,17 +59,17 @@ def _positive(value: object, what: str) -> float:
     return x
 
 
-def _threads(threads: object) -> Optional[int]:
+def _threads(threads: object) -> int | None:
     return None if threads is None else _count(threads, "threads", 1)
 
 
 def estimate_normals(
     points: ArrayLike,
     *,
-    k: Optional[int] = 30,
-    radius: Optional[float] = None,
-    viewpoint: Optional[tuple[float, float, float]] = (0.0, 0.0, 0.0),
-    threads: Optional[int] = None,
+    k: int | None = 30,
+    radius: float | None = None,
+    viewpoint: tuple[float, float, float] | None = (0.0, 0.0, 0.0),
+    threads: int | None = None,
 ) -> npt.NDArray[np.float64]:
     """Estimate unit surface normals by PCA of local neighbourhoods.
 
@@ -131,13 +130,13 @@ def fpfh(
     normals: ArrayLike,
     *,
     radius: float,
-    max_neighbors: Optional[int] = None,
-    threads: Optional[int] = None,
+    max_neighbors: int | None = None,
+    threads: int | None = None,
 ) -> npt.NDArray[np.float64]:
     """Compute FPFH descriptors (33 bins), as Open3D's ``compute_fpfh_feature``.
 
-    SPFH(p) bins the angle triples ``(θ, α, φ)`` of ``p`` with each neighbour within
-    ``radius`` (11 bins each: θ over [-π, π], α and φ over [-1, 1]; each sub-histogram sums
+    SPFH(p) bins the angle triples ``(θ, alpha, φ)`` of ``p`` with each neighbour within
+    ``radius`` (11 bins each: θ over [-π, π], alpha and φ over [-1, 1]; each sub-histogram sums
     to 100). FPFH(p) = SPFH(p) + the neighbours' SPFHs weighted by 1 / distance² and
     rescaled to 100 per sub-histogram, so each of the three sub-histograms sums to 200.
     See ``accord_core::features::pair_features`` for the exact angle conventions.
@@ -187,9 +186,9 @@ def match_features(
     *,
     mutual: bool = True,
     k: int = 1,
-    ratio: Optional[float] = None,
+    ratio: float | None = None,
     method: str = "auto",
-    threads: Optional[int] = None,
+    threads: int | None = None,
 ) -> npt.NDArray[np.int64]:
     """Match descriptors by nearest neighbours: candidate associations ``(s, t)``.
 
@@ -205,7 +204,7 @@ def match_features(
     mutual : bool, default True
     k : int, default 1
     ratio : float, optional
-        In ``(0, 1]``; typical 0.8–0.9. Needs at least ``k + 1`` targets.
+        In ``(0, 1]``; typical 0.8 to 0.9. Needs at least ``k + 1`` targets.
     method : {"auto", "kdtree", "brute"}, default "auto"
         ``"kdtree"`` (kiddo) is for ``d = 33`` (FPFH) only; ``"auto"`` uses it then and brute
         force otherwise. Both are exact.
