@@ -226,6 +226,8 @@ fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSetting
         weights: Vec::new(),
     };
     let mut buf = vec![0.0f64; ct];
+    let mut idx = vec![0u32; ct];
+    let mut wbuf = vec![0.0f64; ct];
     let mut rows: Vec<(Vec<u32>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); rb];
     let mut b0 = lo;
     while b0 < hi {
@@ -240,14 +242,18 @@ fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSetting
                 }
                 let out = &mut buf[..t1 - j0];
                 inv.score_row(i, j0, out);
-                let (cols, ws) = &mut rows[i - b0];
+                // Branch-free compaction of the consistent columns (densities of 5-50 % make
+                // a branch per pair mispredict often).
+                let mut cnt = 0usize;
                 for (k, &s) in out.iter().enumerate() {
-                    if s > 0.0 {
-                        cols.push((j0 + k) as u32);
-                        if st.weighted {
-                            ws.push(s);
-                        }
-                    }
+                    idx[cnt] = (j0 + k) as u32;
+                    wbuf[cnt] = s;
+                    cnt += usize::from(s > 0.0);
+                }
+                let (cols, ws) = &mut rows[i - b0];
+                cols.extend_from_slice(&idx[..cnt]);
+                if st.weighted {
+                    ws.extend_from_slice(&wbuf[..cnt]);
                 }
             }
             t0 = t1;

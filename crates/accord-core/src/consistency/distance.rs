@@ -149,6 +149,27 @@ impl Invariant for PairwiseDistance {
     }
 
     fn score_row(&self, i: usize, j0: usize, out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.row_avx2(i, j0, out) };
+            return;
+        }
+        self.row(i, j0, out);
+    }
+}
+
+impl PairwiseDistance {
+    /// [`Invariant::score_row`] compiled for AVX2: four square roots per instruction instead
+    /// of two. Same operations in the same order (no FMA contraction), so the same bits.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn row_avx2(&self, i: usize, j0: usize, out: &mut [f64]) {
+        self.row(i, j0, out);
+    }
+
+    #[inline(always)]
+    fn row(&self, i: usize, j0: usize, out: &mut [f64]) {
         let (s, d) = (&self.src, &self.dst);
         let n = out.len();
         let (sx, sy, sz) = (&s.x[j0..j0 + n], &s.y[j0..j0 + n], &s.z[j0..j0 + n]);
@@ -157,23 +178,28 @@ impl Invariant for PairwiseDistance {
         let (qxi, qyi, qzi) = (d.x[i], d.y[i], d.z[i]);
         let eps = self.settings.epsilon;
         let dmin = self.settings.min_distance;
-        // Branch-free body over equal-length slices: the compiler vectorises the square roots.
-        for k in 0..n {
-            let (ax, ay, az) = (sx[k] - pxi, sy[k] - pyi, sz[k] - pzi);
-            let (bx, by, bz) = (dx[k] - qxi, dy[k] - qyi, dz[k] - qzi);
-            let a = (ax * ax + ay * ay + az * az).sqrt();
-            let b = (bx * bx + by * by + bz * bz).sqrt();
-            let c = (a - b).abs();
-            let ok = (c <= eps) & (a >= dmin) & (b >= dmin);
-            out[k] = if ok { c } else { f64::INFINITY };
-        }
         match self.settings.weighting {
             Weighting::Binary => {
-                for o in out.iter_mut() {
-                    *o = if o.is_finite() { 1.0 } else { 0.0 };
+                // Branch-free body over equal-length slices: the square roots vectorise.
+                for k in 0..n {
+                    let (ax, ay, az) = (sx[k] - pxi, sy[k] - pyi, sz[k] - pzi);
+                    let (bx, by, bz) = (dx[k] - qxi, dy[k] - qyi, dz[k] - qzi);
+                    let a = (ax * ax + ay * ay + az * az).sqrt();
+                    let b = (bx * bx + by * by + bz * bz).sqrt();
+                    let ok = ((a - b).abs() <= eps) & (a >= dmin) & (b >= dmin);
+                    out[k] = if ok { 1.0 } else { 0.0 };
                 }
             }
             Weighting::Gaussian { sigma } => {
+                for k in 0..n {
+                    let (ax, ay, az) = (sx[k] - pxi, sy[k] - pyi, sz[k] - pzi);
+                    let (bx, by, bz) = (dx[k] - qxi, dy[k] - qyi, dz[k] - qzi);
+                    let a = (ax * ax + ay * ay + az * az).sqrt();
+                    let b = (bx * bx + by * by + bz * bz).sqrt();
+                    let c = (a - b).abs();
+                    let ok = (c <= eps) & (a >= dmin) & (b >= dmin);
+                    out[k] = if ok { c } else { f64::INFINITY };
+                }
                 let g = -1.0 / (2.0 * sigma * sigma);
                 for o in out.iter_mut() {
                     *o = if o.is_finite() { gaussian(*o, g) } else { 0.0 };
