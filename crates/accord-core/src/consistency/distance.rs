@@ -200,9 +200,22 @@ impl PairwiseDistance {
                     let ok = (c <= eps) & (a >= dmin) & (b >= dmin);
                     out[k] = if ok { c } else { f64::INFINITY };
                 }
+                // exp only for the consistent pairs, gathered branch-free (a branch per pair
+                // mispredicts at the usual densities, and exp does not vectorise).
                 let g = -1.0 / (2.0 * sigma * sigma);
-                for o in out.iter_mut() {
-                    *o = if o.is_finite() { gaussian(*o, g) } else { 0.0 };
+                let mut ks = [0u32; 256];
+                let mut cs = [0.0f64; 256];
+                for block in out.chunks_mut(256) {
+                    let mut cnt = 0usize;
+                    for (k, o) in block.iter_mut().enumerate() {
+                        ks[cnt] = k as u32;
+                        cs[cnt] = *o;
+                        cnt += usize::from(o.is_finite());
+                        *o = 0.0;
+                    }
+                    for t in 0..cnt {
+                        block[ks[t] as usize] = gaussian(cs[t], g);
+                    }
                 }
             }
         }
