@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -150,3 +152,15 @@ def test_feature_errors() -> None:
     with pytest.raises(accord.FeatureError, match="need at least 2"):
         accord.match_features(d, d[:1], ratio=0.8)
     assert issubclass(accord.FeatureError, ValueError)
+
+
+def test_agrees_with_open3d() -> None:
+    # tests/data/open3d_reference.npz: Open3D 0.20's estimate_normals (hybrid radius 0.3,
+    # max_nn 30) and compute_fpfh_feature (hybrid radius 0.4, max_nn 100) on 400 points
+    ref = np.load(Path(__file__).parent / "data" / "open3d_reference.npz")
+    pts, n_ref, f_ref = ref["points"], ref["normals"], ref["fpfh"]
+    n = accord.estimate_normals(pts, radius=0.3, k=30, viewpoint=None)
+    # the same lines (Open3D leaves the sign to its eigen solver)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->i", n, n_ref)), 1.0, atol=1e-9)
+    f = accord.fpfh(pts, n_ref, radius=0.4, max_neighbors=100)
+    np.testing.assert_allclose(f, f_ref, rtol=0, atol=1e-9)
