@@ -193,8 +193,8 @@ def consistency_graph(
 
     Complexity
     ----------
-    O(n²) pair tests in parallel (about 30 ms per million pairs and thread), O(n + m) memory;
-    the GIL is released.
+    O(n²) pair tests in parallel (a few ms per million pairs and thread), O(n + m) memory
+    (about 16 bytes per edge at peak); the GIL is released.
 
     Example
     -------

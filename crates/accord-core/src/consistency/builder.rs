@@ -107,9 +107,10 @@ impl Chunk {
 /// [`ConsistencyError::ThreadPool`].
 ///
 /// # Complexity
-/// O(N²) score evaluations split over the threads; O(N + m) memory for m edges: 4 bytes per
-/// edge (+ 8 per weight) from the sweep, an 8-byte edge array while the CSR graph (8 bytes
-/// per edge) is built.
+/// O(N²) score evaluations split over the threads. O(N + m) memory for m edges, at peak
+/// about 16 bytes per edge (an 8-byte edge list while the 8-byte-per-edge CSR graph is
+/// built; the sweep's 4-byte column buffers are freed before), plus 16 per edge when
+/// weighted. N = 30,000 with m = 25.5 M edges peaks at about 0.5 GB.
 ///
 /// # Example
 /// ```
@@ -176,9 +177,6 @@ fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> Co
             *slot = e;
         }
     });
-    let graph =
-        Graph::from_edges(n, edges.iter().copied()).expect("edge ids are < n <= MAX_VERTICES");
-    drop(edges);
     let weights = settings.weighted.then(|| {
         let mut w = Vec::with_capacity(m);
         for c in &chunks {
@@ -186,6 +184,11 @@ fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> Co
         }
         w
     });
+    // the chunk buffers are no longer needed: free them before the CSR graph is allocated
+    drop(chunks);
+    let graph =
+        Graph::from_edges(n, edges.iter().copied()).expect("edge ids are < n <= MAX_VERTICES");
+    drop(edges);
     ConsistencyGraph {
         graph,
         weights,
