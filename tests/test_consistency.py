@@ -178,6 +178,8 @@ def test_bad_input() -> None:
         {"noise_bound": 0.1, "sigma": 0.1},
         {"noise_bound": 0.1, "weighted": True, "sigma": 0.0},
         {"noise_bound": 0.1, "threads": 0},
+        {"noise_bound": 0.1, "threads": 10**6},
+        {"noise_bound": 0.1, "threads": 2**70},
         {"noise_bound": 0.1, "endpoints": np.zeros((9, 2), dtype=int)},
         {"noise_bound": 0.1, "endpoints": -np.ones((10, 2), dtype=int)},
     ]:

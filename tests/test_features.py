@@ -164,3 +164,17 @@ def test_agrees_with_open3d() -> None:
     np.testing.assert_allclose(np.abs(np.einsum("ij,ij->i", n, n_ref)), 1.0, atol=1e-9)
     f = accord.fpfh(pts, n_ref, radius=0.4, max_neighbors=100)
     np.testing.assert_allclose(f, f_ref, rtol=0, atol=1e-9)
+
+
+def test_degenerate_neighbourhoods_and_limits() -> None:
+    same = np.ones((40, 3))
+    assert np.isnan(accord.estimate_normals(same, k=10)).all()  # no plane through one point
+    line = np.c_[np.arange(40.0), np.zeros(40), np.zeros(40)]
+    assert np.isnan(accord.estimate_normals(line, k=5)).all()
+    with pytest.raises(accord.FeatureError):
+        accord.estimate_normals(same, k=2**70)
+    with pytest.raises(accord.FeatureError):
+        accord.estimate_normals(same, k=10, threads=10**6)
+    with pytest.raises(accord.FeatureError):
+        accord.fpfh(same, same, radius=1.0, max_neighbors=2**64)
+    assert accord.fpfh(np.zeros((0, 3)), np.zeros((0, 3)), radius=1.0).shape == (0, 33)

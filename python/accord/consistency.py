@@ -43,6 +43,8 @@ __all__ = [
     "point_normal_consistency_graph",
 ]
 
+_MAX_THREADS = 1024
+
 PairTest = Callable[[npt.NDArray[np.int64], npt.NDArray[np.int64]], Any]
 """A vectorised consistency test: ``fn(i, j) -> bool mask`` for index arrays ``i < j``."""
 
@@ -94,8 +96,12 @@ def _points(data: object, what: str) -> npt.NDArray[np.float64]:
 def _threads(threads: object) -> int | None:
     if threads is None:
         return None
-    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
-        raise ConsistencyError(f"threads must be None or an integer >= 1, got {threads!r}")
+    if (
+        isinstance(threads, bool)
+        or not isinstance(threads, (int, np.integer))
+        or not 1 <= threads <= _MAX_THREADS
+    ):
+        raise ConsistencyError(f"threads must be None or an integer in 1..1024, got {threads!r}")
     return int(threads)
 
 

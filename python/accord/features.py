@@ -44,9 +44,13 @@ def _array(data: object, what: str, width: int | None) -> npt.NDArray[np.float64
     return np.ascontiguousarray(a)
 
 
-def _count(value: object, what: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise FeatureError(f"{what} must be an integer >= {minimum}, got {value!r}")
+def _count(value: object, what: str, minimum: int, maximum: int = 2**32 - 1) -> int:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or not minimum <= value <= maximum
+    ):
+        raise FeatureError(f"{what} must be an integer in {minimum}..{maximum}, got {value!r}")
     return int(value)
 
 
@@ -60,7 +64,7 @@ def _positive(value: object, what: str) -> float:
 
 
 def _threads(threads: object) -> int | None:
-    return None if threads is None else _count(threads, "threads", 1)
+    return None if threads is None else _count(threads, "threads", 1, 1024)
 
 
 def estimate_normals(
@@ -94,7 +98,8 @@ def estimate_normals(
     Returns
     -------
     numpy.ndarray of float64, shape (n, 3)
-        Unit normals; NaN rows for points with fewer than 3 neighbours within ``radius``.
+        Unit normals; NaN rows for points with fewer than 3 neighbours within ``radius``
+        or whose neighbours are coincident or collinear.
 
     Raises
     ------

@@ -14,10 +14,15 @@ use crate::graph::Graph;
 use rayon::prelude::*;
 use std::time::Instant;
 
+/// Largest accepted thread count (a pool is created per call; more threads than this is a
+/// mistake, and creating them would take minutes).
+pub const MAX_THREADS: usize = 1024;
+
 /// Settings of [`build_graph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BuildSettings {
-    /// Worker threads; `None` (default) uses rayon's global pool, `Some(t)` a pool of `t >= 1`.
+    /// Worker threads; `None` (default) uses rayon's global pool, `Some(t)` a pool of
+    /// `1 <= t <= MAX_THREADS`.
     pub threads: Option<usize>,
     /// Keep the weights of the edges ([`ConsistencyGraph::weights`]). Default `false`.
     pub weighted: bool,
@@ -51,8 +56,10 @@ impl BuildSettings {
                 reason,
             })
         };
-        if self.threads == Some(0) {
-            return bad("threads", 0, "must be >= 1 (or None for all cores)");
+        if let Some(t) = self.threads {
+            if t == 0 || t > MAX_THREADS {
+                return bad("threads", t, "must be in 1..=1024 (or None for all cores)");
+            }
         }
         if self.row_block == 0 {
             return bad("row_block", 0, "must be >= 1");

@@ -33,7 +33,7 @@ mod distance;
 mod distinct;
 mod normal;
 
-pub use builder::{build_graph, reference_graph, BuildSettings, ConsistencyGraph};
+pub use builder::{build_graph, reference_graph, BuildSettings, ConsistencyGraph, MAX_THREADS};
 pub use candidates::{all_to_all, gather};
 pub use distance::{DistanceSettings, PairwiseDistance, Weighting};
 pub use distinct::Distinct;

@@ -59,8 +59,10 @@ impl FpfhSettings {
                 return Err(invalid("max_neighbors", m as f64, "must be >= 2"));
             }
         }
-        if self.threads == Some(0) {
-            return Err(invalid("threads", 0.0, "must be >= 1"));
+        if let Some(t) = self.threads {
+            if t == 0 || t > crate::consistency::MAX_THREADS {
+                return Err(invalid("threads", t as f64, "must be in 1..=1024"));
+            }
         }
         Ok(())
     }

@@ -60,8 +60,10 @@ impl MatchSettings {
                 return Err(invalid("ratio", r, "must be in (0, 1]"));
             }
         }
-        if self.threads == Some(0) {
-            return Err(invalid("threads", 0.0, "must be >= 1"));
+        if let Some(t) = self.threads {
+            if t == 0 || t > crate::consistency::MAX_THREADS {
+                return Err(invalid("threads", t as f64, "must be in 1..=1024"));
+            }
         }
         Ok(())
     }

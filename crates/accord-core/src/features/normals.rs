@@ -76,8 +76,10 @@ impl NormalSettings {
                 return Err(invalid("viewpoint", x, "must be finite"));
             }
         }
-        if self.threads == Some(0) {
-            return Err(invalid("threads", 0.0, "must be >= 1"));
+        if let Some(t) = self.threads {
+            if t == 0 || t > crate::consistency::MAX_THREADS {
+                return Err(invalid("threads", t as f64, "must be in 1..=1024"));
+            }
         }
         Ok(())
     }
@@ -86,8 +88,9 @@ impl NormalSettings {
 /// Unit normal of every point: the eigenvector of the smallest eigenvalue of the covariance
 /// of its neighbourhood (the total-least-squares plane normal), oriented as asked.
 ///
-/// A point with fewer than 3 neighbours (possible with [`Neighborhood::Radius`] only) has no
-/// defined normal and gets `[NaN; 3]`, so it cannot be mistaken for a real one.
+/// A point with fewer than 3 neighbours (possible with [`Neighborhood::Radius`] only), or
+/// whose neighbours are coincident or collinear (they span no plane), has no defined normal
+/// and gets `[NaN; 3]`, so it cannot be mistaken for a real one.
 ///
 /// # Errors
 /// [`FeatureError::NonFinite`] for a non-finite coordinate, [`FeatureError::TooFew`] for
@@ -184,7 +187,8 @@ fn plane_normal(points: &[[f64; 3]], nb: &[(u32, f64)]) -> [f64; 3] {
 
 /// Unit eigenvector of the smallest eigenvalue of a symmetric 3 × 3 matrix (cyclic Jacobi:
 /// unconditionally convergent and accurate for the repeated eigenvalues of degenerate
-/// neighbourhoods, unlike the closed-form cubic).
+/// neighbourhoods, unlike the closed-form cubic). `[NaN; 3]` when the middle eigenvalue is
+/// below `1e-12` of the largest: coincident or collinear points span no plane.
 pub(crate) fn smallest_eigenvector(mut a: [[f64; 3]; 3]) -> [f64; 3] {
     let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     for _sweep in 0..50 {
@@ -226,6 +230,11 @@ pub(crate) fn smallest_eigenvector(mut a: [[f64; 3]; 3]) -> [f64; 3] {
             m = k;
         }
     }
+    let mut ev = [a[0][0], a[1][1], a[2][2]];
+    ev.sort_by(f64::total_cmp);
+    if ev[1] <= 1e-12 * ev[2] {
+        return [f64::NAN; 3];
+    }
     let e = [v[0][m], v[1][m], v[2][m]];
     let l = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
     [e[0] / l, e[1] / l, e[2] / l]
@@ -237,6 +246,10 @@ mod tests {
 
     #[test]
     fn jacobi_finds_the_smallest_axis() {
+        assert!(smallest_eigenvector([[0.0; 3]; 3])[0].is_nan());
+        assert!(
+            smallest_eigenvector([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])[0].is_nan()
+        );
         let e = smallest_eigenvector([[2.0, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 3.0]]);
         assert!((e[1].abs() - 1.0).abs() < 1e-12);
         // a rotated diagonal matrix
