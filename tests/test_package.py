@@ -16,6 +16,7 @@ import accord
 MODULES = ["accord", "accord.graph", "accord.cores", "accord.clique", "accord.errors"]
 MODULES += ["accord.generators", "accord.io", "accord.cli"]
 MODULES += ["accord.geometry", "accord.pointcloud"]
+MODULES += ["accord.consistency", "accord.features"]
 
 
 def test_public_names_are_exported_and_documented() -> None:

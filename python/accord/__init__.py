@@ -26,9 +26,18 @@ from .clique import (
     solver_settings,
     solvers,
 )
+from .consistency import (
+    WeightedGraph,
+    all_to_all,
+    consistency_graph,
+    consistency_graph_from_invariant,
+    point_normal_consistency_graph,
+)
 from .cores import CoreDecomposition, core_decomposition, core_numbers, degeneracy_order
 from .errors import (
     AccordError,
+    ConsistencyError,
+    FeatureError,
     GeometryError,
     GraphFormatError,
     GraphFormatWarning,
@@ -38,6 +47,7 @@ from .errors import (
     ProblemTooLargeError,
     SolverSettingError,
 )
+from .features import estimate_normals, fpfh, match_features
 from .generators import PlantedClique, random_consistency_graph
 from .geometry import (
     SUCCESS_PRESETS,
@@ -65,7 +75,9 @@ __all__ = [
     "SUCCESS_PRESETS",
     "AccordError",
     "CliqueResult",
+    "ConsistencyError",
     "CoreDecomposition",
+    "FeatureError",
     "GeometryError",
     "GncResult",
     "Graph",
@@ -80,14 +92,22 @@ __all__ = [
     "ProblemTooLargeError",
     "SettingValue",
     "SolverSettingError",
+    "WeightedGraph",
     "__version__",
+    "all_to_all",
+    "consistency_graph",
+    "consistency_graph_from_invariant",
     "core_decomposition",
     "core_numbers",
     "degeneracy_order",
+    "estimate_normals",
     "estimate_rigid",
+    "fpfh",
     "is_clique",
+    "match_features",
     "max_clique",
     "point_cloud_formats",
+    "point_normal_consistency_graph",
     "random_consistency_graph",
     "read_graph",
     "read_point_cloud",

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 __all__ = [
     "AccordError",
+    "ConsistencyError",
+    "FeatureError",
     "GeometryError",
     "GraphFormatError",
     "GraphFormatWarning",
@@ -63,6 +65,14 @@ class GeometryError(AccordError, ValueError):
     Too few, collinear or non-finite points, mismatched lengths, non-positive weights, a
     matrix that is not rigid, or a setting out of range.
     """
+
+
+class ConsistencyError(AccordError, ValueError):
+    """Bad associations or invariant settings (shapes, NaN, fewer than 2 associations, ...)."""
+
+
+class FeatureError(AccordError, ValueError):
+    """Bad input to normal estimation, FPFH or descriptor matching (shapes, NaN, settings)."""
 
 
 class InternalError(AccordError):

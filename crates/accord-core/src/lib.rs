@@ -6,12 +6,16 @@
 //! - [`pointcloud`]: point clouds, their file formats and voxel down-sampling;
 //! - [`geometry`]: rigid transforms, closed-form alignment, GNC-TLS and ICP refinement;
 //! - [`parallel`]: bounded rayon pools shared by every parallel call.
+//! - [`consistency`]: invariants and the parallel consistency-graph builder;
+//! - [`features`]: normals, FPFH descriptors, descriptor matching.
 #![warn(missing_docs)]
 // Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
 #![allow(clippy::needless_range_loop)]
 
 pub mod clique;
+pub mod consistency;
 pub mod cores;
+pub mod features;
 pub mod geometry;
 pub mod graph;
 pub mod parallel;

@@ -6,9 +6,11 @@
 use pyo3::prelude::*;
 
 mod clique;
+mod consistency;
 mod convert;
 mod cores;
 mod errors;
+mod features;
 mod geometry;
 mod graph;
 mod io;
@@ -29,5 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(io::write_graph, m)?)?;
     geometry::register(m)?;
     pointcloud::register(m)?;
+    consistency::register(m)?;
+    features::register(m)?;
     Ok(())
 }

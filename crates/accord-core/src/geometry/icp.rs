@@ -184,17 +184,10 @@ pub fn refine_icp(
         });
     }
     let run = || icp(source, target, target_normals, t0, settings, start);
-    match settings.threads {
-        None => run(),
-        Some(threads) => rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| GeometryError::ThreadPool {
-                threads,
-                reason: e.to_string(),
-            })?
-            .install(run),
-    }
+    crate::parallel::with_threads(settings.threads, run).map_err(|e| GeometryError::ThreadPool {
+        threads: settings.threads.unwrap_or(0),
+        reason: e.to_string(),
+    })?
 }
 
 fn icp(
