@@ -72,8 +72,10 @@ fn affinity_index_convention_by_hand() {
         .unwrap()
         .to_dense()
         .unwrap();
-    assert_eq!(kd[(2 * 0 + 0) * 6 + (2 * 1 + 1)], 1.0);
-    assert_eq!(kd[(2 * 1 + 0) * 6 + (2 * 0 + 1)], 0.0);
+    let idx = |i: usize, a: usize, j: usize, b: usize| (2 * a + i) * 6 + (2 * b + j);
+    assert_eq!(kd[idx(0, 0, 1, 1)], 1.0);
+    assert_eq!(kd[idx(1, 1, 0, 0)], 1.0);
+    assert_eq!(kd[idx(0, 1, 1, 0)], 0.0);
     assert_eq!(kd.iter().filter(|v| **v != 0.0).count(), 2);
 }
 
