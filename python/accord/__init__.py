@@ -33,6 +33,7 @@ from .errors import (
     GraphFormatWarning,
     InternalError,
     InvalidGraphError,
+    MatchingInputError,
     ProblemTooLargeError,
     SolverSettingError,
 )
@@ -49,6 +50,7 @@ __all__ = [
     "GraphFormatWarning",
     "InternalError",
     "InvalidGraphError",
+    "MatchingInputError",
     "PlantedClique",
     "ProblemTooLargeError",
     "SettingValue",

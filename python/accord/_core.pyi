@@ -7,12 +7,19 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "Affinity",
     "Graph",
     "__version__",
     "core_decomposition",
+    "delaunay_edges",
     "is_clique",
+    "linear_assignment",
+    "match_methods",
+    "match_settings",
+    "match_solve",
     "max_clique",
     "read_graph",
+    "sinkhorn_normalize",
     "solver_is_exact",
     "solver_settings",
     "solvers",
@@ -60,3 +67,68 @@ def max_clique(
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
 def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
 def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...
+
+@final
+class Affinity:
+    """A Lawler affinity matrix held in Rust (dense, CSR or Koopmans-Beckmann factors)."""
+
+    @staticmethod
+    def from_dense(k: npt.NDArray[np.float64], n1: int, n2: int) -> Affinity: ...
+    @staticmethod
+    def from_csr(
+        n1: int,
+        n2: int,
+        indptr: npt.NDArray[np.int64],
+        indices: npt.NDArray[np.int64],
+        data: npt.NDArray[np.float64],
+    ) -> Affinity: ...
+    @staticmethod
+    def from_edges(
+        n1: int,
+        edges1: npt.NDArray[np.int64],
+        n2: int,
+        edges2: npt.NDArray[np.int64],
+        node_aff: npt.NDArray[np.float64] | None,
+        edge_aff: npt.NDArray[np.float64] | None,
+        directed: bool,
+        sparse: bool,
+    ) -> Affinity: ...
+    @staticmethod
+    def delaunay(
+        p1: npt.NDArray[np.float64], p2: npt.NDArray[np.float64], scale: float
+    ) -> Affinity: ...
+    @staticmethod
+    def koopmans_beckmann(
+        a1: npt.NDArray[np.float64],
+        a2: npt.NDArray[np.float64],
+        node_aff: npt.NDArray[np.float64] | None,
+    ) -> Affinity: ...
+    @property
+    def n1(self) -> int: ...
+    @property
+    def n2(self) -> int: ...
+    @property
+    def kind(self) -> str: ...
+    def nnz(self) -> int: ...
+    def to_dense(self) -> npt.NDArray[np.float64]: ...
+    def to_csr(
+        self,
+    ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.float64]]: ...
+    def matvec(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+    def objective(self, assignment: npt.NDArray[np.int64]) -> float: ...
+    def padded(self, p1: int, p2: int) -> Affinity: ...
+
+def match_methods() -> list[str]: ...
+def match_settings(name: str) -> list[tuple[str, float, bool, str]]: ...
+def match_solve(
+    k: Affinity, method: str, settings: dict[str, float]
+) -> tuple[
+    npt.NDArray[np.int64], npt.NDArray[np.float64], float, int, bool, float, str
+]: ...
+def linear_assignment(
+    cost: npt.NDArray[np.float64], maximize: bool
+) -> tuple[npt.NDArray[np.int64], float]: ...
+def sinkhorn_normalize(
+    x: npt.NDArray[np.float64], max_iter: int, tol: float
+) -> tuple[npt.NDArray[np.float64], int]: ...
+def delaunay_edges(points_: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]: ...

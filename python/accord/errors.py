@@ -23,6 +23,7 @@ __all__ = [
     "GraphFormatWarning",
     "InternalError",
     "InvalidGraphError",
+    "MatchingInputError",
     "ProblemTooLargeError",
     "SolverSettingError",
 ]
@@ -38,6 +39,10 @@ class GraphFormatError(AccordError, ValueError):
 
 class InvalidGraphError(AccordError, ValueError):
     """In-memory graph data is invalid (bad shape, dtype, vertex id or vertex list)."""
+
+
+class MatchingInputError(AccordError, ValueError):
+    """Invalid graph-matching input (bad shape, non-finite value, asymmetric K, bad edge)."""
 
 
 class SolverSettingError(AccordError, ValueError):

@@ -11,6 +11,7 @@ mod cores;
 mod errors;
 mod graph;
 mod io;
+mod matching;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -25,5 +26,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(clique::is_clique, m)?)?;
     m.add_function(wrap_pyfunction!(io::read_graph, m)?)?;
     m.add_function(wrap_pyfunction!(io::write_graph, m)?)?;
+    matching::register(m)?;
     Ok(())
 }

@@ -1,0 +1,502 @@
+//! Binding of `accord_core::matching`: the `Affinity` class, `match_solve` and helpers.
+use crate::errors::raise;
+use accord_core::matching::{
+    self, sinkhorn::sinkhorn, Affinity, AffinityOp, DenseAffinity, KoopmansBeckmann, MatchingError,
+    Method, MethodConfig, SparseAffinity,
+};
+use numpy::ndarray::Array2;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// `MatchingError` -> `SolverSettingError` (unknown method/setting, bad value),
+/// `ProblemTooLargeError`, or `MatchingInputError` (bad arrays).
+pub fn matching_error(py: Python<'_>, e: MatchingError) -> PyErr {
+    let class = match e {
+        MatchingError::UnknownMethod(_)
+        | MatchingError::UnknownSetting { .. }
+        | MatchingError::InvalidSetting { .. } => "SolverSettingError",
+        MatchingError::TooLarge { .. } => "ProblemTooLargeError",
+        MatchingError::Shape { .. }
+        | MatchingError::NotFinite { .. }
+        | MatchingError::NotSymmetric { .. }
+        | MatchingError::BadEdge { .. }
+        | MatchingError::BadSparse(_) => "MatchingInputError",
+    };
+    raise(py, class, e.to_string())
+}
+
+fn input_error(py: Python<'_>, message: String) -> PyErr {
+    raise(py, "MatchingInputError", message)
+}
+
+fn flat(a: &PyReadonlyArray2<'_, f64>) -> Vec<f64> {
+    a.as_array().iter().copied().collect()
+}
+
+fn count(py: Python<'_>, n: i64, what: &str) -> PyResult<usize> {
+    usize::try_from(n).map_err(|_| input_error(py, format!("{what} must be >= 0, got {n}")))
+}
+
+fn edge_pairs(e: &PyReadonlyArray2<'_, i64>) -> Vec<[i64; 2]> {
+    e.as_array().outer_iter().map(|r| [r[0], r[1]]).collect()
+}
+
+fn points(p: &PyReadonlyArray2<'_, f64>) -> Vec<[f64; 2]> {
+    p.as_array().outer_iter().map(|r| [r[0], r[1]]).collect()
+}
+
+fn matrix<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    v: Vec<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let a = Array2::from_shape_vec((rows, cols), v)
+        .map_err(|e| raise(py, "InternalError", format!("array shape: {e}")))?;
+    Ok(PyArray2::from_owned_array(py, a))
+}
+
+/// A Lawler affinity matrix held in Rust (dense, CSR or Koopmans–Beckmann factors).
+#[pyclass(name = "Affinity", module = "accord._core", frozen)]
+pub struct PyAffinity {
+    pub inner: Affinity,
+}
+
+#[pymethods]
+impl PyAffinity {
+    /// From a dense symmetric `(n1 n2, n1 n2)` float64 matrix.
+    #[staticmethod]
+    fn from_dense(
+        py: Python<'_>,
+        k: PyReadonlyArray2<'_, f64>,
+        n1: i64,
+        n2: i64,
+    ) -> PyResult<Self> {
+        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
+        let shape = k.shape();
+        if shape[0] != shape[1] {
+            return Err(input_error(
+                py,
+                format!("K must be square, got shape ({}, {})", shape[0], shape[1]),
+            ));
+        }
+        let values = flat(&k);
+        let d = py
+            .detach(|| DenseAffinity::new(n1, n2, values))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::Dense(d),
+        })
+    }
+
+    /// From CSR arrays (sorted, distinct column indices) of a symmetric matrix.
+    #[staticmethod]
+    fn from_csr(
+        py: Python<'_>,
+        n1: i64,
+        n2: i64,
+        indptr: PyReadonlyArray1<'_, i64>,
+        indices: PyReadonlyArray1<'_, i64>,
+        data: PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<Self> {
+        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
+        let ip: Vec<usize> = indptr
+            .as_array()
+            .iter()
+            .map(|&v| {
+                usize::try_from(v)
+                    .map_err(|_| input_error(py, format!("negative indptr entry {v}")))
+            })
+            .collect::<PyResult<_>>()?;
+        let ix: Vec<u32> = indices
+            .as_array()
+            .iter()
+            .map(|&v| {
+                u32::try_from(v)
+                    .map_err(|_| input_error(py, format!("column index {v} is out of range")))
+            })
+            .collect::<PyResult<_>>()?;
+        let vals: Vec<f64> = data.as_array().to_vec();
+        let s = py
+            .detach(|| SparseAffinity::from_csr(n1, n2, ip, ix, vals))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::Sparse(s),
+        })
+    }
+
+    /// The Lawler matrix of two graphs from node `(n1, n2)` and edge `(m1, m2)` affinities.
+    #[staticmethod]
+    #[pyo3(signature = (n1, edges1, n2, edges2, node_aff, edge_aff, directed, sparse))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_edges(
+        py: Python<'_>,
+        n1: i64,
+        edges1: PyReadonlyArray2<'_, i64>,
+        n2: i64,
+        edges2: PyReadonlyArray2<'_, i64>,
+        node_aff: Option<PyReadonlyArray2<'_, f64>>,
+        edge_aff: Option<PyReadonlyArray2<'_, f64>>,
+        directed: bool,
+        sparse: bool,
+    ) -> PyResult<Self> {
+        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
+        let (e1, e2) = (edge_pairs(&edges1), edge_pairs(&edges2));
+        let node = node_aff.as_ref().map(flat);
+        let m2 = e2.len();
+        let edge = match &edge_aff {
+            None => None,
+            Some(a) => {
+                let shape = a.shape();
+                if shape[0] != e1.len() || shape[1] != m2 {
+                    return Err(input_error(
+                        py,
+                        format!(
+                            "edge_aff must have shape (m1, m2) = ({}, {m2}), got ({}, {})",
+                            e1.len(),
+                            shape[0],
+                            shape[1]
+                        ),
+                    ));
+                }
+                Some(flat(a))
+            }
+        };
+        let inner = py
+            .detach(|| -> Result<Affinity, MatchingError> {
+                let k = SparseAffinity::from_edges(
+                    n1,
+                    &e1,
+                    n2,
+                    &e2,
+                    node.as_deref(),
+                    |e, f| edge.as_ref().map_or(1.0, |w| w[e * m2 + f]),
+                    directed,
+                )?;
+                Ok(if sparse {
+                    Affinity::Sparse(k)
+                } else {
+                    Affinity::Dense(DenseAffinity::new(n1, n2, k.to_dense()?)?)
+                })
+            })
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity { inner })
+    }
+
+    /// The CMU setting: Delaunay graphs of `(n, 2)` point sets, `exp(-(d1 - d2)^2 / scale)`.
+    #[staticmethod]
+    fn delaunay(
+        py: Python<'_>,
+        p1: PyReadonlyArray2<'_, f64>,
+        p2: PyReadonlyArray2<'_, f64>,
+        scale: f64,
+    ) -> PyResult<Self> {
+        let (a, b) = (points(&p1), points(&p2));
+        let k = py
+            .detach(|| matching::delaunay_affinity(&a, &b, scale))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::Sparse(k),
+        })
+    }
+
+    /// `K = A2 ⊗ A1 + diag(vec N)` from symmetric adjacency matrices.
+    #[staticmethod]
+    #[pyo3(signature = (a1, a2, node_aff))]
+    fn koopmans_beckmann(
+        py: Python<'_>,
+        a1: PyReadonlyArray2<'_, f64>,
+        a2: PyReadonlyArray2<'_, f64>,
+        node_aff: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<Self> {
+        let (s1, s2) = (a1.shape(), a2.shape());
+        if s1[0] != s1[1] || s2[0] != s2[1] {
+            return Err(input_error(
+                py,
+                format!(
+                    "A1 and A2 must be square, got shapes ({}, {}) and ({}, {})",
+                    s1[0], s1[1], s2[0], s2[1]
+                ),
+            ));
+        }
+        let (n1, n2) = (s1[0], s2[0]);
+        let (v1, v2) = (flat(&a1), flat(&a2));
+        let node = node_aff.as_ref().map(flat);
+        let k = py
+            .detach(|| KoopmansBeckmann::new(n1, v1, n2, v2, node.as_deref()))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::KoopmansBeckmann(k),
+        })
+    }
+
+    /// Nodes of G1.
+    #[getter]
+    fn n1(&self) -> usize {
+        self.inner.n1()
+    }
+
+    /// Nodes of G2.
+    #[getter]
+    fn n2(&self) -> usize {
+        self.inner.n2()
+    }
+
+    /// `"dense"`, `"sparse"` or `"koopmans-beckmann"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind()
+    }
+
+    /// Stored non-zeros.
+    fn nnz(&self, py: Python<'_>) -> usize {
+        py.detach(|| self.inner.nnz())
+    }
+
+    /// `K` as a dense `(n1 n2, n1 n2)` array.
+    fn to_dense<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let d = self.inner.dim();
+        let v = py
+            .detach(|| self.inner.to_dense())
+            .map_err(|e| matching_error(py, e))?;
+        matrix(py, d, d, v)
+    }
+
+    /// `(indptr, indices, data)` of `K` in CSR form.
+    #[allow(clippy::type_complexity)]
+    fn to_csr<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (
+        Bound<'py, PyArray1<i64>>,
+        Bound<'py, PyArray1<i64>>,
+        Bound<'py, PyArray1<f64>>,
+    ) {
+        let (ip, ix, v) = py.detach(|| {
+            let s = self.inner.to_sparse();
+            let (ip, ix, v) = s.csr();
+            (
+                ip.iter().map(|&x| x as i64).collect::<Vec<_>>(),
+                ix.iter().map(|&x| x as i64).collect::<Vec<_>>(),
+                v.to_vec(),
+            )
+        });
+        (
+            PyArray1::from_vec(py, ip),
+            PyArray1::from_vec(py, ix),
+            PyArray1::from_vec(py, v),
+        )
+    }
+
+    /// `K x` for a vector of length `n1 n2`.
+    fn matvec<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'_, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let d = self.inner.dim();
+        if x.len() != d {
+            return Err(input_error(
+                py,
+                format!("x must have length n1 n2 = {d}, got {}", x.len()),
+            ));
+        }
+        let xv = x.as_array().to_vec();
+        let mut y = vec![0.0; d];
+        py.detach(|| self.inner.matvec(&xv, &mut y));
+        Ok(PyArray1::from_vec(py, y))
+    }
+
+    /// `vec(X)ᵀ K vec(X)` of an assignment (`-1` = unmatched).
+    fn objective(&self, py: Python<'_>, assignment: PyReadonlyArray1<'_, i64>) -> PyResult<f64> {
+        let a = assignment_vec(&assignment);
+        py.detach(|| matching::objective(&self.inner, &a))
+            .map_err(|e| matching_error(py, e))
+    }
+
+    /// The same matrix with dummy nodes up to `(p1, p2)`.
+    fn padded(&self, py: Python<'_>, p1: i64, p2: i64) -> PyResult<PyAffinity> {
+        let (p1, p2) = (count(py, p1, "p1")?, count(py, p2, "p2")?);
+        let inner = py
+            .detach(|| self.inner.padded(p1, p2))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity { inner })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Affinity(n1={}, n2={}, kind={:?})",
+            self.inner.n1(),
+            self.inner.n2(),
+            self.inner.kind()
+        )
+    }
+}
+
+fn assignment_vec(a: &PyReadonlyArray1<'_, i64>) -> Vec<Option<usize>> {
+    a.as_array()
+        .iter()
+        .map(|&v| if v < 0 { None } else { Some(v as usize) })
+        .collect()
+}
+
+fn parse_method(py: Python<'_>, name: &str) -> PyResult<Method> {
+    name.parse::<Method>().map_err(|e| matching_error(py, e))
+}
+
+/// Names of the matching methods, in listing order.
+#[pyfunction]
+pub fn match_methods() -> Vec<&'static str> {
+    Method::names()
+}
+
+/// `(name, default, is_integer, doc)` of each setting of method `name`.
+#[pyfunction]
+pub fn match_settings(
+    py: Python<'_>,
+    name: &str,
+) -> PyResult<Vec<(&'static str, f64, bool, &'static str)>> {
+    Ok(MethodConfig::default_for(parse_method(py, name)?)
+        .settings()
+        .fields())
+}
+
+/// What `match_solve` returns: `(assignment, X, objective, iterations, converged, seconds, method)`.
+type RawMatch<'py> = (
+    Bound<'py, PyArray1<i64>>,
+    Bound<'py, PyArray2<f64>>,
+    f64,
+    usize,
+    bool,
+    f64,
+    &'static str,
+);
+
+/// Runs matching method `method` on `k` with the GIL released.
+#[pyfunction]
+pub fn match_solve<'py>(
+    py: Python<'py>,
+    k: &Bound<'py, PyAffinity>,
+    method: &str,
+    settings: &Bound<'py, PyDict>,
+) -> PyResult<RawMatch<'py>> {
+    let mut config = MethodConfig::default_for(parse_method(py, method)?);
+    for (key, value) in settings.iter() {
+        let name: String = key.extract()?;
+        let v: f64 = value.extract()?;
+        config
+            .settings_mut()
+            .set(&name, v)
+            .map_err(|e| matching_error(py, e))?;
+    }
+    let inner = &k.get().inner;
+    let r = py
+        .detach(|| matching::solve(inner, &config))
+        .map_err(|e| matching_error(py, e))?;
+    let (n1, n2) = (inner.n1(), inner.n2());
+    let assignment: Vec<i64> = r
+        .assignment
+        .iter()
+        .map(|a| a.map_or(-1, |v| v as i64))
+        .collect();
+    let mut x = vec![0.0; n1 * n2];
+    for i in 0..n1 {
+        for a in 0..n2 {
+            x[i * n2 + a] = r.x[a * n1 + i];
+        }
+    }
+    Ok((
+        PyArray1::from_vec(py, assignment),
+        matrix(py, n1, n2, x)?,
+        r.objective,
+        r.iterations,
+        r.converged,
+        r.seconds,
+        r.method.name(),
+    ))
+}
+
+/// Exact linear assignment of a `(nr, nc)` cost matrix: `(column of each row or -1, total)`.
+#[pyfunction]
+pub fn linear_assignment<'py>(
+    py: Python<'py>,
+    cost: PyReadonlyArray2<'_, f64>,
+    maximize: bool,
+) -> PyResult<(Bound<'py, PyArray1<i64>>, f64)> {
+    let shape = cost.shape();
+    let (nr, nc) = (shape[0], shape[1]);
+    let c = flat(&cost);
+    let a = py
+        .detach(|| matching::linear_assignment(nr, nc, &c, maximize))
+        .map_err(|e| matching_error(py, e))?;
+    let cols: Vec<i64> = a
+        .col_of_row
+        .iter()
+        .map(|c| c.map_or(-1, |v| v as i64))
+        .collect();
+    Ok((PyArray1::from_vec(py, cols), a.total))
+}
+
+/// Sinkhorn normalisation of a non-negative `(n1, n2)` matrix (a new array).
+#[pyfunction]
+pub fn sinkhorn_normalize<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray2<'_, f64>,
+    max_iter: usize,
+    tol: f64,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, usize)> {
+    let shape = x.shape();
+    let (n1, n2) = (shape[0], shape[1]);
+    let a = x.as_array();
+    let mut cm = vec![0.0; n1 * n2];
+    for i in 0..n1 {
+        for j in 0..n2 {
+            let v = a[[i, j]];
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(input_error(
+                    py,
+                    format!("X must be finite and non-negative, got {v} at ({i}, {j})"),
+                ));
+            }
+            cm[j * n1 + i] = v;
+        }
+    }
+    let passes = py.detach(|| sinkhorn(&mut cm, n1, n2, max_iter, tol));
+    let mut out = vec![0.0; n1 * n2];
+    for i in 0..n1 {
+        for j in 0..n2 {
+            out[i * n2 + j] = cm[j * n1 + i];
+        }
+    }
+    Ok((matrix(py, n1, n2, out)?, passes))
+}
+
+/// Delaunay edges of `(n, 2)` points as an `(m, 2)` int64 array, `u < v`, sorted.
+#[pyfunction]
+pub fn delaunay_edges<'py>(
+    py: Python<'py>,
+    points_: PyReadonlyArray2<'_, f64>,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    let p = points(&points_);
+    let e = py
+        .detach(|| matching::delaunay_edges(&p))
+        .map_err(|e| matching_error(py, e))?;
+    let m = e.len();
+    let flat: Vec<i64> = e.into_iter().flatten().collect();
+    let a = Array2::from_shape_vec((m, 2), flat)
+        .map_err(|e| raise(py, "InternalError", format!("edge array: {e}")))?;
+    Ok(PyArray2::from_owned_array(py, a))
+}
+
+/// Adds the matching class and functions to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyAffinity>()?;
+    m.add_function(wrap_pyfunction!(match_methods, m)?)?;
+    m.add_function(wrap_pyfunction!(match_settings, m)?)?;
+    m.add_function(wrap_pyfunction!(match_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(linear_assignment, m)?)?;
+    m.add_function(wrap_pyfunction!(sinkhorn_normalize, m)?)?;
+    m.add_function(wrap_pyfunction!(delaunay_edges, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,53 @@
+"""Graph matching: the Lawler QAP, its affinity matrices and the classic solvers.
+
+Build an affinity matrix ``K`` (:func:`affinity` for attributed graphs,
+:func:`delaunay_affinity` for the CMU House/Hotel setting), then :func:`solve` it with one
+of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM. Evaluate with :func:`accuracy`
+and :func:`objective_ratio`.
+
+Example
+-------
+>>> import numpy as np, accord.matching as M
+>>> rng = np.random.default_rng(0)
+>>> P1 = rng.uniform(0, 500, (20, 2))
+>>> perm = rng.permutation(20)            # node a of G2 is node perm[a] of G1
+>>> K = M.delaunay_affinity(P1, P1[perm], sigma=2500.0)
+>>> r = M.solve(K, 20, 20, method="rrwm")
+>>> truth = np.argsort(perm)              # the true match of node i of G1
+>>> M.accuracy(r.assignment, truth)
+1.0
+"""
+
+from __future__ import annotations
+
+from .affinity import Affinity, GraphLike, affinity, delaunay_affinity, delaunay_edges
+from .data import load_cmu, load_points
+from .metrics import accuracy, objective_ratio
+from .solve import (
+    MatchResult,
+    linear_assignment,
+    method_setting_docs,
+    method_settings,
+    methods,
+    sinkhorn,
+    solve,
+)
+
+__all__ = [
+    "Affinity",
+    "GraphLike",
+    "MatchResult",
+    "accuracy",
+    "affinity",
+    "delaunay_affinity",
+    "delaunay_edges",
+    "linear_assignment",
+    "load_cmu",
+    "load_points",
+    "method_setting_docs",
+    "method_settings",
+    "methods",
+    "objective_ratio",
+    "sinkhorn",
+    "solve",
+]
