@@ -17,6 +17,7 @@ from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
+import accord.matching
 
 __all__ = ["main"]
 
@@ -113,6 +114,23 @@ def _parser() -> argparse.ArgumentParser:
     so.add_argument("--json", action="store_true", help="print one JSON object")
     so.set_defaults(run=_solvers)
 
+    ma = sub.add_parser("match", help="match two 2-D point sets (Delaunay graphs)")
+    ma.add_argument("points1", metavar="POINTS1", help="(n1, 2) points: .npy or text rows 'x y'")
+    ma.add_argument("points2", metavar="POINTS2", help="(n2, 2) points: .npy or text rows 'x y'")
+    ma.add_argument("--method", default="rrwm", help="method (see accord.matching.methods())")
+    ma.add_argument(
+        "--sigma", type=float, default=2500.0, help="edge affinity scale sigma^2 (default 2500)"
+    )
+    ma.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a method setting (repeatable); VALUE is a number",
+    )
+    ma.add_argument("--json", action="store_true", help="print one JSON object")
+    ma.set_defaults(run=_match)
+
     de = sub.add_parser("demo", help="solve a random consistency graph with every solver")
     de.add_argument("--n", type=int, default=1000, help="number of associations (default 1000)")
     de.add_argument(
@@ -167,6 +185,30 @@ def _maxclique(args: argparse.Namespace) -> int:
         print(f"graph: n = {g.n}, m = {g.m}")
         print(f"{r.solver}: clique of size {r.size} ({status}) in {r.seconds:.3f} s")
         print("vertices (0-based):", " ".join(map(str, r.vertices.tolist())))
+    return EXIT_OK
+
+
+def _match(args: argparse.Namespace) -> int:
+    settings: dict[str, float] = {}
+    for item in args.set:
+        key, value = _parse_setting(item)
+        if isinstance(value, bool):
+            raise _BadArgument(f"--set {item!r}: matching settings are numbers")
+        settings[key] = value
+    p1 = accord.matching.load_points(args.points1)
+    p2 = accord.matching.load_points(args.points2)
+    K = accord.matching.delaunay_affinity(p1, p2, sigma=args.sigma)
+    r = accord.matching.solve(K, K.n1, K.n2, args.method, **settings)
+    if args.json:
+        _print_json({"n1": K.n1, "n2": K.n2, **r.to_dict()})
+    else:
+        print(f"G1: {K.n1} points, G2: {K.n2} points, K: {K.nnz} non-zeros")
+        print(
+            f"{r.method}: objective {r.objective:.6g} in {r.seconds * 1e3:.2f} ms "
+            f"({r.iterations} iterations{'' if r.converged else ', not converged'})"
+        )
+        print("assignment (node of POINTS2 for each node of POINTS1, -1 = none):")
+        print(" ".join(map(str, r.assignment.tolist())))
     return EXIT_OK
 
 

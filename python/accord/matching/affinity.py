@@ -44,7 +44,7 @@ def _points(data: object, what: str) -> Any:
 
 
 class Affinity:
-    """A Lawler affinity matrix ``K`` (``n1 n2 × n1 n2``), held by the compiled core.
+    """A Lawler affinity matrix ``K`` (``n1 n2 x n1 n2``), held by the compiled core.
 
     Entry ``a * n1 + i`` of a vector stands for the pair (node ``i`` of G1, node ``a`` of G2),
     i.e. ``vec(X)`` in column-major order, as in FGM and pygmtools. ``K`` is symmetric; its
@@ -117,9 +117,9 @@ class Affinity:
     def koopmans_beckmann(
         A1: npt.ArrayLike, A2: npt.ArrayLike, node_aff: npt.ArrayLike | None = None
     ) -> Affinity:
-        """``K = A2 ⊗ A1 + diag(vec N)``: ``vec(X)ᵀ K vec(X) = tr(Xᵀ A1 X A2ᵀ) + <N, X>``.
+        """``K = A2 (x) A1 + diag(vec N)``: ``vec(X)ᵀ K vec(X) = tr(Xᵀ A1 X A2ᵀ) + <N, X>``.
 
-        ``A1`` (``n1 × n1``) and ``A2`` (``n2 × n2``) are symmetric weighted adjacency
+        ``A1`` (``n1 x n1``) and ``A2`` (``n2 x n2``) are symmetric weighted adjacency
         matrices; ``K`` is applied from them without being formed.
 
         Example
@@ -210,7 +210,9 @@ def _graph(g: object, what: str) -> tuple[int, npt.NDArray[np.int64]]:
         if e.ndim != 2 or e.shape[1] != 2 or not np.issubdtype(e.dtype, np.integer):
             raise MatchingInputError(f"{what} edges must be an (m, 2) int array, got {e.shape}")
         return n, np.ascontiguousarray(e, dtype=np.int64)
-    raise MatchingInputError(f"{what} must be an accord.Graph or (n, edges), got {type(g).__name__}")
+    raise MatchingInputError(
+        f"{what} must be an accord.Graph or (n, edges), got {type(g).__name__}"
+    )
 
 
 def affinity(
@@ -306,9 +308,7 @@ def delaunay_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.
         from ..errors import SolverSettingError
 
         raise SolverSettingError(f"sigma must be a number, got {type(sigma).__name__}")
-    return Affinity(
-        _core.Affinity.delaunay(_points(P1, "P1"), _points(P2, "P2"), float(sigma))
-    )
+    return Affinity(_core.Affinity.delaunay(_points(P1, "P1"), _points(P2, "P2"), float(sigma)))
 
 
 def delaunay_edges(P: npt.ArrayLike) -> npt.NDArray[np.int64]:

@@ -50,7 +50,7 @@ def load_cmu(name: str, data_dir: str | os.PathLike[str] | None = None) -> npt.N
     path = Path(data_dir) / "graph-matching" / folder / f"{name}_landmarks.npy"
     if not path.is_file():
         raise FileNotFoundError(f"{path}: CMU {name} landmarks not found")
-    P = np.load(path).astype(np.float64)
+    P: npt.NDArray[np.float64] = np.load(path).astype(np.float64)
     if P.shape != (frames, 30, 2):
         raise MatchingInputError(f"{path}: expected shape ({frames}, 30, 2), got {P.shape}")
     return P

@@ -40,8 +40,10 @@ def accuracy(assignment: npt.ArrayLike, truth: npt.ArrayLike) -> float:
 
 
 def objective_ratio(K: Affinity, assignment: npt.ArrayLike, truth: npt.ArrayLike) -> float:
-    """``objective(assignment) / objective(truth)`` under ``K`` (above 1: a better score than
-    the ground truth, i.e. the model, not the solver, is at fault).
+    """``objective(assignment) / objective(truth)`` under ``K``.
+
+    Above 1, the assignment scores better than the ground truth: the model, not the
+    solver, is at fault.
 
     Example
     -------

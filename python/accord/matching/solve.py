@@ -172,9 +172,7 @@ def solve(
     clean: dict[str, float] = {}
     for name, value in settings.items():
         if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-            raise SolverSettingError(
-                f"setting {name} must be a number, got {type(value).__name__}"
-            )
+            raise SolverSettingError(f"setting {name} must be a number, got {type(value).__name__}")
         clean[name] = float(value)
     assignment, X, objective, iterations, converged, seconds, name = _core.match_solve(
         k.core, method, clean
@@ -196,7 +194,7 @@ def linear_assignment(cost: npt.ArrayLike, *, maximize: bool = False) -> npt.NDA
 
     Returns the column of each row (``-1`` for the ``nr - nc`` rows left out when
     ``nr > nc``), minimising (or maximising) the total. Shortest augmenting paths
-    (Jonker–Volgenant / Crouse), like ``scipy.optimize.linear_sum_assignment``.
+    (Jonker-Volgenant / Crouse), like ``scipy.optimize.linear_sum_assignment``.
 
     Raises
     ------
@@ -216,7 +214,7 @@ def linear_assignment(cost: npt.ArrayLike, *, maximize: bool = False) -> npt.NDA
 def sinkhorn(
     X: npt.ArrayLike, *, max_iter: int = 1000, tol: float = 1e-9
 ) -> npt.NDArray[np.float64]:
-    """Sinkhorn–Knopp normalisation of a non-negative ``(n1, n2)`` matrix.
+    """Sinkhorn-Knopp normalisation of a non-negative ``(n1, n2)`` matrix.
 
     Rows are scaled to sum 1 and columns to ``n1 / n2`` alternately, until every row sum
     is within ``tol`` of 1 or ``max_iter`` passes. Zero rows and columns stay zero.

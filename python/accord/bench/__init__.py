@@ -1,0 +1,1 @@
+"""Benchmarks that reproduce the papers' tables (run each module with ``python -m``)."""
