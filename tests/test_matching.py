@@ -101,7 +101,7 @@ def test_settings_and_errors() -> None:
         "beta": 30.0,
         "max_iter": 300,
         "tol": 1e-25,
-        "sinkhorn_iter": 1000,
+        "sinkhorn_iter": 20,
         "sinkhorn_tol": 1e-3,
     }
     for m in M.methods():

@@ -5,7 +5,7 @@
 //! marginalisation `x ∝ K1`; with them the estimate is projected onto the doubly
 //! stochastic matrices by Sinkhorn. This implements that start and then the
 //! multiplicative fixed point of the same fit, `x ← Sinkhorn(x ∘ Kx)`, for up to `max_iter`
-//! steps (`max_iter = 0` is the one-shot marginalisation), stopping when `Σ|Δx| < tol`.
+//! steps (the default `max_iter = 0` is the one-shot marginalisation), stopping when `Σ|Δx| < tol`.
 use super::method::{check, impl_settings};
 use super::sinkhorn::sinkhorn_with;
 use super::{AffinityOp, SolverOutput};
@@ -13,7 +13,9 @@ use super::{AffinityOp, SolverOutput};
 /// Settings of [`run`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PmSettings {
-    /// Most multiplicative steps after the marginalisation. Default 50; ≥ 0.
+    /// Most multiplicative steps after the marginalisation. Default 0: Zass & Shashua's
+    /// one-shot estimate (on CMU House its accuracy, 0.43 at gap 90, is close to FGM's PM,
+    /// 0.49; a few steps raise it a lot, 0.89 after 5). ≥ 0.
     pub max_iter: usize,
     /// Stop when `Σ|Δx|` is below this. Default 1e-6; ≥ 0.
     pub tol: f64,
@@ -26,7 +28,7 @@ pub struct PmSettings {
 impl Default for PmSettings {
     fn default() -> Self {
         PmSettings {
-            max_iter: 50,
+            max_iter: 0,
             tol: 1e-6,
             sinkhorn_iter: 1000,
             sinkhorn_tol: 1e-6,

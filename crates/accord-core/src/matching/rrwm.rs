@@ -23,7 +23,8 @@ pub struct RrwmSettings {
     pub max_iter: usize,
     /// Stop when the squared ℓ2 change of `x` is below this. Default 1e-25; ≥ 0.
     pub tol: f64,
-    /// Most Sinkhorn passes per step. Default 1000; at least 1.
+    /// Most Sinkhorn passes per step. Default 20 (pygmtools' `sk_iter`; on CMU House the
+    /// accuracy is the same to three decimals for 10 to 1000 passes); at least 1.
     pub sinkhorn_iter: usize,
     /// Sinkhorn stops when every row sum is within this of 1. Default 1e-3; > 0.
     pub sinkhorn_tol: f64,
@@ -36,7 +37,7 @@ impl Default for RrwmSettings {
             beta: 30.0,
             max_iter: 300,
             tol: 1e-25,
-            sinkhorn_iter: 1000,
+            sinkhorn_iter: 20,
             sinkhorn_tol: 1e-3,
         }
     }

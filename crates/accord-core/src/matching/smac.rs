@@ -17,8 +17,8 @@ use super::{AffinityOp, SolverOutput};
 pub struct SmacSettings {
     /// Most power-iteration steps. Default 1000; at least 1.
     pub max_iter: usize,
-    /// Stop when the ℓ2 change of the unit eigenvector estimate is below this. Default 1e-10;
-    /// in [0, 1].
+    /// Stop when the ℓ2 change of the unit eigenvector estimate is below this. Default 1e-6
+    /// (on CMU House, 1e-6 and 1e-10 give the same matchings at half the steps); in [0, 1].
     pub tol: f64,
 }
 
@@ -26,7 +26,7 @@ impl Default for SmacSettings {
     fn default() -> Self {
         SmacSettings {
             max_iter: 1000,
-            tol: 1e-10,
+            tol: 1e-6,
         }
     }
 }

@@ -166,51 +166,55 @@ impl SparseAffinity {
         let (off2, adj2) = adjacency(2, n2, edges2, directed)?;
         // One block of n1 rows per node a of G₂, in parallel; each row's columns are
         // (b, j) in increasing b·n1 + j order, so undirected rows come out sorted.
-        let blocks: Vec<Result<Block, MatchingError>> = (0..n2)
-            .into_par_iter()
-            .map(|a| {
-                let arcs2 = &adj2[off2[a]..off2[a + 1]];
-                let mut counts = Vec::with_capacity(n1);
-                let (mut cols, mut vals) = (Vec::new(), Vec::new());
-                let mut row: Vec<(u32, f64)> = Vec::new();
-                for i in 0..n1 {
-                    row.clear();
-                    if let Some(node) = node_aff {
-                        let v = node[i * n2 + a];
-                        if v != 0.0 {
-                            row.push(((a * n1 + i) as u32, v));
-                        }
+        let build = |a: usize| -> Result<Block, MatchingError> {
+            let arcs2 = &adj2[off2[a]..off2[a + 1]];
+            let mut counts = Vec::with_capacity(n1);
+            let (mut cols, mut vals) = (Vec::new(), Vec::new());
+            let mut row: Vec<(u32, f64)> = Vec::new();
+            for i in 0..n1 {
+                row.clear();
+                if let Some(node) = node_aff {
+                    let v = node[i * n2 + a];
+                    if v != 0.0 {
+                        row.push(((a * n1 + i) as u32, v));
                     }
-                    let arcs1 = &adj1[off1[i]..off1[i + 1]];
-                    for &(b, f, out2) in arcs2 {
-                        for &(j, e, out1) in arcs1 {
-                            if directed && out1 != out2 {
-                                continue;
-                            }
-                            let w = edge_aff(e as usize, f as usize);
-                            if !w.is_finite() {
-                                return Err(MatchingError::NotFinite {
-                                    what: "edge_aff",
-                                    index: e as usize * edges2.len() + f as usize,
-                                    value: w,
-                                });
-                            }
-                            if w != 0.0 {
-                                row.push((b * n1 as u32 + j, w));
-                            }
-                        }
-                    }
-                    if !row.windows(2).all(|w| w[0].0 < w[1].0) {
-                        row.sort_by_key(|&(c, _)| c);
-                        merge_duplicates(&mut row);
-                    }
-                    counts.push(row.len());
-                    cols.extend(row.iter().map(|&(c, _)| c));
-                    vals.extend(row.iter().map(|&(_, v)| v));
                 }
-                Ok((counts, cols, vals))
-            })
-            .collect();
+                let arcs1 = &adj1[off1[i]..off1[i + 1]];
+                for &(b, f, out2) in arcs2 {
+                    for &(j, e, out1) in arcs1 {
+                        if directed && out1 != out2 {
+                            continue;
+                        }
+                        let w = edge_aff(e as usize, f as usize);
+                        if !w.is_finite() {
+                            return Err(MatchingError::NotFinite {
+                                what: "edge_aff",
+                                index: e as usize * edges2.len() + f as usize,
+                                value: w,
+                            });
+                        }
+                        if w != 0.0 {
+                            row.push((b * n1 as u32 + j, w));
+                        }
+                    }
+                }
+                if !row.windows(2).all(|w| w[0].0 < w[1].0) {
+                    row.sort_by_key(|&(c, _)| c);
+                    merge_duplicates(&mut row);
+                }
+                counts.push(row.len());
+                cols.extend(row.iter().map(|&(c, _)| c));
+                vals.extend(row.iter().map(|&(_, v)| v));
+            }
+            Ok((counts, cols, vals))
+        };
+        // threads only pay off past a few hundred thousand entries (4 m1 m2 of them)
+        let blocks: Vec<Result<Block, MatchingError>> =
+            if 4 * edges1.len() * edges2.len() >= 1 << 18 {
+                (0..n2).into_par_iter().map(build).collect()
+            } else {
+                (0..n2).map(build).collect()
+            };
         let mut indptr = Vec::with_capacity(dim + 1);
         indptr.push(0);
         let mut nnz = 0;
@@ -364,11 +368,22 @@ impl AffinityOp for SparseAffinity {
         self.n2
     }
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
+        let x = &x[..self.dim()];
         let row = |r: usize| -> f64 {
             let (lo, hi) = (self.indptr[r], self.indptr[r + 1]);
-            let mut s = 0.0;
-            for p in lo..hi {
-                s += self.values[p] * x[self.indices[p] as usize];
+            let (vals, cols) = (&self.values[lo..hi], &self.indices[lo..hi]);
+            // four partial sums: independent chains keep the FPU busy on short rows
+            let mut acc = [0.0; 4];
+            let (v4, c4) = (vals.chunks_exact(4), cols.chunks_exact(4));
+            let (vr, cr) = (v4.remainder(), c4.remainder());
+            for (v, c) in v4.zip(c4) {
+                for k in 0..4 {
+                    acc[k] += v[k] * x[c[k] as usize];
+                }
+            }
+            let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            for (v, &c) in vr.iter().zip(cr) {
+                s += v * x[c as usize];
             }
             s
         };
