@@ -145,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
             worst = max(abs(a - b) for a, b in zip(f10, PUBLISHED_HOUSE_FIRST10_SM))
             print(f"  sm, first 10 pairs (3DV): max |ours - published| = {worst:.3f}")
     if args.large:
-        big = large_benchmark(args.large, ["sm", "ipfp", "rrwm"], seed=args.seed)
+        big = large_benchmark(args.large, ["ipfp", "rrwm"], seed=args.seed)
         res["large"] = big
         print(f"\n{big['n']} nodes, sparse K: nnz = {big['nnz']}, built in {big['build_s']:.2f} s")
         for m, d in big["methods"].items():
