@@ -13,6 +13,7 @@ Run ``python -m accord.bench.matching [--data DIR] [--sequence house] [--json OU
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import statistics
@@ -105,6 +106,48 @@ def large_benchmark(n: int, methods: list[str], seed: int = 0) -> dict[str, Any]
     return res
 
 
+def pygmtools_comparison(
+    frames: np.ndarray, gaps: list[int], pairs_per_gap: int = 10, seed: int = 0
+) -> dict[str, Any]:
+    """Time pygmtools (numpy backend) and accord on the same K, same pairs, same clock.
+
+    Per pair and method: ``perf_counter`` around the whole call (pygmtools: solver +
+    ``pygm.hungarian`` on the dense K; accord: :func:`accord.matching.solve` on the sparse K,
+    Python overhead included). Requires ``pygmtools``; not a dependency of accord.
+    """
+    pygm: Any = importlib.import_module("pygmtools")
+    pygm.set_backend("numpy")
+    rng = np.random.default_rng(seed)
+    names = {"sm": pygm.sm, "ipfp": pygm.ipfp, "rrwm": pygm.rrwm}
+    ms: dict[str, dict[str, list[float]]] = {m: {"pygmtools": [], "accord": []} for m in names}
+    acc: dict[str, dict[str, list[float]]] = {m: {"pygmtools": [], "accord": []} for m in names}
+    for gap in gaps:
+        for i in range(min(pairs_per_gap, len(frames) - gap)):
+            n = frames.shape[1]
+            perm = rng.permutation(n)
+            truth = np.argsort(perm)
+            K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
+            Kd = K.to_dense()[None]
+            for m, fn in names.items():
+                t0 = time.perf_counter()
+                X = pygm.hungarian(fn(Kd, n, n))
+                ms[m]["pygmtools"].append((time.perf_counter() - t0) * 1e3)
+                acc[m]["pygmtools"].append(M.accuracy(np.argmax(X[0], axis=1), truth))
+                t0 = time.perf_counter()
+                r = M.solve(K, method=m)
+                ms[m]["accord"].append((time.perf_counter() - t0) * 1e3)
+                acc[m]["accord"].append(M.accuracy(r.assignment, truth))
+    return {
+        m: {
+            "median_ms": {k: float(statistics.median(v)) for k, v in ms[m].items()},
+            "speedup": statistics.median(ms[m]["pygmtools"]) / statistics.median(ms[m]["accord"]),
+            "mean_acc": {k: float(np.mean(v)) for k, v in acc[m].items()},
+            "pairs": len(ms[m]["accord"]),
+        }
+        for m in names
+    }
+
+
 def _table(res: dict[str, Any]) -> str:
     gaps = res["gaps"]
     lines = ["| method | " + " | ".join(str(g) for g in gaps) + " | median ms/pair |"]
@@ -123,6 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--methods", default=",".join(M.methods()))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--large", type=int, default=1000, help="nodes of the sparse run (0: skip)")
+    p.add_argument("--pygmtools", action="store_true", help="also time pygmtools on the same pairs")
     p.add_argument("--json", type=Path, help="also write the results to this file")
     args = p.parse_args(argv)
     methods = args.methods.split(",")
@@ -144,6 +188,16 @@ def main(argv: list[str] | None = None) -> int:
             f10 = res["cmu"]["methods"]["sm"]["acc_first10"][:10]
             worst = max(abs(a - b) for a, b in zip(f10, PUBLISHED_HOUSE_FIRST10_SM))
             print(f"  sm, first 10 pairs (3DV): max |ours - published| = {worst:.3f}")
+    if args.pygmtools:
+        cmp = pygmtools_comparison(frames, gaps[:10], seed=args.seed)
+        res["pygmtools"] = cmp
+        print("\npygmtools (numpy backend, dense K) vs accord, first 10 pairs of gaps 0..90:")
+        for m, d in cmp.items():
+            t, a = d["median_ms"], d["mean_acc"]
+            print(
+                f"  {m}: pygmtools {t['pygmtools']:.2f} ms, accord {t['accord']:.3f} ms "
+                f"({d['speedup']:.0f}x); m-acc {a['pygmtools']:.3f} vs {a['accord']:.3f}"
+            )
     if args.large:
         big = large_benchmark(args.large, ["ipfp", "rrwm"], seed=args.seed)
         res["large"] = big
