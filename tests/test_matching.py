@@ -254,3 +254,34 @@ def test_cmu_house_pairs(data_dir: Path) -> None:
         assert M.accuracy(r.assignment, np.argsort(perm)) == 1.0
     with pytest.raises(accord.MatchingInputError):
         M.load_cmu("willow", data_dir)
+
+
+@pytest.mark.parametrize(
+    "module",
+    [
+        "accord.matching",
+        "accord.matching.affinity",
+        "accord.matching.solve",
+        "accord.matching.metrics",
+    ],
+)
+def test_docstring_examples_run(module: str) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0
+
+
+def test_public_names_are_documented() -> None:
+    for name in M.__all__:
+        assert getattr(M, name).__doc__, name
+
+
+def test_empty_and_tiny_problems() -> None:
+    empty = np.zeros((0, 2))
+    for method in M.methods():
+        r = M.solve(M.delaunay_affinity(empty, empty), method=method)
+        assert r.assignment.shape == (0,) and r.objective == 0.0
+        r = M.solve(M.delaunay_affinity([[0.0, 0.0]], [[5.0, 5.0], [1.0, 1.0]]), method=method)
+        assert r.assignment.shape == (1,) and 0 <= r.assignment[0] < 2

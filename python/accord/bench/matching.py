@@ -128,9 +128,10 @@ def pygmtools_comparison(
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
             Kd = K.to_dense()[None]
+            nn = np.array([n])
             for m, fn in names.items():
                 t0 = time.perf_counter()
-                X = pygm.hungarian(fn(Kd, n, n))
+                X = pygm.hungarian(fn(Kd, nn, nn))
                 ms[m]["pygmtools"].append((time.perf_counter() - t0) * 1e3)
                 acc[m]["pygmtools"].append(M.accuracy(np.argmax(X[0], axis=1), truth))
                 t0 = time.perf_counter()

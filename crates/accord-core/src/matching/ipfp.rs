@@ -48,12 +48,19 @@ pub enum Start {
     Spectral,
 }
 
-/// IPFP on `k` (written for `n1 ≤ n2`; [`crate::matching::solve`] pads to square).
+/// IPFP on `k`, written for `n1 ≤ n2` ([`crate::matching::solve`] pads to square).
+///
+/// # Panics
+/// When `n1 > n2` (the linear assignment step needs a column for every row).
 ///
 /// # Complexity
 /// `O(iterations · (cost(Kx) + n1² n2))`; five vectors of `n1n2`, no allocation per step.
 pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &IpfpSettings, start: Start) -> SolverOutput {
     let (n1, n2, n) = (k.n1(), k.n2(), k.dim());
+    assert!(
+        n1 <= n2,
+        "ipfp::run needs n1 <= n2 (got {n1} > {n2}); use solve()"
+    );
     let mut x = match start {
         Start::Uniform => vec![1.0 / n2.max(1) as f64; n],
         Start::Spectral => {
