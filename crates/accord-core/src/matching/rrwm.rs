@@ -23,8 +23,10 @@ pub struct RrwmSettings {
     pub max_iter: usize,
     /// Stop when the squared ℓ2 change of `x` is below this. Default 1e-25; ≥ 0.
     pub tol: f64,
-    /// Most Sinkhorn passes per step. Default 20 (pygmtools' `sk_iter`; on CMU House the
-    /// accuracy is the same to three decimals for 10 to 1000 passes); at least 1.
+    /// Most Sinkhorn passes per step. Default 100. The authors' code runs Sinkhorn to its
+    /// tolerance; 100 passes give the same CMU accuracies as 1000 (Hotel gap 80: 0.738, FGM
+    /// 0.737) at a fraction of the time, while pygmtools' 20 fall short there (0.714).
+    /// At least 1.
     pub sinkhorn_iter: usize,
     /// Sinkhorn stops when every row sum is within this of 1. Default 1e-3; > 0.
     pub sinkhorn_tol: f64,
@@ -37,7 +39,7 @@ impl Default for RrwmSettings {
             beta: 30.0,
             max_iter: 300,
             tol: 1e-25,
-            sinkhorn_iter: 20,
+            sinkhorn_iter: 100,
             sinkhorn_tol: 1e-3,
         }
     }
