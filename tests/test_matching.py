@@ -289,3 +289,14 @@ def test_empty_and_tiny_problems() -> None:
         assert r.assignment.shape == (0,) and r.objective == 0.0
         r = M.solve(M.delaunay_affinity([[0.0, 0.0]], [[5.0, 5.0], [1.0, 1.0]]), method=method)
         assert r.assignment.shape == (1,) and 0 <= r.assignment[0] < 2
+
+
+def test_benchmark_script_runs(data_dir: Path) -> None:
+    from accord.bench import matching as bench
+
+    frames = M.load_cmu("house", data_dir)[:12]
+    res = bench.cmu_benchmark(frames, ["sm", "rrwm"], [0, 10])
+    assert res["methods"]["rrwm"]["acc"] == [1.0, 1.0]
+    assert res["methods"]["sm"]["pairs"] == [12, 2]
+    big = bench.large_benchmark(60, ["ipfp"])
+    assert big["methods"]["ipfp"]["acc"] == 1.0 and big["nnz"] > 0

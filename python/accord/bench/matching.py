@@ -34,6 +34,11 @@ PUBLISHED_HOUSE = {
     "ipfp": [1, 1, 1, 0.998, 0.991, 1, 0.990, 0.987, 0.974, 0.956],
     "rrwm": [1, 1, 1, 1, 1, 1, 1, 1, 1, 0.997],
 }
+PUBLISHED_HOTEL = {
+    "sm": [1, 0.946, 0.900, 0.800, 0.685, 0.526, 0.393, 0.309, 0.229, 0.164],
+    "ipfp": [1, 0.999, 0.998, 0.992, 0.990, 0.969, 0.862, 0.816, 0.660, 0.439],
+    "rrwm": [1, 1, 1, 1, 0.998, 0.993, 0.986, 0.963, 0.737, 0.421],
+}
 PUBLISHED_HOUSE_FIRST10_SM = [1, 0.993, 0.947, 0.870, 0.767, 0.677, 0.700, 0.677, 0.620, 0.610]
 
 
@@ -178,17 +183,17 @@ def main(argv: list[str] | None = None) -> int:
     print(f"CMU {args.sequence}: mean matching accuracy over all pairs (i, i + gap)")
     print(_table(res["cmu"]))
     print(f"median K build: {res['cmu']['median_build_ms']:.3f} ms/pair")
-    if args.sequence == "house":
-        print("\nreproduction vs FGM's published all-pairs numbers (gaps 0..90):")
-        for m, pub in PUBLISHED_HOUSE.items():
-            if m in res["cmu"]["methods"]:
-                ours = res["cmu"]["methods"][m]["acc"][: len(pub)]
-                worst = max(abs(a - b) for a, b in zip(ours, pub))
-                print(f"  {m}: max |ours - published| = {worst:.3f}")
-        if "sm" in res["cmu"]["methods"]:
-            f10 = res["cmu"]["methods"]["sm"]["acc_first10"][:10]
-            worst = max(abs(a - b) for a, b in zip(f10, PUBLISHED_HOUSE_FIRST10_SM))
-            print(f"  sm, first 10 pairs (3DV): max |ours - published| = {worst:.3f}")
+    published = PUBLISHED_HOUSE if args.sequence == "house" else PUBLISHED_HOTEL
+    print("\nreproduction vs FGM's published all-pairs numbers (gaps 0..90):")
+    for m, pub in published.items():
+        if m in res["cmu"]["methods"]:
+            ours = res["cmu"]["methods"][m]["acc"][: len(pub)]
+            worst = max(abs(a - b) for a, b in zip(ours, pub))
+            print(f"  {m}: max |ours - published| = {worst:.3f}")
+    if args.sequence == "house" and "sm" in res["cmu"]["methods"]:
+        f10 = res["cmu"]["methods"]["sm"]["acc_first10"][:10]
+        worst = max(abs(a - b) for a, b in zip(f10, PUBLISHED_HOUSE_FIRST10_SM))
+        print(f"  sm, first 10 pairs (3DV): max |ours - published| = {worst:.3f}")
     if args.pygmtools:
         cmp = pygmtools_comparison(frames, gaps[:10], seed=args.seed)
         res["pygmtools"] = cmp
