@@ -2,8 +2,8 @@
 
 Build an affinity matrix ``K`` (:func:`affinity` for attributed graphs,
 :func:`delaunay_affinity` for the CMU House/Hotel setting), then :func:`solve` it with one
-of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM. Evaluate with :func:`accuracy`
-and :func:`objective_ratio`.
+of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM, SGM (unseeded, i.e. FAQ).
+Evaluate with :func:`accuracy` and :func:`objective_ratio`.
 
 Example
 -------

@@ -79,7 +79,7 @@ def methods() -> list[str]:
     -------
     >>> import accord.matching as M
     >>> M.methods()
-    ['sm', 'smac', 'ipfp', 'ipfp-s', 'rrwm', 'ga', 'pm']
+    ['sm', 'smac', 'ipfp', 'ipfp-s', 'rrwm', 'ga', 'pm', 'sgm']
     """
     return list(_core.match_methods())
 

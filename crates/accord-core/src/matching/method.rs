@@ -3,6 +3,7 @@ use super::ga::GaSettings;
 use super::ipfp::IpfpSettings;
 use super::pm::PmSettings;
 use super::rrwm::RrwmSettings;
+use super::sgm::SgmSettings;
 use super::sm::SmSettings;
 use super::smac::SmacSettings;
 use super::MatchingError;
@@ -136,6 +137,8 @@ pub enum Method {
     Ga,
     /// Probabilistic matching (Zass & Shashua 2008).
     Pm,
+    /// Seeded graph matching without seeds, i.e. FAQ (Lyzinski et al. 2015).
+    Sgm,
 }
 
 impl Method {
@@ -148,6 +151,7 @@ impl Method {
         Method::Rrwm,
         Method::Ga,
         Method::Pm,
+        Method::Sgm,
     ];
 
     /// The name used by the Python API and the CLI.
@@ -160,6 +164,7 @@ impl Method {
             Method::Rrwm => "rrwm",
             Method::Ga => "ga",
             Method::Pm => "pm",
+            Method::Sgm => "sgm",
         }
     }
 
@@ -207,6 +212,8 @@ pub enum MethodConfig {
     Ga(GaSettings),
     /// [`Method::Pm`].
     Pm(PmSettings),
+    /// [`Method::Sgm`].
+    Sgm(SgmSettings),
 }
 
 impl MethodConfig {
@@ -220,6 +227,7 @@ impl MethodConfig {
             Method::Rrwm => MethodConfig::Rrwm(RrwmSettings::default()),
             Method::Ga => MethodConfig::Ga(GaSettings::default()),
             Method::Pm => MethodConfig::Pm(PmSettings::default()),
+            Method::Sgm => MethodConfig::Sgm(SgmSettings::default()),
         }
     }
 
@@ -233,6 +241,7 @@ impl MethodConfig {
             MethodConfig::Rrwm(_) => Method::Rrwm,
             MethodConfig::Ga(_) => Method::Ga,
             MethodConfig::Pm(_) => Method::Pm,
+            MethodConfig::Sgm(_) => Method::Sgm,
         }
     }
 
@@ -245,6 +254,7 @@ impl MethodConfig {
             MethodConfig::Rrwm(s) => s,
             MethodConfig::Ga(s) => s,
             MethodConfig::Pm(s) => s,
+            MethodConfig::Sgm(s) => s,
         }
     }
 
@@ -257,6 +267,7 @@ impl MethodConfig {
             MethodConfig::Rrwm(s) => s,
             MethodConfig::Ga(s) => s,
             MethodConfig::Pm(s) => s,
+            MethodConfig::Sgm(s) => s,
         }
     }
 }

@@ -12,7 +12,8 @@
 //! - [`delaunay`]: the CMU House/Hotel setting of FGM (Delaunay edges, length affinities);
 //! - [`assignment`]: exact rectangular linear assignment (shortest augmenting paths);
 //! - [`sinkhorn`]: Sinkhorn–Knopp normalisation;
-//! - the solvers, one per file: [`sm`], [`smac`], [`ipfp`], [`rrwm`], [`ga`], [`pm`], all
+//! - the solvers, one per file: [`sm`], [`smac`], [`ipfp`], [`rrwm`], [`ga`], [`pm`],
+//!   [`sgm`] (unseeded), all
 //!   behind [`solve`], which pads non-square problems with dummy nodes.
 
 pub mod affinity;
@@ -25,6 +26,7 @@ mod method;
 pub mod pm;
 mod power;
 pub mod rrwm;
+pub mod sgm;
 pub mod sinkhorn;
 pub mod sm;
 pub mod smac;

@@ -1,7 +1,7 @@
 //! The dispatcher [`solve`]: dummy-node padding, the method, discretisation, the score.
 use super::assignment::Lap;
 use super::ipfp::Start;
-use super::{ga, ipfp, pm, rrwm, sm, smac};
+use super::{ga, ipfp, pm, rrwm, sgm, sm, smac};
 use super::{Affinity, AffinityOp, MatchingError, Method, MethodConfig};
 use std::time::Instant;
 
@@ -85,6 +85,7 @@ pub fn solve(k: &Affinity, config: &MethodConfig) -> Result<MatchResult, Matchin
         MethodConfig::Rrwm(s) => rrwm::run(kp, s),
         MethodConfig::Ga(s) => ga::run(kp, s),
         MethodConfig::Pm(s) => pm::run(kp, s),
+        MethodConfig::Sgm(s) => sgm::run(kp, s),
     };
     let cols = match out.discrete {
         Some(d) => d,
