@@ -8,6 +8,7 @@
 //! - [`parallel`]: bounded rayon pools shared by every parallel call.
 //! - [`consistency`]: invariants and the parallel consistency-graph builder;
 //! - [`features`]: normals, FPFH descriptors, descriptor matching.
+//! - [`matching`]: graph matching (Lawler QAP): affinities, assignment, SM/SMAC/IPFP/RRWM/GA/PM.
 #![warn(missing_docs)]
 // Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
 #![allow(clippy::needless_range_loop)]
@@ -20,3 +21,4 @@ pub mod geometry;
 pub mod graph;
 pub mod parallel;
 pub mod pointcloud;
+pub mod matching;

@@ -15,6 +15,7 @@ mod geometry;
 mod graph;
 mod io;
 mod pointcloud;
+mod matching;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -33,5 +34,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     pointcloud::register(m)?;
     consistency::register(m)?;
     features::register(m)?;
+    matching::register(m)?;
     Ok(())
 }
