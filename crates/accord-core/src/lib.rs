@@ -19,6 +19,6 @@ pub mod cores;
 pub mod features;
 pub mod geometry;
 pub mod graph;
+pub mod matching;
 pub mod parallel;
 pub mod pointcloud;
-pub mod matching;

@@ -14,8 +14,8 @@ mod features;
 mod geometry;
 mod graph;
 mod io;
-mod pointcloud;
 mod matching;
+mod pointcloud;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]

@@ -8,7 +8,8 @@ One module per section of the report:
 - :mod:`accord.bench.scale` — random registration-like graphs up to 50k vertices, time and
   peak memory per solver, each in its own subprocess;
 - :mod:`accord.bench.bigsparse` — read, k-cores and greedy on a 1 M-vertex, 10 M-edge graph;
-- :mod:`accord.bench.matching` — graph matching on CMU House/Hotel (``python -m accord.bench.matching``).
+- :mod:`accord.bench.matching` — graph matching on CMU House/Hotel
+  (``python -m accord.bench.matching``).
 
 :mod:`accord.bench.datasets` loads the benchmark graphs (``ACCORD_DATA``) and builds the
 consistency graphs; :mod:`accord.bench.maxclique` assembles the report.
