@@ -186,12 +186,6 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         .filter(|&&c| c as usize >= tail.len())
         .count();
     let sparse = 2 * g.m() <= SPARSE_AVERAGE_DEGREE * n && kept_by_tail > SMALL_PRUNED_GRAPH;
-    if std::env::var_os("ACCORD_DEBUG").is_some() {
-        eprintln!(
-            "tail={} kept_by_tail={kept_by_tail} sparse={sparse}",
-            tail.len()
-        );
-    }
     let mut lower = tail;
     if sparse {
         let greedy = greedy_clique(g, &cores, control);
