@@ -1,7 +1,7 @@
 //! Shared pieces of the list-based solvers of 001_…txt (`mcq`, `parra_bustos`): the whole
 //! graph as a bitset matrix in the initial degree order, and MCQ's NUMBER-SORT colouring.
 
-use super::CliqueError;
+use super::{CliqueError, RawClique, SolveStats};
 use crate::graph::{BitGraph, Graph};
 
 /// The graph relabelled so that vertex `i` is the `i`-th in decreasing degree (ties by id),
@@ -73,6 +73,28 @@ pub(crate) fn number_sort(
             list[at] = p;
             colours.push(k as u32 + 1);
             at += 1;
+        }
+    }
+}
+
+impl Ordered {
+    /// The answer of a search on this relabelled graph: `best` mapped back to input ids,
+    /// proven optimal unless `stopped`, when `open_bound` bounds what was left unexplored.
+    pub fn finish(&self, best: &[u32], nodes: u64, stopped: bool, open_bound: usize) -> RawClique {
+        let vertices: Vec<u32> = best.iter().map(|&i| self.original[i as usize]).collect();
+        let upper_bound = if stopped {
+            open_bound.max(vertices.len())
+        } else {
+            vertices.len()
+        };
+        RawClique {
+            optimal: !stopped,
+            upper_bound,
+            vertices,
+            stats: SolveStats {
+                nodes,
+                timed_out: stopped,
+            },
         }
     }
 }

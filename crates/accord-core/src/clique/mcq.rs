@@ -6,7 +6,7 @@
 //! bytes (bounded by the `max_bitset_bytes` setting).
 
 use super::listbnb::{number_sort, Ordered};
-use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
+use super::{CliqueError, Control, RawClique, SettingValue, SolverSettings};
 use crate::graph::{BitGraph, Graph};
 
 /// Settings of `mcq`.
@@ -128,24 +128,7 @@ pub(crate) fn solve(
         stopped: false,
     };
     search.expand(list, colours);
-    let best: Vec<u32> = search
-        .best
-        .iter()
-        .map(|&i| ordered.original[i as usize])
-        .collect();
-    let upper_bound = if search.stopped {
-        // The root's remaining vertices are coloured at most Δ + 1 (and at most n).
-        (ordered.max_degree + 1).min(n).max(best.len())
-    } else {
-        best.len()
-    };
-    Ok(RawClique {
-        optimal: !search.stopped,
-        upper_bound,
-        vertices: best,
-        stats: SolveStats {
-            nodes: search.nodes,
-            timed_out: search.stopped,
-        },
-    })
+    // On time-out the root's remaining vertices are coloured at most Δ + 1 (and at most n).
+    let open = (ordered.max_degree + 1).min(n);
+    Ok(ordered.finish(&search.best, search.nodes, search.stopped, open))
 }

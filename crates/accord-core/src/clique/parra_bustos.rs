@@ -12,7 +12,7 @@
 use super::bounds::greedy_coloring;
 use super::listbnb::{number_sort, Ordered};
 use super::mcq::McqSettings;
-use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
+use super::{CliqueError, Control, RawClique, SettingValue, SolverSettings};
 use crate::graph::{BitGraph, Graph};
 
 /// Settings of `parra_bustos` (the same memory bound as `mcq`).
@@ -168,25 +168,12 @@ pub(crate) fn solve(
         root_bound: n,
     };
     search.expand(s, f, Vec::new(), 0);
-    let best: Vec<u32> = search
-        .best
-        .iter()
-        .map(|&i| ordered.original[i as usize])
-        .collect();
-    let upper_bound = if search.stopped {
-        search.root_bound.max(best.len())
-    } else {
-        best.len()
-    };
-    Ok(RawClique {
-        optimal: !search.stopped,
-        upper_bound,
-        vertices: best,
-        stats: SolveStats {
-            nodes: search.nodes,
-            timed_out: search.stopped,
-        },
-    })
+    Ok(ordered.finish(
+        &search.best,
+        search.nodes,
+        search.stopped,
+        search.root_bound,
+    ))
 }
 
 #[cfg(test)]
