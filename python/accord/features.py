@@ -211,8 +211,9 @@ def match_features(
     ratio : float, optional
         In ``(0, 1]``; typical 0.8 to 0.9. Needs at least ``k + 1`` targets.
     method : {"auto", "kdtree", "brute"}, default "auto"
-        ``"kdtree"`` (kiddo) is for ``d = 33`` (FPFH) only; ``"auto"`` uses it then and brute
-        force otherwise. Both are exact.
+        ``"brute"`` is the exhaustive search (SIMD, both directions of the mutual test in one
+        pass), ``"kdtree"`` (kiddo) is for ``d = 33`` (FPFH) only. ``"auto"`` is the
+        exhaustive search, measured faster than the tree on FPFH. Both are exact.
     threads : int, optional
         Worker threads (default: all cores).
 

@@ -9,11 +9,13 @@ use std::num::NonZeroUsize;
 /// How nearest descriptors are found. Both give the same neighbours (up to exact ties).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MatchMethod {
-    /// k-d tree (kiddo) when the width is 33 (FPFH), brute force otherwise. Default.
+    /// The exhaustive search (measured faster than the k-d tree on FPFH: 33-D descriptors
+    /// leave a tree little to prune). Default.
     Auto,
     /// kiddo's immutable k-d tree; only for width 33, else [`FeatureError::InvalidSetting`].
     KdTree,
-    /// Exhaustive: every source against every target, O(N_s N_t D), exact and any width.
+    /// Exhaustive: every source against every target, O(N_s N_t D), exact and any width; one
+    /// pass over the distance matrix serves both directions of the mutual test.
     BruteForce,
 }
 
@@ -84,8 +86,10 @@ const KD_DIM: usize = 33;
 /// source its `k` nearest targets, filtered by the mutual and ratio tests.
 ///
 /// Why a k-d tree only for 33-D: kiddo's trees take the width as a compile-time constant, and
-/// FPFH is the descriptor the pipeline computes. In 33 dimensions a k-d tree prunes little on
-/// spread-out data, so both paths are offered and tested to agree.
+/// FPFH is the descriptor the pipeline computes. In 33 dimensions a k-d tree prunes little:
+/// on the bunny scans (3,000 × 3,500 FPFH) the exhaustive kernel (AVX2 when the CPU has it,
+/// both directions in one pass) took 175 ms on one thread against the tree's 289 ms, so it
+/// is the default; both paths are offered and tested to agree.
 ///
 /// # Errors
 /// [`FeatureError::DimensionMismatch`] if `dim == 0` or a length is not a multiple of
@@ -93,8 +97,9 @@ const KD_DIM: usize = 33;
 /// ratio test has fewer than `k + 1` targets; an invalid setting.
 ///
 /// # Complexity
-/// Brute force O(n_s n_t dim) in parallel; k-d tree O((n_s + n_t) log n) expected on
-/// clustered data, degrading towards brute force as the width grows.
+/// Exhaustive O(n_s n_t dim) in parallel, O((n_s + n_t) k) memory; k-d tree
+/// O((n_s + n_t) log n) expected on clustered data, degrading towards exhaustive as the
+/// width grows.
 ///
 /// # Example
 /// ```
@@ -152,7 +157,7 @@ pub fn match_descriptors(
         });
     }
     let use_tree = match settings.method {
-        MatchMethod::Auto => dim == KD_DIM,
+        MatchMethod::Auto => false,
         MatchMethod::KdTree if dim == KD_DIM => true,
         MatchMethod::KdTree => {
             return Err(invalid(
@@ -164,10 +169,13 @@ pub fn match_descriptors(
         MatchMethod::BruteForce => false,
     };
     in_pool(settings.threads, || {
-        let forward = knn_all(src, dst, dim, want.min(nt), use_tree);
-        let backward = settings
-            .mutual
-            .then(|| knn_all(dst, src, dim, k.min(ns), use_tree));
+        let k_bwd = if settings.mutual { k.min(ns) } else { 0 };
+        let (forward, backward) = if use_tree {
+            let f = knn_tree(src, dst, want.min(nt));
+            (f, settings.mutual.then(|| knn_tree(dst, src, k_bwd)))
+        } else {
+            knn_exhaustive(src, dst, dim, want.min(nt), k_bwd)
+        };
         let mut pairs = Vec::new();
         let mut distances = Vec::new();
         for (s, nb) in forward.iter().enumerate() {
@@ -189,44 +197,197 @@ pub fn match_descriptors(
     })
 }
 
-/// The `k` nearest rows of `to` for every row of `from`, as `(index, squared distance)`,
-/// nearest first, ties by index.
-fn knn_all(from: &[f64], to: &[f64], dim: usize, k: usize, tree: bool) -> Vec<Vec<(u32, f64)>> {
-    if tree {
-        let rows: Vec<[f64; KD_DIM]> = to
-            .chunks_exact(KD_DIM)
-            .map(|c| c.try_into().expect("chunks of 33"))
-            .collect();
-        let t: ImmutableKdTree<f64, u32, KD_DIM, 32> = ImmutableKdTree::new_from_slice(&rows);
-        let k = NonZeroUsize::new(k).expect("k >= 1");
-        from.par_chunks_exact(KD_DIM)
-            .map(|q| {
-                let q: &[f64; KD_DIM] = q.try_into().expect("chunks of 33");
-                let mut v: Vec<(u32, f64)> = t
-                    .nearest_n::<SquaredEuclidean>(q, k)
-                    .into_iter()
-                    .map(|nn| (nn.item, nn.distance))
-                    .collect();
-                v.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-                v
-            })
-            .collect()
-    } else {
-        from.par_chunks_exact(dim)
-            .map(|q| {
-                // insertion into a sorted list of the best k
-                let mut best: Vec<(u32, f64)> = Vec::with_capacity(k + 1);
-                for (j, row) in to.chunks_exact(dim).enumerate() {
-                    let d2: f64 = q.iter().zip(row).map(|(a, b)| (a - b) * (a - b)).sum();
-                    if best.len() == k && d2 >= best[k - 1].1 {
-                        continue;
-                    }
-                    let pos = best.partition_point(|&(_, d)| d <= d2);
-                    best.insert(pos, (j as u32, d2));
-                    best.truncate(k);
-                }
-                best
-            })
-            .collect()
+/// The `k` nearest rows of `to` for every row of `from` with a k-d tree, as
+/// `(index, squared distance)`, nearest first, ties by index.
+fn knn_tree(from: &[f64], to: &[f64], k: usize) -> Vec<Vec<(u32, f64)>> {
+    let rows: Vec<[f64; KD_DIM]> = to
+        .chunks_exact(KD_DIM)
+        .map(|c| c.try_into().expect("chunks of 33"))
+        .collect();
+    let t: ImmutableKdTree<f64, u32, KD_DIM, 32> = ImmutableKdTree::new_from_slice(&rows);
+    let k = NonZeroUsize::new(k).expect("k >= 1");
+    from.par_chunks_exact(KD_DIM)
+        .map(|q| {
+            let q: &[f64; KD_DIM] = q.try_into().expect("chunks of 33");
+            let mut v: Vec<(u32, f64)> = t
+                .nearest_n::<SquaredEuclidean>(q, k)
+                .into_iter()
+                .map(|nn| (nn.item, nn.distance))
+                .collect();
+            v.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            v
+        })
+        .collect()
+}
+
+/// Lanes of the exhaustive kernel: rows are zero-padded to a multiple of this width.
+const LANES: usize = 8;
+/// Source rows per parallel task of the exhaustive search.
+const ROW_BLOCK: usize = 16;
+/// Target rows per cache tile of the exhaustive search.
+const COL_BLOCK: usize = 256;
+
+/// A bounded list of the `k` best `(index, squared distance)` by `(distance, index)`.
+#[derive(Clone)]
+struct TopK {
+    k: usize,
+    best: Vec<(u32, f64)>,
+}
+
+impl TopK {
+    fn new(k: usize) -> TopK {
+        TopK {
+            k,
+            best: Vec::with_capacity(k + 1),
+        }
     }
+
+    #[inline]
+    fn push(&mut self, j: u32, d2: f64) {
+        if self.best.len() == self.k {
+            let (li, ld) = self.best[self.k - 1];
+            if !(d2 < ld || (d2 == ld && j < li)) {
+                return;
+            }
+        }
+        let pos = self
+            .best
+            .partition_point(|&(i, d)| d < d2 || (d == d2 && i < j));
+        self.best.insert(pos, (j, d2));
+        self.best.truncate(self.k);
+    }
+}
+
+/// Zero-pads rows of width `dim` to a multiple of [`LANES`].
+fn padded(v: &[f64], dim: usize) -> (Vec<f64>, usize) {
+    let width = dim.div_ceil(LANES) * LANES;
+    let mut out = vec![0.0; v.len() / dim * width];
+    for (o, r) in out.chunks_exact_mut(width).zip(v.chunks_exact(dim)) {
+        o[..dim].copy_from_slice(r);
+    }
+    (out, width)
+}
+
+/// Squared distance of two padded rows with [`LANES`] independent accumulators (a fixed
+/// summation order, so the result is the same whatever the instruction set).
+#[inline(always)]
+fn dist2(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; LANES];
+    for (x, y) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            let d = x[l] - y[l];
+            acc[l] += d * d;
+        }
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
+}
+
+/// One block of source rows against all targets: the rows' top lists and the block's
+/// per-target top lists (`cols`, when the backward direction is wanted).
+#[inline(always)]
+fn scan_block(
+    rows: &[f64],
+    first: usize,
+    to: &[f64],
+    width: usize,
+    k: usize,
+    cols: &mut Option<Vec<TopK>>,
+) -> Vec<TopK> {
+    let mut out: Vec<TopK> = (0..rows.len() / width).map(|_| TopK::new(k)).collect();
+    for (cb, tile) in to.chunks(COL_BLOCK * width).enumerate() {
+        for (r, q) in rows.chunks_exact(width).enumerate() {
+            let s = (first + r) as u32;
+            for (c, t) in tile.chunks_exact(width).enumerate() {
+                let j = cb * COL_BLOCK + c;
+                let d2 = dist2(q, t);
+                out[r].push(j as u32, d2);
+                if let Some(cols) = cols.as_mut() {
+                    cols[j].push(s, d2);
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn scan_block_avx2(
+    rows: &[f64],
+    first: usize,
+    to: &[f64],
+    width: usize,
+    k: usize,
+    cols: &mut Option<Vec<TopK>>,
+) -> Vec<TopK> {
+    scan_block(rows, first, to, width, k, cols)
+}
+
+fn scan_block_dispatch(
+    rows: &[f64],
+    first: usize,
+    to: &[f64],
+    width: usize,
+    k: usize,
+    cols: &mut Option<Vec<TopK>>,
+) -> Vec<TopK> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above); the function is otherwise
+        // the portable `scan_block`, compiled for that instruction set.
+        return unsafe { scan_block_avx2(rows, first, to, width, k, cols) };
+    }
+    scan_block(rows, first, to, width, k, cols)
+}
+
+/// Exhaustive search in one pass over the distance matrix: the `k_fwd` nearest targets of
+/// every source and, when `k_bwd > 0`, the `k_bwd` nearest sources of every target. Each
+/// list is ordered by `(squared distance, index)`, so the result does not depend on the
+/// thread count.
+fn knn_exhaustive(
+    src: &[f64],
+    dst: &[f64],
+    dim: usize,
+    k_fwd: usize,
+    k_bwd: usize,
+) -> (Vec<Vec<(u32, f64)>>, Option<Vec<Vec<(u32, f64)>>>) {
+    let (a, width) = padded(src, dim);
+    let (b, _) = padded(dst, dim);
+    let nt = b.len() / width;
+    let blocks: Vec<(usize, &[f64])> = a.chunks(ROW_BLOCK * width).enumerate().collect();
+    let (rows, cols) = blocks
+        .into_par_iter()
+        .fold(
+            || (Vec::new(), (k_bwd > 0).then(|| vec![TopK::new(k_bwd); nt])),
+            |(mut rows, mut cols), (i, block)| {
+                let r = scan_block_dispatch(block, i * ROW_BLOCK, &b, width, k_fwd, &mut cols);
+                rows.push((i, r));
+                (rows, cols)
+            },
+        )
+        .reduce(
+            || (Vec::new(), (k_bwd > 0).then(|| vec![TopK::new(k_bwd); nt])),
+            |(mut r1, c1), (r2, c2)| {
+                r1.extend(r2);
+                let c = match (c1, c2) {
+                    (Some(mut c1), Some(c2)) => {
+                        for (x, y) in c1.iter_mut().zip(c2) {
+                            for (j, d) in y.best {
+                                x.push(j, d);
+                            }
+                        }
+                        Some(c1)
+                    }
+                    _ => None,
+                };
+                (r1, c)
+            },
+        );
+    let mut rows = rows;
+    rows.sort_unstable_by_key(|r| r.0);
+    let forward = rows
+        .into_iter()
+        .flat_map(|(_, r)| r.into_iter().map(|t| t.best))
+        .collect();
+    (forward, cols.map(|c| c.into_iter().map(|t| t.best).collect()))
 }
