@@ -46,10 +46,11 @@ from .errors import (
     MatchingInputError,
     PointCloudFormatError,
     ProblemTooLargeError,
+    RegistrationError,
     SolverSettingError,
 )
 from .features import estimate_normals, fpfh, match_features
-from .generators import PlantedClique, random_consistency_graph
+from .generators import PlantedClique, SyntheticScene, random_consistency_graph, synthetic_scene
 from .geometry import (
     SUCCESS_PRESETS,
     GncResult,
@@ -71,6 +72,7 @@ from .pointcloud import (
     voxel_downsample,
     write_point_cloud,
 )
+from .registration import Registration, auto_voxel, register, register_correspondences
 
 __all__ = [
     "SUCCESS_PRESETS",
@@ -92,11 +94,15 @@ __all__ = [
     "PointCloud",
     "PointCloudFormatError",
     "ProblemTooLargeError",
+    "Registration",
+    "RegistrationError",
     "SettingValue",
     "SolverSettingError",
+    "SyntheticScene",
     "WeightedGraph",
     "__version__",
     "all_to_all",
+    "auto_voxel",
     "consistency_graph",
     "consistency_graph_from_invariant",
     "core_decomposition",
@@ -115,12 +121,15 @@ __all__ = [
     "read_point_cloud",
     "refine_gnc",
     "refine_icp",
+    "register",
+    "register_correspondences",
     "registration_success",
     "rotation_error_deg",
     "solver_is_exact",
     "solver_setting_docs",
     "solver_settings",
     "solvers",
+    "synthetic_scene",
     "transform_points",
     "translation_error",
     "voxel_downsample",

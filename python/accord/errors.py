@@ -29,6 +29,7 @@ __all__ = [
     "MatchingInputError",
     "PointCloudFormatError",
     "ProblemTooLargeError",
+    "RegistrationError",
     "SolverSettingError",
 ]
 
@@ -78,6 +79,15 @@ class ConsistencyError(AccordError, ValueError):
 
 class FeatureError(AccordError, ValueError):
     """Bad input to normal estimation, FPFH or descriptor matching (shapes, NaN, settings)."""
+
+
+class RegistrationError(AccordError, ValueError):
+    """No transform can be determined from the input of a registration.
+
+    An empty cloud, NaN/infinite coordinates, a cloud too sparse for normals at the voxel
+    size, fewer than 3 mutually consistent correspondences, or a degenerate consistent set.
+    Never a transform that merely looks valid.
+    """
 
 
 class InternalError(AccordError):

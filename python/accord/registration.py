@@ -1,0 +1,536 @@
+"""Global point-cloud registration by maximum clique.
+
+:func:`register` takes two clouds, :func:`register_correspondences` putative
+correspondences.
+
+The pipeline (each stage is a public function, so any one can be swapped):
+
+1. :func:`~accord.voxel_downsample` both clouds (voxel ``v``);
+2. :func:`~accord.estimate_normals` (PCA over ``2 v``, at most 30 neighbours, oriented
+   towards each cloud's viewpoint; points without a normal are dropped);
+3. :func:`~accord.fpfh` descriptors (radius ``5 v``, at most 100 neighbours);
+4. :func:`~accord.match_features`: candidate associations (mutual nearest neighbours by
+   default; top-k and the ratio test are settings);
+5. :func:`~accord.consistency_graph` of the associations (pairwise-distance invariant,
+   noise bound ``β``, distinctness);
+6. :func:`~accord.max_clique` (``exact`` by default, with a time limit);
+7. :func:`~accord.estimate_rigid` on the clique, then a consensus refinement on all
+   associations (GNC-TLS with :func:`~accord.refine_gnc`, then least squares on the
+   associations within ``β`` until that set stops changing);
+8. optionally :func:`~accord.refine_icp` (point-to-plane) on the down-sampled clouds.
+
+Why the consensus step: a graph often has several maximum cliques (that differ in a few
+associations), and which one a parallel search finds first depends on the thread count.
+Re-selecting the inliers from the transform and refitting until the set is stable maps them
+to the same fixed point, so the transform does not depend on the thread count.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from .clique import CliqueResult, max_clique
+from .consistency import consistency_graph
+from .errors import AccordError, RegistrationError
+from .features import estimate_normals, fpfh, match_features
+from .geometry import IcpResult, estimate_rigid, refine_gnc, refine_icp
+from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
+
+__all__ = [
+    "Registration",
+    "auto_voxel",
+    "register",
+    "register_correspondences",
+]
+
+CloudLike = Union[PointCloud, "npt.ArrayLike", str, "os.PathLike[str]"]
+Progress = Callable[[str, float, str], None]
+
+#: Down-sampled size :func:`auto_voxel` aims at for the larger cloud.
+AUTO_VOXEL_POINTS = 4000
+
+
+@dataclass(frozen=True, eq=False)
+class Registration:
+    """The outcome of :func:`register` or :func:`register_correspondences`.
+
+    Attributes
+    ----------
+    T_target_source : numpy.ndarray of float64, shape (4, 4)
+        The estimated transform: ``p_target = R p_source + t``.
+    correspondences : numpy.ndarray of int64, shape (m, 2)
+        The candidate associations ``(s, t)``: rows of ``source_points`` and
+        ``target_points`` (for :func:`register_correspondences`, ``(i, i)``).
+    source_points, target_points : numpy.ndarray of float64
+        The points the associations index: the down-sampled clouds with normals for
+        :func:`register`, the given arrays for :func:`register_correspondences`.
+    inliers : numpy.ndarray of int64
+        Rows of ``correspondences`` within ``noise_bound`` of the final transform.
+    clique : CliqueResult
+        The maximum clique of the consistency graph (vertices are rows of
+        ``correspondences``; ``clique.optimal`` says whether it was proven maximum).
+    graph_edges : int
+        Edges of the consistency graph.
+    noise_bound : float
+        The noise bound β used (a pair is consistent if its distances differ by ``<= 2 β``,
+        an association is an inlier if its residual is ``<= β``).
+    voxel : float or None
+        The voxel size (``None`` for :func:`register_correspondences`).
+    timings : dict of str to float
+        Seconds per stage, in pipeline order, and ``"total"``.
+    icp : IcpResult or None
+        The ICP outcome, when ICP ran.
+    """
+
+    T_target_source: npt.NDArray[np.float64]
+    correspondences: npt.NDArray[np.int64]
+    source_points: npt.NDArray[np.float64]
+    target_points: npt.NDArray[np.float64]
+    inliers: npt.NDArray[np.int64]
+    clique: CliqueResult
+    graph_edges: int
+    noise_bound: float
+    voxel: float | None
+    timings: dict[str, float] = field(default_factory=dict)
+    icp: IcpResult | None = None
+
+    def __repr__(self) -> str:
+        return (
+            f"Registration(correspondences={len(self.correspondences)}, "
+            f"clique={self.clique.size}{'' if self.clique.optimal else ' (not proven)'}, "
+            f"inliers={len(self.inliers)}, seconds={self.timings.get('total', 0.0):.3f})"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The result as JSON-ready values (without the point arrays)."""
+        return {
+            "T_target_source": self.T_target_source.tolist(),
+            "voxel": self.voxel,
+            "noise_bound": self.noise_bound,
+            "source_points": len(self.source_points),
+            "target_points": len(self.target_points),
+            "correspondences": len(self.correspondences),
+            "graph_edges": self.graph_edges,
+            "clique": {
+                "size": self.clique.size,
+                "optimal": self.clique.optimal,
+                "upper_bound": self.clique.upper_bound,
+                "solver": self.clique.solver,
+                "seconds": self.clique.seconds,
+            },
+            "inliers": len(self.inliers),
+            "icp": None
+            if self.icp is None
+            else {
+                "iterations": self.icp.iterations,
+                "converged": self.icp.converged,
+                "fitness": self.icp.fitness,
+                "rmse": self.icp.rmse,
+            },
+            "timings": dict(self.timings),
+        }
+
+
+class _Stages:
+    """Times the pipeline's stages and reports each to the progress callback."""
+
+    def __init__(self, progress: Progress | None) -> None:
+        self.progress = progress
+        self.timings: dict[str, float] = {}
+        self.start = time.perf_counter()
+        self.last = self.start
+
+    def done(self, stage: str, info: str) -> None:
+        now = time.perf_counter()
+        self.timings[stage] = now - self.last
+        self.last = now
+        if self.progress is not None:
+            self.progress(stage, self.timings[stage], info)
+
+    def finish(self) -> dict[str, float]:
+        self.timings["total"] = time.perf_counter() - self.start
+        return self.timings
+
+
+def print_progress(stage: str, seconds: float, info: str) -> None:
+    """A progress callback that prints one line per stage on stderr."""
+    print(f"accord: {stage:<12} {seconds * 1e3:9.1f} ms  {info}", file=sys.stderr, flush=True)
+
+
+def _progress(progress: bool | Progress | None) -> Progress | None:
+    if progress is True:
+        return print_progress
+    if progress is False or progress is None:
+        return None
+    if not callable(progress):
+        raise RegistrationError(f"progress must be a bool or a callable, got {progress!r}")
+    return progress
+
+
+def _cloud(data: CloudLike, what: str) -> npt.NDArray[np.float64]:
+    if isinstance(data, (str, os.PathLike)):
+        data = read_point_cloud(data)
+    if isinstance(data, PointCloud):
+        points = data.points
+    else:
+        points = as_points(data, what)
+    if len(points) == 0:
+        raise RegistrationError(f"{what} is empty")
+    bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
+    if len(bad):
+        raise RegistrationError(
+            f"{what} row {int(bad[0])} is not finite ({len(bad)} such rows; read files with "
+            "drop_non_finite=True or filter them)"
+        )
+    return points
+
+
+def _positive(value: object, what: str, allow_none: bool = False) -> float | None:
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise RegistrationError(f"{what} must be a positive number, got {value!r}")
+    v = float(value)
+    if not (v > 0.0 and math.isfinite(v)):
+        raise RegistrationError(f"{what} must be a positive finite number, got {value!r}")
+    return v
+
+
+def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) -> float:
+    """A voxel size that down-samples ``points`` to about ``target_points`` points.
+
+    Starts from the bounding-box diagonal / 100 and corrects by the square root of the
+    count ratio (down-sampled scans are surfaces, so counts scale as ``v^-2``), three times,
+    then rounds to two significant digits so that the choice is readable and stable.
+
+    Example
+    -------
+    >>> import numpy as np, accord
+    >>> g = np.stack(np.meshgrid(np.linspace(0, 1, 300), np.linspace(0, 1, 300)), -1)
+    >>> plane = np.c_[g.reshape(-1, 2), np.zeros(300 * 300)]
+    >>> v = accord.auto_voxel(plane, 2500)
+    >>> 1500 < len(accord.voxel_downsample(plane, v)) < 4000
+    True
+    """
+    p = as_points(points, "points")
+    if len(p) == 0:
+        raise RegistrationError("cannot choose a voxel size for an empty cloud")
+    if target_points < 10:
+        raise RegistrationError(f"target_points must be >= 10, got {target_points}")
+    diag = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
+    if not (diag > 0.0 and math.isfinite(diag)):
+        raise RegistrationError(
+            "cannot choose a voxel size: the points are all equal or not finite"
+        )
+    v = diag / 100.0
+    for _ in range(3):
+        n = len(voxel_downsample(p, v))
+        v *= math.sqrt(n / target_points)
+    digits = 1 - math.floor(math.log10(v))
+    return float(round(v, digits))
+
+
+def _consensus(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    T: npt.NDArray[np.float64],
+    bound: float,
+    max_rounds: int = 30,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """Refit on the associations within ``bound`` of ``T`` until that set is stable."""
+    prev: npt.NDArray[np.int64] | None = None
+    inl = np.zeros(0, dtype=np.int64)
+    for _ in range(max_rounds):
+        r = np.linalg.norm(src @ T[:3, :3].T + T[:3, 3] - dst, axis=1)
+        inl = np.flatnonzero(r <= bound).astype(np.int64)
+        if len(inl) < 3 or (prev is not None and np.array_equal(inl, prev)):
+            break
+        try:
+            T = estimate_rigid(src[inl], dst[inl])
+        except AccordError:
+            break
+        prev = inl
+    return T, inl
+
+
+def _solve(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    pairs: npt.NDArray[np.int64] | None,
+    noise_bound: float,
+    *,
+    min_distance: float,
+    solver: str,
+    time_limit: float | None,
+    refine: bool,
+    threads: int | None,
+    stages: _Stages,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], CliqueResult, int]:
+    g = consistency_graph(
+        src, dst, noise_bound, min_distance=min_distance, endpoints=pairs, threads=threads
+    )
+    stages.done("graph", f"{g.n:,} associations, {g.m:,} edges (density {g.density:.4f})")
+    clique = max_clique(g, solver, time_limit=time_limit, threads=threads)
+    status = "optimal" if clique.optimal else f"not proven (upper bound {clique.upper_bound})"
+    stages.done("clique", f"{clique.size} associations, {clique.solver}, {status}")
+    if clique.size < 3:
+        raise RegistrationError(
+            f"the largest consistent set has {clique.size} association(s); at least 3 are "
+            "needed for a rigid transform (too few or too noisy correspondences, or a "
+            "noise bound that is too small)"
+        )
+    c = clique.vertices
+    try:
+        T = estimate_rigid(src[c], dst[c])
+    except AccordError as e:
+        raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
+    if refine:
+        T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
+    T, inliers = _consensus(src, dst, T, noise_bound)
+    stages.done("estimate", f"{len(inliers)} inliers within {noise_bound:g}")
+    return T, inliers, clique, g.m
+
+
+def register_correspondences(
+    src_pts: npt.ArrayLike,
+    dst_pts: npt.ArrayLike,
+    noise_bound: float,
+    *,
+    min_distance: float = 0.0,
+    solver: str = "exact",
+    time_limit: float | None = 10.0,
+    refine: bool = True,
+    threads: int | None = None,
+    progress: bool | Progress | None = None,
+) -> Registration:
+    """Register from putative correspondences ``src_pts[i] <-> dst_pts[i]`` (many outliers).
+
+    The TEASER++ use case: the consistency graph of the associations, its maximum clique,
+    the rigid transform of the clique, then the consensus refinement of the module docs.
+
+    Parameters
+    ----------
+    src_pts, dst_pts : array_like of float, shape (n, 3)
+        The associated points, ``n >= 3``.
+    noise_bound : float
+        β: an inlier's residual ``|R p + t - q|`` is at most β, so two inliers' distances
+        differ by at most ``2 β`` (the graph's threshold).
+    min_distance : float, default 0.0
+        Pairs closer than this in either cloud are not edges.
+    solver : str, default "exact"
+        Any of :func:`accord.solvers`.
+    time_limit : float or None, default 10.0
+        Seconds for the clique search; on time-out the best clique found is used and
+        ``clique.optimal`` is false.
+    refine : bool, default True
+        GNC-TLS on all associations, started from the clique's transform, before the
+        consensus refit.
+    threads : int, optional
+        Worker threads (default: all cores). The transform does not depend on it.
+    progress : bool or callable, optional
+        ``True`` prints one line per stage on stderr; a callable gets
+        ``(stage, seconds, info)``.
+
+    Returns
+    -------
+    Registration
+
+    Raises
+    ------
+    RegistrationError
+        Fewer than 3 consistent associations, a degenerate (collinear) consistent set,
+        empty input, NaN or infinite coordinates.
+    ConsistencyError, GeometryError
+        Mismatched shapes or bad settings.
+
+    Example
+    -------
+    >>> import numpy as np, accord
+    >>> rng = np.random.default_rng(1)
+    >>> src = rng.uniform(-1, 1, (200, 3))
+    >>> dst = src + [0.5, 0.0, 0.0]
+    >>> dst[:120] = rng.uniform(-1, 1, (120, 3))          # 60 % outliers
+    >>> r = accord.register_correspondences(src, dst, noise_bound=0.01)
+    >>> r.clique.size, np.round(r.T_target_source[:3, 3], 6).tolist()
+    (80, [0.5, 0.0, 0.0])
+    """
+    progress_fn = _progress(progress)
+    stages = _Stages(progress_fn)
+    p = _cloud(src_pts, "src_pts")
+    q = _cloud(dst_pts, "dst_pts")
+    if p.shape != q.shape:
+        raise RegistrationError(
+            f"src_pts and dst_pts must have the same shape, got {p.shape} and {q.shape}"
+        )
+    if len(p) < 3:
+        raise RegistrationError(f"at least 3 correspondences are needed, got {len(p)}")
+    beta = _positive(noise_bound, "noise_bound")
+    assert beta is not None
+    T, inliers, clique, m = _solve(
+        p,
+        q,
+        None,
+        beta,
+        min_distance=min_distance,
+        solver=solver,
+        time_limit=time_limit,
+        refine=refine,
+        threads=threads,
+        stages=stages,
+    )
+    idx = np.arange(len(p), dtype=np.int64)
+    return Registration(
+        T_target_source=T,
+        correspondences=np.stack([idx, idx], axis=1),
+        source_points=p,
+        target_points=q,
+        inliers=inliers,
+        clique=clique,
+        graph_edges=m,
+        noise_bound=beta,
+        voxel=None,
+        timings=stages.finish(),
+    )
+
+
+def register(
+    source: CloudLike,
+    target: CloudLike,
+    *,
+    voxel: float | None = None,
+    noise_bound: float | None = None,
+    k: int = 1,
+    mutual: bool = True,
+    ratio: float | None = None,
+    normal_neighbors: int = 30,
+    feature_neighbors: int = 100,
+    min_distance: float = 0.0,
+    solver: str = "exact",
+    time_limit: float | None = 10.0,
+    refine: bool = True,
+    icp: bool = False,
+    threads: int | None = None,
+    progress: bool | Progress | None = None,
+) -> Registration:
+    """Register two point clouds by FPFH correspondences and a maximum clique.
+
+    Parameters
+    ----------
+    source, target : PointCloud, array_like of shape (n, 3), or path
+        The clouds (a path is read with :func:`accord.read_point_cloud`). Each should be in
+        its sensor's frame (the origin is the viewpoint the normals face).
+    voxel : float, optional
+        Down-sampling voxel size; the feature radii are ``2 v`` (normals) and ``5 v``
+        (FPFH). Default: :func:`auto_voxel` of the larger cloud (about 4,000 points).
+    noise_bound : float, optional
+        β of the consistency graph (see :func:`register_correspondences`). Default ``voxel``.
+    k, mutual, ratio
+        Candidate generation, as in :func:`accord.match_features`: the ``k`` nearest
+        target descriptors of each source descriptor, kept if mutual and/or passing the
+        ratio test. Default: mutual nearest neighbours.
+    normal_neighbors, feature_neighbors : int
+        Caps on the neighbours of the normal and FPFH neighbourhoods (Open3D's hybrid
+        search; defaults 30 and 100).
+    min_distance, solver, time_limit, refine, threads, progress
+        As in :func:`register_correspondences`.
+    icp : bool, default False
+        Finish with point-to-plane ICP on the down-sampled clouds (correspondences within
+        ``2 voxel``).
+
+    Returns
+    -------
+    Registration
+
+    Raises
+    ------
+    RegistrationError
+        An empty cloud, NaN/infinite coordinates, a cloud too sparse for normals at this
+        voxel size, or no consistent set of 3 correspondences.
+    PointCloudFormatError, OSError
+        An unreadable file.
+
+    Example
+    -------
+    >>> import accord
+    >>> source, target, T_gt = accord.synthetic_scene(seed=3)
+    >>> r = accord.register(source, target)
+    >>> accord.rotation_error_deg(r.T_target_source, T_gt) < 2.0
+    True
+    """
+    progress_fn = _progress(progress)
+    stages = _Stages(progress_fn)
+    P = _cloud(source, "source")
+    Q = _cloud(target, "target")
+    stages.done("read", f"source {len(P):,} points, target {len(Q):,} points")
+    v = auto_voxel(P if len(P) >= len(Q) else Q) if voxel is None else _positive(voxel, "voxel")
+    assert v is not None
+    beta = v if noise_bound is None else _positive(noise_bound, "noise_bound")
+    assert beta is not None
+    ps = voxel_downsample(P, v)
+    pt = voxel_downsample(Q, v)
+    stages.done("downsample", f"voxel {v:g}: source {len(ps):,}, target {len(pt):,} points")
+    origin = (0.0, 0.0, 0.0)
+    ns = estimate_normals(ps, k=normal_neighbors, radius=2.0 * v, viewpoint=origin, threads=threads)
+    nt = estimate_normals(pt, k=normal_neighbors, radius=2.0 * v, viewpoint=origin, threads=threads)
+    oks, okt = np.isfinite(ns).all(axis=1), np.isfinite(nt).all(axis=1)
+    ps, ns, pt, nt = ps[oks], ns[oks], pt[okt], nt[okt]
+    for what, pts in (("source", ps), ("target", pt)):
+        if len(pts) < 3:
+            raise RegistrationError(
+                f"{what}: {len(pts)} points have a normal at voxel {v:g} (radius {2 * v:g}); "
+                "the cloud is too sparse for this voxel size"
+            )
+    stages.done("normals", f"source {len(ps):,}, target {len(pt):,} points with normals")
+    fs = fpfh(ps, ns, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
+    ft = fpfh(pt, nt, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
+    stages.done("features", f"FPFH radius {5 * v:g}")
+    pairs = match_features(fs, ft, mutual=mutual, k=k, ratio=ratio, threads=threads)
+    stages.done("matching", f"{len(pairs):,} candidate associations")
+    if len(pairs) < 3:
+        raise RegistrationError(
+            f"only {len(pairs)} candidate associations (need 3): try a larger k, "
+            "mutual=False, or another voxel size"
+        )
+    src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
+    T, inliers, clique, m = _solve(
+        src,
+        dst,
+        pairs,
+        beta,
+        min_distance=min_distance,
+        solver=solver,
+        time_limit=time_limit,
+        refine=refine,
+        threads=threads,
+        stages=stages,
+    )
+    icp_result = None
+    if icp:
+        icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
+        T = icp_result.T_target_source
+        stages.done(
+            "icp",
+            f"{icp_result.iterations} iterations, fitness {icp_result.fitness:.3f}, "
+            f"rmse {icp_result.rmse:.3g}",
+        )
+    return Registration(
+        T_target_source=T,
+        correspondences=pairs,
+        source_points=ps,
+        target_points=pt,
+        inliers=inliers,
+        clique=clique,
+        graph_edges=m,
+        noise_bound=beta,
+        voxel=v,
+        timings=stages.finish(),
+        icp=icp_result,
+    )
