@@ -38,32 +38,42 @@ def test_solvers_lists_every_solver() -> None:
         assert d["settings"] == accord.solver_settings(name)
 
 
-def test_demo_prints_a_row_per_solver() -> None:
-    p = run("demo", "--n", "400", "--seed", "2")
+def test_demo_registers_and_prints_a_row_per_solver() -> None:
+    p = run("demo", "--points", "8000", "--seed", "2")
     assert p.returncode == 0, p.stderr
+    assert "registration: rotation error" in p.stdout and "(success" in p.stdout
     rows = [line.split() for line in p.stdout.splitlines()]
     solver_rows = [r for r in rows if r and r[0] in accord.solvers()]
     assert [r[0] for r in solver_rows] == accord.solvers()
-    _, planted = accord.random_consistency_graph(400, seed=2)
-    for r in solver_rows:
-        assert r[1].isdigit() and r[-1] in ("yes", "no")
+    sizes = {r[0]: int(r[1]) for r in solver_rows}
     exact = [r for r in solver_rows if accord.solver_is_exact(r[0])]
-    assert all(r[2] == "yes" and r[-1] == "yes" and int(r[1]) == len(planted) for r in exact)
+    assert all(r[2] == "yes" for r in exact)
+    assert len({sizes[r[0]] for r in exact}) == 1
+    assert all(size <= sizes["exact"] for size in sizes.values())
+    # a progress line per stage on stderr
+    for stage in ("downsample", "normals", "features", "matching", "graph", "clique"):
+        assert f"accord: {stage}" in p.stderr
 
 
 def test_demo_json() -> None:
-    p = run("demo", "--n", "300", "--seed", "1", "--json")
+    p = run("demo", "--points", "8000", "--seed", "1", "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    assert [r["solver"] for r in out["results"]] == accord.solvers()
-    assert out["n"] == 300 and out["planted"] == 15
+    assert [r["solver"] for r in out["solvers"]] == accord.solvers()
+    assert out["success"] is True and out["rotation_error_deg"] < 5.0
+    assert out["registration"]["clique"]["size"] == out["solvers"][0]["size"]
+    assert p.stderr == ""
 
 
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (["demo", "--n", "-3"], "non-negative"),
-        (["demo", "--n", "x"], "--n"),
+        (["demo", "--points", "-3"], "n_points"),
+        (["demo", "--points", "x"], "--points"),
+        (["register", "a.ply"], "SOURCE and TARGET"),
+        (["register", "--correspondences", "c.txt"], "--noise-bound"),
+        (["register", "a.ply", "b.ply", "--correspondences", "c.txt"], "not both"),
+        (["register", "/nonexistent/a.ply", "/nonexistent/b.ply"], "a.ply"),
         (["maxclique"], "GRAPH"),
         (["frobnicate"], "frobnicate"),
         (["maxclique", "g.clq", "--set", "novalue"], "KEY=VALUE"),

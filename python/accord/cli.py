@@ -131,15 +131,51 @@ def _parser() -> argparse.ArgumentParser:
     ma.add_argument("--json", action="store_true", help="print one JSON object")
     ma.set_defaults(run=_match)
 
-    de = sub.add_parser("demo", help="solve a random consistency graph with every solver")
-    de.add_argument("--n", type=int, default=1000, help="number of associations (default 1000)")
-    de.add_argument(
-        "--inlier-ratio", type=float, default=0.05, help="fraction of inliers (default 0.05)"
+    rg = sub.add_parser(
+        "register",
+        help="register two point clouds (or one correspondence file)",
+        description="Estimate T_target_source from two point-cloud files (PLY, PCD, XYZ, "
+        "NPY, KITTI .bin) by FPFH correspondences and a maximum clique; or, with "
+        "--correspondences, from one file of putative correspondences. Progress goes to "
+        "stderr, one line per stage.",
     )
-    de.add_argument(
-        "--density", type=float, default=0.01, help="outlier edge probability (default 0.01)"
+    rg.add_argument("source", metavar="SOURCE", nargs="?", help="source point cloud file")
+    rg.add_argument("target", metavar="TARGET", nargs="?", help="target point cloud file")
+    rg.add_argument(
+        "--correspondences",
+        metavar="FILE",
+        help="text or .npy rows 'xs ys zs xt yt zt' (instead of SOURCE TARGET)",
+    )
+    rg.add_argument("--voxel", type=float, metavar="V", help="voxel size (default: automatic)")
+    rg.add_argument(
+        "--noise-bound", type=float, metavar="B", help="noise bound (default: the voxel size)"
+    )
+    rg.add_argument("--k", type=int, default=1, help="candidates per source point (default 1)")
+    rg.add_argument(
+        "--no-mutual", action="store_true", help="do not require mutual nearest neighbours"
+    )
+    rg.add_argument("--ratio", type=float, help="Lowe's ratio test threshold, e.g. 0.9")
+    rg.add_argument("--solver", default="exact", help="clique solver (default exact)")
+    rg.add_argument(
+        "--time-limit", type=float, default=10.0, metavar="S", help="clique time limit (10 s)"
+    )
+    rg.add_argument("--icp", action="store_true", help="finish with point-to-plane ICP")
+    rg.add_argument("--no-refine", action="store_true", help="skip the GNC-TLS refinement")
+    rg.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all)")
+    rg.add_argument("-o", "--output", metavar="T.txt", help="write the 4x4 transform here")
+    rg.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    rg.add_argument("--json", action="store_true", help="print one JSON object")
+    rg.set_defaults(run=_register)
+
+    de = sub.add_parser(
+        "demo",
+        help="register a synthetic scene end to end, then run every solver on its graph",
     )
     de.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    de.add_argument("--points", type=int, default=20000, help="points per scan (default 20000)")
+    de.add_argument(
+        "--outlier-ratio", type=float, default=0.05, help="clutter fraction (default 0.05)"
+    )
     de.add_argument("--time-limit", type=float, metavar="S", help="per-solver limit in seconds")
     de.add_argument("--json", action="store_true", help="print one JSON object")
     de.set_defaults(run=_demo)
@@ -257,35 +293,135 @@ def _solvers(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _load_correspondences(path: str) -> Any:
+    import numpy as np
+
+    if path.endswith(".npy"):
+        data = np.load(path, allow_pickle=False)
+    else:
+        try:
+            data = np.loadtxt(path, dtype=np.float64, ndmin=2)
+        except ValueError as e:
+            raise _BadArgument(f"{path}: {e}") from e
+    if data.ndim != 2 or data.shape[1] != 6:
+        raise _BadArgument(
+            f"{path}: expected rows of 6 numbers 'xs ys zs xt yt zt', got {data.shape}"
+        )
+    return data
+
+
+def _register(args: argparse.Namespace) -> int:
+    progress = None if args.quiet else True
+    common = {
+        "solver": args.solver,
+        "time_limit": args.time_limit,
+        "refine": not args.no_refine,
+        "threads": args.threads,
+        "progress": progress,
+    }
+    if args.correspondences is not None:
+        if args.source is not None or args.target is not None:
+            raise _BadArgument("give SOURCE TARGET or --correspondences FILE, not both")
+        if args.noise_bound is None:
+            raise _BadArgument("--correspondences needs --noise-bound")
+        for flag, used in (("--voxel", args.voxel is not None), ("--icp", args.icp)):
+            if used:
+                raise _BadArgument(f"{flag} does not apply to --correspondences")
+        data = _load_correspondences(args.correspondences)
+        r = accord.register_correspondences(data[:, :3], data[:, 3:], args.noise_bound, **common)
+    else:
+        if args.source is None or args.target is None:
+            raise _BadArgument("give SOURCE and TARGET point cloud files (or --correspondences)")
+        r = accord.register(
+            args.source,
+            args.target,
+            voxel=args.voxel,
+            noise_bound=args.noise_bound,
+            k=args.k,
+            mutual=not args.no_mutual,
+            ratio=args.ratio,
+            icp=args.icp,
+            **common,
+        )
+    T = r.T_target_source
+    if args.output is not None:
+        import numpy as np
+
+        np.savetxt(args.output, T, fmt="%.10g")
+    if args.json:
+        _print_json(r.to_dict())
+    else:
+        status = "optimal" if r.clique.optimal else "not proven optimal"
+        print(
+            f"clique: {r.clique.size} of {len(r.correspondences)} associations ({status}), "
+            f"{len(r.inliers)} inliers, {r.timings['total']:.3f} s"
+        )
+        print("T_target_source:")
+        for row in T:
+            print("  " + " ".join(f"{x:>13.8f}" for x in row))
+    return EXIT_OK
+
+
 def _demo(args: argparse.Namespace) -> int:
     start = time.perf_counter()
-    g, planted = accord.random_consistency_graph(
-        args.n, inlier_ratio=args.inlier_ratio, density=args.density, seed=args.seed
+    source, target, T_gt = accord.synthetic_scene(
+        args.points, outlier_ratio=args.outlier_ratio, seed=args.seed
     )
     made = time.perf_counter() - start
-    planted_set = set(planted.tolist())
+    reg = accord.register(source, target, progress=None if args.json else True)
+    re = accord.rotation_error_deg(reg.T_target_source, T_gt)
+    te = accord.translation_error(reg.T_target_source, T_gt)
+    ok = accord.registration_success(
+        reg.T_target_source, T_gt, max_rotation_deg=5.0, max_translation=0.05
+    )
+    # every solver on the registration's consistency graph
+    pairs = reg.correspondences
+    g = accord.consistency_graph(
+        reg.source_points[pairs[:, 0]],
+        reg.target_points[pairs[:, 1]],
+        reg.noise_bound,
+        endpoints=pairs,
+    )
     rows: list[dict[str, Any]] = []
     for name in accord.solvers():
         r = accord.max_clique(g, name, time_limit=args.time_limit)
-        rows.append({**r.to_dict(), "recovered": planted_set <= set(r.vertices.tolist())})
+        row = r.to_dict()
+        del row["vertices"]
+        rows.append(row)
     if args.json:
-        for row in rows:
-            del row["vertices"]
-        _print_json({"n": g.n, "m": g.m, "planted": len(planted), "results": rows})
+        _print_json(
+            {
+                "scene": {"points": [len(source), len(target)], "seed": args.seed},
+                "registration": reg.to_dict(),
+                "rotation_error_deg": re,
+                "translation_error": te,
+                "success": ok,
+                "graph": {"n": g.n, "m": g.m},
+                "solvers": rows,
+            }
+        )
         return EXIT_OK
     print(
-        f"consistency graph: n = {g.n} associations, {len(planted)} inliers "
-        f"({args.inlier_ratio:.0%}), m = {g.m} edges, density {g.density:.4f} "
-        f"(made in {made * 1e3:.0f} ms, seed {args.seed})"
+        f"scene: two scans of a random terrain, {len(source):,} and {len(target):,} points, "
+        f"{args.outlier_ratio:.0%} clutter, a random rigid motion (seed {args.seed}, "
+        f"made in {made * 1e3:.0f} ms)"
     )
-    header = f"{'solver':<16} {'size':>5} {'optimal':>8} {'bound':>6} {'ms':>9}  recovered"
+    print(
+        f"registration: rotation error {re:.3f} deg, translation error {te:.4f} "
+        f"({'success' if ok else 'FAILURE'}: RE < 5 deg, TE < 0.05), "
+        f"{reg.timings['total'] * 1e3:.0f} ms end to end"
+    )
+    print(
+        f"\nevery solver on its consistency graph (n = {g.n}, m = {g.m:,}, "
+        f"density {g.density:.3f}):"
+    )
+    header = f"{'solver':<16} {'size':>5} {'optimal':>8} {'bound':>6} {'ms':>9}"
     print(header)
     print("-" * len(header))
     for row in rows:
         print(
             f"{row['solver']:<16} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
-            f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}  "
-            f"{'yes' if row['recovered'] else 'no'}"
+            f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}"
         )
     return EXIT_OK
 

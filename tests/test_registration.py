@@ -1,0 +1,196 @@
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import accord
+from test_cli import one_line_error, run
+
+
+def outlier_correspondences(
+    n: int = 300, outlier_ratio: float = 0.7, noise: float = 0.002, seed: int = 0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    src = rng.uniform(-1, 1, (n, 3))
+    T = np.eye(4)
+    T[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    if np.linalg.det(T[:3, :3]) < 0:
+        T[:3, 0] *= -1
+    T[:3, 3] = rng.normal(size=3)
+    dst = src @ T[:3, :3].T + T[:3, 3] + rng.normal(scale=noise / 2, size=(n, 3))
+    n_out = int(outlier_ratio * n)
+    out = rng.choice(n, n_out, replace=False)
+    dst[out] = rng.uniform(-2, 2, (n_out, 3))
+    inliers = np.setdiff1d(np.arange(n), out)
+    return src, dst, T, inliers
+
+
+def test_register_correspondences_recovers_the_transform() -> None:
+    src, dst, T, inliers = outlier_correspondences()
+    r = accord.register_correspondences(src, dst, noise_bound=0.01)
+    assert accord.rotation_error_deg(r.T_target_source, T) < 0.5
+    assert accord.translation_error(r.T_target_source, T) < 0.01
+    assert r.clique.optimal and r.clique.size >= len(inliers) - 2
+    assert set(r.inliers.tolist()) <= set(range(len(src)))
+    assert len(set(r.inliers.tolist()) & set(inliers.tolist())) >= len(inliers) - 2
+    assert list(r.timings) == ["graph", "clique", "estimate", "total"]
+    assert np.array_equal(r.correspondences[:, 0], np.arange(len(src)))
+    d = r.to_dict()
+    json.dumps(d)
+    assert d["clique"]["size"] == r.clique.size and d["voxel"] is None
+
+
+def test_register_correspondences_at_99_percent_outliers() -> None:
+    src, dst, T, _ = outlier_correspondences(n=2000, outlier_ratio=0.99, seed=3)
+    r = accord.register_correspondences(src, dst, noise_bound=0.01)
+    assert accord.rotation_error_deg(r.T_target_source, T) < 1.0
+    assert r.clique.size >= 18
+
+
+def test_the_transform_does_not_depend_on_threads() -> None:
+    src, dst, _, _ = outlier_correspondences(n=800, outlier_ratio=0.8, seed=5)
+    a = accord.register_correspondences(src, dst, noise_bound=0.02, threads=1)
+    b = accord.register_correspondences(src, dst, noise_bound=0.02, threads=2)
+    assert np.array_equal(a.T_target_source, b.T_target_source)
+    assert np.array_equal(a.inliers, b.inliers)
+
+
+def test_progress_callback_sees_every_stage() -> None:
+    seen: list[tuple[str, float, str]] = []
+    src, dst, _, _ = outlier_correspondences(n=100)
+    accord.register_correspondences(
+        src, dst, 0.01, progress=lambda s, t, info: seen.append((s, t, info))
+    )
+    assert [s for s, _, _ in seen] == ["graph", "clique", "estimate"]
+    assert all(t >= 0 and isinstance(info, str) for _, t, info in seen)
+
+
+def test_register_synthetic_scene() -> None:
+    source, target, T = accord.synthetic_scene(8000, seed=4)
+    r = accord.register(source, target)
+    assert accord.rotation_error_deg(r.T_target_source, T) < 3.0
+    assert accord.translation_error(r.T_target_source, T) < 0.05
+    assert r.voxel is not None and r.noise_bound == r.voxel
+    assert list(r.timings)[:6] == ["read", "downsample", "normals", "features", "matching", "graph"]
+    # the correspondences index the returned key points
+    c = r.correspondences
+    assert c[:, 0].max() < len(r.source_points) and c[:, 1].max() < len(r.target_points)
+    # with ICP: still right
+    ri = accord.register(source, target, icp=True)
+    assert ri.icp is not None and accord.rotation_error_deg(ri.T_target_source, T) < 3.0
+
+
+def test_register_reads_files(tmp_path: Path) -> None:
+    source, target, T = accord.synthetic_scene(8000, seed=6)
+    accord.write_point_cloud(tmp_path / "s.ply", source)
+    accord.write_point_cloud(tmp_path / "t.pcd", target)
+    r = accord.register(tmp_path / "s.ply", str(tmp_path / "t.pcd"))
+    assert accord.rotation_error_deg(r.T_target_source, T) < 3.0
+
+
+def test_auto_voxel_aims_at_the_point_count() -> None:
+    source, _, _ = accord.synthetic_scene(20000, seed=0)
+    for want in (1000, 4000):
+        v = accord.auto_voxel(source, want)
+        got = len(accord.voxel_downsample(source, v))
+        assert want / 2 < got < want * 2
+    with pytest.raises(accord.RegistrationError, match="empty"):
+        accord.auto_voxel(np.zeros((0, 3)))
+    with pytest.raises(accord.RegistrationError, match="all equal"):
+        accord.auto_voxel(np.zeros((5, 3)))
+
+
+def test_bad_input_gives_a_clear_error() -> None:
+    src, dst, _, _ = outlier_correspondences(n=50)
+    E = accord.RegistrationError
+    with pytest.raises(E, match="empty"):
+        accord.register(np.zeros((0, 3)), dst)
+    bad = src.copy()
+    bad[7, 1] = math.nan
+    with pytest.raises(E, match="row 7 is not finite"):
+        accord.register_correspondences(bad, dst, 0.01)
+    bad[7, 1] = math.inf
+    with pytest.raises(E, match="row 7"):
+        accord.register(src, bad)
+    with pytest.raises(E, match="same shape"):
+        accord.register_correspondences(src, dst[:-1], 0.01)
+    with pytest.raises(E, match="at least 3"):
+        accord.register_correspondences(src[:2], dst[:2], 0.01)
+    with pytest.raises(E, match="noise_bound"):
+        accord.register_correspondences(src, dst, -1.0)
+    with pytest.raises(E, match="voxel"):
+        accord.register(src, dst, voxel=0.0)
+    with pytest.raises(E, match="progress"):
+        accord.register_correspondences(src, dst, 0.01, progress="yes")  # type: ignore[arg-type]
+    with pytest.raises(ValueError):
+        accord.register_correspondences(src[:, :2], dst[:, :2], 0.01)
+    # pure noise: no three mutually consistent associations within a tiny bound
+    rng = np.random.default_rng(0)
+    with pytest.raises(E, match="at least 3 are needed"):
+        accord.register_correspondences(rng.uniform(size=(20, 3)), rng.uniform(size=(20, 3)), 1e-9)
+    # collinear inliers: the rotation about their line is undetermined
+    line = np.c_[np.linspace(0, 1, 10), np.zeros(10), np.zeros(10)]
+    with pytest.raises(E, match="rotation"):
+        accord.register_correspondences(line, line + 1.0, 0.01)
+    with pytest.raises(accord.PointCloudFormatError):
+        accord.register(Path(__file__), Path(__file__))
+
+
+def test_cli_register_files_and_correspondences(tmp_path: Path) -> None:
+    source, target, T = accord.synthetic_scene(8000, seed=2)
+    accord.write_point_cloud(tmp_path / "s.ply", source)
+    accord.write_point_cloud(tmp_path / "t.ply", target)
+    out = tmp_path / "T.txt"
+    p = run("register", str(tmp_path / "s.ply"), str(tmp_path / "t.ply"), "-o", str(out))
+    assert p.returncode == 0, p.stderr
+    assert "T_target_source" in p.stdout and "accord: clique" in p.stderr
+    assert accord.rotation_error_deg(np.loadtxt(out), T) < 3.0
+    p = run("register", str(tmp_path / "s.ply"), str(tmp_path / "t.ply"), "--json", "--quiet")
+    assert p.returncode == 0 and p.stderr == ""
+    d = json.loads(p.stdout)
+    assert accord.rotation_error_deg(np.array(d["T_target_source"]), T) < 3.0
+    src, dst, _, _ = outlier_correspondences()
+    np.savetxt(tmp_path / "c.txt", np.c_[src, dst])
+    p = run("register", "--correspondences", str(tmp_path / "c.txt"), "--noise-bound", "0.01")
+    assert p.returncode == 0, p.stderr
+    (tmp_path / "bad.txt").write_text("1 2 3\n")
+    msg = one_line_error(
+        run("register", "--correspondences", str(tmp_path / "bad.txt"), "--noise-bound", "1")
+    )
+    assert "6 numbers" in msg
+
+
+BUNNY = [("bun090", "bun000"), ("bun180", "bun270"), ("bun090", "bun045")]
+
+
+@pytest.mark.parametrize(("s", "t"), BUNNY)
+def test_real_bunny_pairs_end_to_end(data_dir: Path, s: str, t: str) -> None:
+    reg = data_dir / "registration"
+    r = accord.register(
+        reg / "stanford_bunny_scans" / f"{s}.ply",
+        reg / "stanford_bunny_scans" / f"{t}.ply",
+        voxel=0.003,
+    )
+    T = np.loadtxt(reg / "fpfh_correspondences" / f"bunny_{s}_to_{t}.T_gt.txt")
+    assert accord.registration_success(r.T_target_source, T, "bunny")
+
+
+def test_real_lidar_pair_end_to_end(data_dir: Path) -> None:
+    d = data_dir / "registration" / "lidar_small_gicp"
+    r = accord.register(d / "source.ply", d / "target.ply", voxel=0.3)
+    T = np.loadtxt(d / "T_target_source.txt")
+    assert accord.registration_success(r.T_target_source, T, "lidar")
+
+
+def test_real_3dmatch_correspondences(data_dir: Path) -> None:
+    d = data_dir / "registration" / "3dmatch_mac_correspondences"
+    c = np.loadtxt(d / "corr_data.txt")
+    T = np.loadtxt(d / "GTmat.txt")
+    r = accord.register_correspondences(c[:, :3], c[:, 3:], noise_bound=0.05)
+    assert r.clique.size == 149 and r.clique.optimal
+    assert accord.rotation_error_deg(r.T_target_source, T) < 6.0
+    assert accord.registration_success(r.T_target_source, T, "3dmatch")
