@@ -94,7 +94,9 @@ pub fn pair_features(p1: [f64; 3], n1: [f64; 3], p2: [f64; 3], n2: [f64; 3]) -> 
         return [0.0; 4];
     }
     let (a1, a2) = (dot(n1, u) / d, dot(n2, u) / d);
-    let (ns, nt, phi) = if a1.abs().clamp(0.0, 1.0).acos() > a2.abs().clamp(0.0, 1.0).acos() {
+    // Open3D compares acos|a1| > acos|a2|; acos is decreasing, so compare |a1| < |a2|
+    // (clamped as Open3D clamps) without the two acos calls.
+    let (ns, nt, phi) = if a1.abs().min(1.0) < a2.abs().min(1.0) {
         u = [-u[0], -u[1], -u[2]];
         (n2, n1, -a2)
     } else {
@@ -136,7 +138,8 @@ fn bin(x: f64, lo: f64, hi: f64) -> usize {
 /// without a normal must be removed first), an invalid setting.
 ///
 /// # Complexity
-/// Two radius queries per point and O(k) work per neighbour, in parallel; O(33 N) memory.
+/// One radius query per point and O(k) work per neighbour, in parallel; O((33 + k) N)
+/// memory.
 ///
 /// # Example
 /// ```
@@ -172,16 +175,18 @@ pub fn fpfh(
         nb
     };
     in_pool(settings.threads, || {
-        let spfh: Vec<[f64; FPFH_BINS]> = (0..points.len())
-            .into_par_iter()
-            .map(|i| {
+        // one radius query per point, shared by both passes
+        let nbs: Vec<Vec<(u32, f64)>> = (0..points.len()).into_par_iter().map(neighbours).collect();
+        let spfh: Vec<[f64; FPFH_BINS]> = nbs
+            .par_iter()
+            .enumerate()
+            .map(|(i, nb)| {
                 let mut h = [0.0; FPFH_BINS];
-                let nb = neighbours(i);
                 if nb.is_empty() {
                     return h;
                 }
                 let inc = 100.0 / nb.len() as f64;
-                for &(j, _) in &nb {
+                for &(j, _) in nb {
                     let j = j as usize;
                     let f = pair_features(points[i], normals[i], points[j], normals[j]);
                     h[bin(f[0], -PI, PI)] += inc;
@@ -191,16 +196,14 @@ pub fn fpfh(
                 h
             })
             .collect();
-        (0..points.len())
-            .into_par_iter()
-            .map(|i| {
+        nbs.par_iter()
+            .enumerate()
+            .map(|(i, nb)| {
                 let mut h = [0.0; FPFH_BINS];
-                let nb = neighbours(i);
                 if nb.is_empty() {
                     return h;
                 }
-                let mut sum = [0.0; 3];
-                for &(j, d2) in &nb {
+                for &(j, d2) in nb {
                     if d2 == 0.0 {
                         continue;
                     }
@@ -208,18 +211,16 @@ pub fn fpfh(
                         FpfhWeight::InverseSquaredDistance => 1.0 / d2,
                         FpfhWeight::InverseDistance => 1.0 / d2.sqrt(),
                     };
-                    for (b, &s) in spfh[j as usize].iter().enumerate() {
-                        let val = s * w;
-                        sum[b / 11] += val;
-                        h[b] += val;
+                    for (x, &s) in h.iter_mut().zip(spfh[j as usize].iter()) {
+                        *x += s * w;
                     }
                 }
-                for (b, x) in h.iter_mut().enumerate() {
-                    let s = sum[b / 11];
-                    if s != 0.0 {
-                        *x *= 100.0 / s;
+                for (sub, own) in h.chunks_exact_mut(11).zip(spfh[i].chunks_exact(11)) {
+                    let s: f64 = sub.iter().sum();
+                    let scale = if s != 0.0 { 100.0 / s } else { 1.0 };
+                    for (x, &o) in sub.iter_mut().zip(own) {
+                        *x = *x * scale + o;
                     }
-                    *x += spfh[i][b];
                 }
                 h
             })

@@ -31,22 +31,26 @@ impl Tree3 {
     /// The points within `radius` of `q` (at most `max` of them, the nearest), nearest first.
     pub fn radius(&self, q: &[f64; 3], radius: f64, max: Option<usize>) -> Vec<(u32, f64)> {
         let r2 = radius * radius;
-        let mut v: Vec<(u32, f64)> = match max.and_then(NonZeroUsize::new) {
-            Some(m) => self
-                .tree
-                .nearest_n_within::<SquaredEuclidean>(q, r2, m, true)
-                .into_iter()
-                .map(|nn| (nn.item, nn.distance))
-                .collect(),
-            None => self
-                .tree
-                .within::<SquaredEuclidean>(q, r2)
-                .into_iter()
-                .map(|nn| (nn.item, nn.distance))
-                .collect(),
-        };
-        // kiddo's ties are in tree order; sort by (distance, id) for a canonical order
-        v.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        // an unsorted radius query, then a selection of the `max` nearest: cheaper than
+        // kiddo's bounded-heap `nearest_n_within` for the ~100-point neighbourhoods FPFH uses
+        let mut v: Vec<(u32, f64)> = self
+            .tree
+            .within_unsorted::<SquaredEuclidean>(q, r2)
+            .into_iter()
+            .map(|nn| (nn.item, nn.distance))
+            .collect();
+        // (distance, id) order: canonical whatever the tree's layout
+        let key = |a: &(u32, f64), b: &(u32, f64)| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0));
+        if let Some(m) = max {
+            if m == 0 {
+                return Vec::new();
+            }
+            if v.len() > m {
+                v.select_nth_unstable_by(m - 1, key);
+                v.truncate(m);
+            }
+        }
+        v.sort_unstable_by(key);
         v
     }
 }

@@ -389,5 +389,8 @@ fn knn_exhaustive(
         .into_iter()
         .flat_map(|(_, r)| r.into_iter().map(|t| t.best))
         .collect();
-    (forward, cols.map(|c| c.into_iter().map(|t| t.best).collect()))
+    (
+        forward,
+        cols.map(|c| c.into_iter().map(|t| t.best).collect()),
+    )
 }
