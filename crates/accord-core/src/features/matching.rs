@@ -330,7 +330,13 @@ fn scan_block<D: Fn(&[f64], [&[f64]; 4]) -> [f64; 4]>(
     let mut out: Vec<TopK> = (0..rows.len() / width).map(|_| TopK::new(k)).collect();
     let nt = to.len() / width;
     let zero = vec![0.0; width];
-    let row = |j: usize| if j < nt { &to[j * width..(j + 1) * width] } else { &zero[..] };
+    let row = |j: usize| {
+        if j < nt {
+            &to[j * width..(j + 1) * width]
+        } else {
+            &zero[..]
+        }
+    };
     for tile in (0..nt).step_by(COL_BLOCK) {
         let end = (tile + COL_BLOCK).min(nt);
         for (r, q) in rows.chunks_exact(width).enumerate() {
