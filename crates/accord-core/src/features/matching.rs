@@ -221,6 +221,9 @@ fn knn_tree(from: &[f64], to: &[f64], k: usize) -> Vec<Vec<(u32, f64)>> {
         .collect()
 }
 
+/// Per-query neighbour lists `(index, squared distance)`, nearest first.
+type Lists = Vec<Vec<(u32, f64)>>;
+
 /// Lanes of the exhaustive kernel: rows are zero-padded to a multiple of this width.
 const LANES: usize = 4;
 /// Source rows per parallel task of the exhaustive search.
@@ -404,7 +407,7 @@ fn knn_exhaustive(
     dim: usize,
     k_fwd: usize,
     k_bwd: usize,
-) -> (Vec<Vec<(u32, f64)>>, Option<Vec<Vec<(u32, f64)>>>) {
+) -> (Lists, Option<Lists>) {
     let (a, width) = padded(src, dim);
     let (b, _) = padded(dst, dim);
     let nt = b.len() / width;
