@@ -97,10 +97,46 @@ def _big(args: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def _consistency(args: dict[str, Any]) -> dict[str, Any]:
+    """Build the consistency graph of ``n`` synthetic associations (5 % inliers)."""
+    import numpy as np
+
+    import accord
+
+    rng = np.random.default_rng(args.get("seed", 0))
+    n = args["n"]
+    src = rng.uniform(0.0, 3.0, (n, 3))
+    R, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    R *= np.sign(np.linalg.det(R))
+    dst = rng.uniform(0.0, 3.0, (n, 3))
+    k = n // 20
+    dst[:k] = src[:k] @ R.T + rng.normal(scale=0.005, size=(k, 3))
+    gc.collect()
+    base = _status_kib("VmRSS")
+    reset = _reset_peak()
+    times = []
+    m = 0
+    for _ in range(args.get("runs", 3)):
+        t0 = time.perf_counter()
+        g = accord.consistency_graph(src, dst, args["noise_bound"], threads=args["threads"])
+        times.append(time.perf_counter() - t0)
+        m = g.m
+        del g
+    peak = _status_kib("VmHWM")
+    times.sort()
+    return {
+        "n": n,
+        "m": m,
+        "seconds": times[len(times) // 2],
+        "build_mib": (peak - base) / 1024 if reset and peak and base else None,
+        "peak_mib": _peak_mib(peak),
+    }
+
+
 def main() -> None:
     """Run the job given as a JSON argument and print its JSON result."""
     args = json.loads(sys.argv[1])
-    job = {"solve": _solve, "big": _big}[args["job"]]
+    job = {"solve": _solve, "big": _big, "consistency": _consistency}[args["job"]]
     print(json.dumps(job(args)))
 
 

@@ -31,6 +31,7 @@ import numpy as np
 import accord
 
 from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
+from ._worker import run_child
 
 __all__ = ["BUNNY_PAIRS", "main", "run"]
 
@@ -384,7 +385,64 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
         )
     )
     lines.append("")
+    lines += _consistency_section(root, runs)
     return "\n".join(lines)
+
+
+def _consistency_section(root: Path, runs: int) -> list[str]:
+    """Consistency-graph build time and memory (the issue's N = 5,678 and N = 30,000 rows)."""
+    log("consistency graphs")
+    src, dst = (
+        np.loadtxt(require(root / "registration" / "3dmatch_mac_correspondences" / "corr_data.txt"))
+        .reshape(-1, 2, 3)
+        .transpose(1, 0, 2)
+    )
+    rows = []
+    for tau in (0.05, 0.10):
+        for threads in (1, 2):
+            secs = []
+            m = 0
+            for _ in range(max(3, runs)):
+                t0 = time.perf_counter()
+                g = accord.consistency_graph(src, dst, tau, threads=threads)
+                secs.append(time.perf_counter() - t0)
+                m = g.m
+            rows.append(
+                [
+                    f"3DMatch N = {len(src):,}, τ = {tau}",
+                    threads,
+                    f"{m:,}",
+                    f"{1e3 * _median(secs):.0f}",
+                    "-",
+                ]
+            )
+    for threads in (2,):
+        r = run_child(
+            {"job": "consistency", "n": 30000, "noise_bound": 0.01, "threads": threads, "runs": 3},
+            timeout=600,
+        )
+        rows.append(
+            [
+                "synthetic N = 30,000 (5 % inliers)",
+                threads,
+                f"{r['m']:,}",
+                f"{1e3 * r['seconds']:.0f}",
+                f"{r['build_mib']:.0f}"
+                if r["build_mib"] is not None
+                else f"peak {r['peak_mib']:.0f}",
+            ]
+        )
+    return [
+        "### Consistency graphs: build time and memory",
+        "",
+        "Target: N = 5,678 in ≤ 100 ms on 2 threads; N = 30,000 without running out of memory "
+        "(TEASER++ stores all N(N-1)/2 pairwise vectors, ~50 GB reported at 30 k; MAC a dense "
+        "N x N matrix). Memory is the build's peak above the process's resident set, measured "
+        "in a fresh process (VmHWM).",
+        "",
+        md_table(["associations", "threads", "edges", "median ms", "build MiB"], rows),
+        "",
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
