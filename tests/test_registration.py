@@ -84,6 +84,18 @@ def test_register_synthetic_scene() -> None:
     assert ri.icp is not None and accord.rotation_error_deg(ri.T_target_source, T) < 3.0
 
 
+def test_viewpoints() -> None:
+    source, target, T = accord.synthetic_scene(8000, seed=4)
+    # moving the target cloud (and its viewpoint with it) changes nothing
+    M = np.eye(4)
+    M[:3, 3] = [5.0, -3.0, 2.0]
+    moved = target + M[:3, 3]
+    r = accord.register(source, moved, viewpoint=((0, 0, 0), tuple(M[:3, 3])))
+    assert accord.rotation_error_deg(r.T_target_source, M @ T) < 3.0
+    with pytest.raises(accord.RegistrationError, match="viewpoint"):
+        accord.register(source, target, viewpoint=(1.0, 2.0))  # type: ignore[arg-type]
+
+
 def test_register_reads_files(tmp_path: Path) -> None:
     source, target, T = accord.synthetic_scene(8000, seed=6)
     accord.write_point_cloud(tmp_path / "s.ply", source)

@@ -401,6 +401,24 @@ def register_correspondences(
     )
 
 
+Point3 = tuple[float, float, float]
+Viewpoint = Union[Point3, tuple[Point3, Point3], "npt.ArrayLike", None]
+
+
+def _viewpoints(viewpoint: Viewpoint) -> tuple[Point3 | None, Point3 | None]:
+    if viewpoint is None:
+        return None, None
+    a = np.asarray(viewpoint, dtype=np.float64)
+    if a.shape == (3,):
+        a = np.stack([a, a])
+    if a.shape != (2, 3) or not np.isfinite(a).all():
+        raise RegistrationError(
+            f"viewpoint must be None, a finite (x, y, z) or a pair of them, got {viewpoint!r}"
+        )
+    s, t = a.tolist()
+    return (s[0], s[1], s[2]), (t[0], t[1], t[2])
+
+
 def register(
     source: CloudLike,
     target: CloudLike,
@@ -412,6 +430,7 @@ def register(
     ratio: float | None = None,
     normal_neighbors: int = 30,
     feature_neighbors: int = 100,
+    viewpoint: Viewpoint = (0.0, 0.0, 0.0),
     min_distance: float = 0.0,
     solver: str = "exact",
     time_limit: float | None = 10.0,
@@ -439,6 +458,12 @@ def register(
     normal_neighbors, feature_neighbors : int
         Caps on the neighbours of the normal and FPFH neighbourhoods (Open3D's hybrid
         search; defaults 30 and 100).
+    viewpoint : (x, y, z), a pair of them, or None
+        Where each scan was taken from, in its own frame: normals are flipped to face it.
+        Default the origin (clouds in their sensor's frame). Give ``(source_vp, target_vp)``
+        for clouds in other frames. ``None`` leaves the signs as the eigen solver gives
+        them (as Open3D does); FPFH depends on them, so consistent orientation matters: it
+        is what makes the hard bunny pairs (bun090→bun000, bun180→bun270) succeed.
     min_distance, solver, time_limit, refine, threads, progress
         As in :func:`register_correspondences`.
     icp : bool, default False
@@ -477,9 +502,9 @@ def register(
     ps = voxel_downsample(P, v)
     pt = voxel_downsample(Q, v)
     stages.done("downsample", f"voxel {v:g}: source {len(ps):,}, target {len(pt):,} points")
-    origin = (0.0, 0.0, 0.0)
-    ns = estimate_normals(ps, k=normal_neighbors, radius=2.0 * v, viewpoint=origin, threads=threads)
-    nt = estimate_normals(pt, k=normal_neighbors, radius=2.0 * v, viewpoint=origin, threads=threads)
+    vs, vt = _viewpoints(viewpoint)
+    ns = estimate_normals(ps, k=normal_neighbors, radius=2.0 * v, viewpoint=vs, threads=threads)
+    nt = estimate_normals(pt, k=normal_neighbors, radius=2.0 * v, viewpoint=vt, threads=threads)
     oks, okt = np.isfinite(ns).all(axis=1), np.isfinite(nt).all(axis=1)
     ps, ns, pt, nt = ps[oks], ns[oks], pt[okt], nt[okt]
     for what, pts in (("source", ps), ("target", pt)):
