@@ -93,7 +93,7 @@ def test_viewpoints() -> None:
     r = accord.register(source, moved, viewpoint=((0, 0, 0), tuple(M[:3, 3])))
     assert accord.rotation_error_deg(r.T_target_source, M @ T) < 3.0
     with pytest.raises(accord.RegistrationError, match="viewpoint"):
-        accord.register(source, target, viewpoint=(1.0, 2.0))  # type: ignore[arg-type]
+        accord.register(source, target, viewpoint=(1.0, 2.0))
 
 
 def test_register_reads_files(tmp_path: Path) -> None:
