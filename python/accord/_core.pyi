@@ -177,7 +177,7 @@ def match_features(
 
 @final
 class Affinity:
-    """A Lawler affinity matrix held in Rust (dense, CSR or Koopmans-Beckmann factors)."""
+    """A Lawler affinity matrix held in Rust (dense, CSR, Koopmans-Beckmann or FGM factors)."""
 
     @staticmethod
     def from_dense(k: npt.NDArray[np.float64], n1: int, n2: int) -> Affinity: ...
@@ -199,6 +199,20 @@ class Affinity:
         edge_aff: npt.NDArray[np.float64] | None,
         directed: bool,
         sparse: bool,
+    ) -> Affinity: ...
+    @staticmethod
+    def factorized(
+        n1: int,
+        edges1: npt.NDArray[np.int64],
+        n2: int,
+        edges2: npt.NDArray[np.int64],
+        node_aff: npt.NDArray[np.float64] | None,
+        edge_aff: npt.NDArray[np.float64] | None,
+        directed: bool,
+    ) -> Affinity: ...
+    @staticmethod
+    def delaunay_factorized(
+        p1: npt.NDArray[np.float64], p2: npt.NDArray[np.float64], scale: float
     ) -> Affinity: ...
     @staticmethod
     def delaunay(

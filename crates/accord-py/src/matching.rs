@@ -1,8 +1,8 @@
 //! Binding of `accord_core::matching`: the `Affinity` class, `match_solve` and helpers.
 use crate::errors::raise;
 use accord_core::matching::{
-    self, sinkhorn::sinkhorn, Affinity, AffinityOp, DenseAffinity, KoopmansBeckmann, MatchingError,
-    Method, MethodConfig, SparseAffinity,
+    self, sinkhorn::sinkhorn, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity,
+    KoopmansBeckmann, MatchingError, Method, MethodConfig, SparseAffinity,
 };
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -21,7 +21,8 @@ pub fn matching_error(py: Python<'_>, e: MatchingError) -> PyErr {
         | MatchingError::NotFinite { .. }
         | MatchingError::NotSymmetric { .. }
         | MatchingError::BadEdge { .. }
-        | MatchingError::BadSparse(_) => "MatchingInputError",
+        | MatchingError::BadSparse(_)
+        | MatchingError::Unsupported { .. } => "MatchingInputError",
     };
     raise(py, class, e.to_string())
 }
@@ -40,6 +41,27 @@ fn count(py: Python<'_>, n: i64, what: &str) -> PyResult<usize> {
 
 fn edge_pairs(e: &PyReadonlyArray2<'_, i64>) -> Vec<[i64; 2]> {
     e.as_array().outer_iter().map(|r| [r[0], r[1]]).collect()
+}
+
+/// The `(m1, m2)` edge affinity as a row-major vector, shape-checked.
+fn edge_matrix(
+    py: Python<'_>,
+    a: Option<&PyReadonlyArray2<'_, f64>>,
+    m1: usize,
+    m2: usize,
+) -> PyResult<Option<Vec<f64>>> {
+    let Some(a) = a else { return Ok(None) };
+    let shape = a.shape();
+    if shape[0] != m1 || shape[1] != m2 {
+        return Err(input_error(
+            py,
+            format!(
+                "edge_aff must have shape (m1, m2) = ({m1}, {m2}), got ({}, {})",
+                shape[0], shape[1]
+            ),
+        ));
+    }
+    Ok(Some(flat(a)))
 }
 
 fn points(p: &PyReadonlyArray2<'_, f64>) -> Vec<[f64; 2]> {
@@ -145,24 +167,7 @@ impl PyAffinity {
         let (e1, e2) = (edge_pairs(&edges1), edge_pairs(&edges2));
         let node = node_aff.as_ref().map(flat);
         let m2 = e2.len();
-        let edge = match &edge_aff {
-            None => None,
-            Some(a) => {
-                let shape = a.shape();
-                if shape[0] != e1.len() || shape[1] != m2 {
-                    return Err(input_error(
-                        py,
-                        format!(
-                            "edge_aff must have shape (m1, m2) = ({}, {m2}), got ({}, {})",
-                            e1.len(),
-                            shape[0],
-                            shape[1]
-                        ),
-                    ));
-                }
-                Some(flat(a))
-            }
-        };
+        let edge = edge_matrix(py, edge_aff.as_ref(), e1.len(), m2)?;
         let inner = py
             .detach(|| -> Result<Affinity, MatchingError> {
                 let k = SparseAffinity::from_edges(
@@ -182,6 +187,60 @@ impl PyAffinity {
             })
             .map_err(|e| matching_error(py, e))?;
         Ok(PyAffinity { inner })
+    }
+
+    /// FGM's factorised form of the same `K` as `from_edges` (graphs, `Kp`, dense `Kq`).
+    #[staticmethod]
+    #[pyo3(signature = (n1, edges1, n2, edges2, node_aff, edge_aff, directed))]
+    #[allow(clippy::too_many_arguments)]
+    fn factorized(
+        py: Python<'_>,
+        n1: i64,
+        edges1: PyReadonlyArray2<'_, i64>,
+        n2: i64,
+        edges2: PyReadonlyArray2<'_, i64>,
+        node_aff: Option<PyReadonlyArray2<'_, f64>>,
+        edge_aff: Option<PyReadonlyArray2<'_, f64>>,
+        directed: bool,
+    ) -> PyResult<Self> {
+        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
+        let (e1, e2) = (edge_pairs(&edges1), edge_pairs(&edges2));
+        let node = node_aff.as_ref().map(flat);
+        let m2 = e2.len();
+        let edge = edge_matrix(py, edge_aff.as_ref(), e1.len(), m2)?;
+        let f = py
+            .detach(|| {
+                FactorizedAffinity::from_edges(
+                    n1,
+                    &e1,
+                    n2,
+                    &e2,
+                    node.as_deref(),
+                    |e, f| edge.as_ref().map_or(1.0, |w| w[e * m2 + f]),
+                    directed,
+                )
+            })
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::Factorized(f),
+        })
+    }
+
+    /// The CMU setting in FGM's factorised form (the Delaunay graphs and `Kq`).
+    #[staticmethod]
+    fn delaunay_factorized(
+        py: Python<'_>,
+        p1: PyReadonlyArray2<'_, f64>,
+        p2: PyReadonlyArray2<'_, f64>,
+        scale: f64,
+    ) -> PyResult<Self> {
+        let (a, b) = (points(&p1), points(&p2));
+        let f = py
+            .detach(|| matching::delaunay_factorized(&a, &b, scale))
+            .map_err(|e| matching_error(py, e))?;
+        Ok(PyAffinity {
+            inner: Affinity::Factorized(f),
+        })
     }
 
     /// The CMU setting: Delaunay graphs of `(n, 2)` point sets, `exp(-(d1 - d2)^2 / scale)`.

@@ -53,6 +53,13 @@ class Affinity:
     :meth:`from_dense`, :meth:`from_scipy` or :meth:`koopmans_beckmann`; it never crosses
     into Python as a big array unless asked (:meth:`to_dense`, :meth:`to_scipy`).
 
+    Storage forms (:attr:`kind`): ``"dense"``, ``"sparse"`` (CSR), ``"koopmans-beckmann"``
+    (``A2 (x) A1 + diag``), and ``"factorized"``: the two graphs with the node affinity
+    ``Kp`` and the dense edge affinity ``Kq``, i.e. FGM's
+    ``K = diag(vec Kp) + (G2 (x) G1) diag(vec Kq) (H2 (x) H1)ᵀ``
+    (``affinity(..., factorized=True)``, ``delaunay_affinity(..., factorized=True)``). Every
+    method runs on every form; FGM (``"fgm-u"``, ``"fgm-d"``) needs the factorized one.
+
     Example
     -------
     >>> import numpy as np, accord.matching as M
@@ -148,7 +155,7 @@ class Affinity:
 
     @property
     def kind(self) -> str:
-        """Storage form: ``"dense"``, ``"sparse"`` or ``"koopmans-beckmann"``."""
+        """Storage form: ``"dense"``, ``"sparse"``, ``"koopmans-beckmann"`` or ``"factorized"``."""
         return self._inner.kind
 
     @property
@@ -223,6 +230,7 @@ def affinity(
     edge_aff: npt.ArrayLike | None = None,
     directed: bool = False,
     sparse: bool = True,
+    factorized: bool = False,
 ) -> Affinity:
     """The Lawler affinity ``K`` of two attributed graphs.
 
@@ -241,6 +249,10 @@ def affinity(
         ``(i→b, j→a)``; directed ones only the orientation-preserving pair.
     sparse : bool, default True
         Store ``K`` in CSR form (only pairs of edges contribute off the diagonal), or dense.
+    factorized : bool, default False
+        Keep the graphs and affinities instead of ``K`` (FGM's factorisation, the form
+        ``method="fgm-u"``/``"fgm-d"`` needs; ``O(n1 n2 + m1 m2)`` memory). Overrides
+        ``sparse``.
 
     Returns
     -------
@@ -266,12 +278,16 @@ def affinity(
     edge = None
     if edge_aff is not None:
         edge = _float_matrix(edge_aff, "edge_aff", (len(e1), len(e2)))
+    if factorized:
+        return Affinity(_core.Affinity.factorized(n1, e1, n2, e2, node, edge, bool(directed)))
     return Affinity(
         _core.Affinity.from_edges(n1, e1, n2, e2, node, edge, bool(directed), bool(sparse))
     )
 
 
-def delaunay_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0) -> Affinity:
+def delaunay_affinity(
+    P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0, *, factorized: bool = False
+) -> Affinity:
     """The CMU House/Hotel setting of FGM: Delaunay graphs of two 2-D point sets.
 
     Edge weights are Euclidean lengths, and the affinity of edges of lengths ``d1`` and
@@ -284,11 +300,14 @@ def delaunay_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.
         The points (collinear sets are joined along their line).
     sigma : float, default 2500.0
         σ² in pixels².
+    factorized : bool, default False
+        Return the same ``K`` as its factors (the two Delaunay graphs and the ``m1 x m2``
+        edge affinity), the form FGM needs, instead of CSR.
 
     Returns
     -------
     Affinity
-        Sparse ``K`` of side ``n1 n2``.
+        ``K`` of side ``n1 n2``, sparse (or factorized).
 
     Raises
     ------
@@ -308,7 +327,10 @@ def delaunay_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.
         from ..errors import SolverSettingError
 
         raise SolverSettingError(f"sigma must be a number, got {type(sigma).__name__}")
-    return Affinity(_core.Affinity.delaunay(_points(P1, "P1"), _points(P2, "P2"), float(sigma)))
+    p1, p2 = _points(P1, "P1"), _points(P2, "P2")
+    if factorized:
+        return Affinity(_core.Affinity.delaunay_factorized(p1, p2, float(sigma)))
+    return Affinity(_core.Affinity.delaunay(p1, p2, float(sigma)))
 
 
 def delaunay_edges(P: npt.ArrayLike) -> npt.NDArray[np.int64]:

@@ -2,7 +2,7 @@
 //! Delaunay graphs of 2-D landmarks, edge weight = Euclidean length, edge affinity
 //! `exp(-(e₁ - e₂)² / σ²)` with `σ² = 2500`, no node affinity.
 use super::error::check_finite;
-use super::{MatchingError, SparseAffinity};
+use super::{FactorizedAffinity, MatchingError, SparseAffinity};
 use delaunator::{triangulate, Point};
 
 /// The edges of the Delaunay triangulation of `points`, each once as `[u, v]` with `u < v`,
@@ -107,6 +107,63 @@ pub fn delaunay_affinity(
     p2: &[[f64; 2]],
     scale: f64,
 ) -> Result<SparseAffinity, MatchingError> {
+    let (e1, e2, l1, l2, inv) = delaunay_parts(p1, p2, scale)?;
+    SparseAffinity::from_edges(
+        p1.len(),
+        &e1,
+        p2.len(),
+        &e2,
+        None,
+        |e, f| length_affinity(l1[e], l2[f], inv),
+        false,
+    )
+}
+
+/// The same `K` as [`delaunay_affinity`] in FGM's factorised form (the Delaunay graphs and
+/// the `m1 × m2` edge affinity), which FGM-U/FGM-D need and every other solver accepts.
+///
+/// # Errors
+/// As [`delaunay_affinity`], and [`MatchingError::TooLarge`] when `m1·m2` exceeds
+/// [`super::affinity::MAX_DENSE`].
+///
+/// # Complexity
+/// `O(n log n + m1 m2)` time and memory (`m ≤ 3n`).
+///
+/// # Example
+/// ```
+/// use accord_core::matching::{delaunay_affinity, delaunay_factorized, AffinityOp};
+/// let p = [[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [12.0, 9.0]];
+/// let q = [[1.0, 0.0], [10.0, 1.0], [0.0, 11.0], [12.0, 8.0]];
+/// let x = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+/// let (s, f) = (delaunay_affinity(&p, &q, 2500.0).unwrap(), delaunay_factorized(&p, &q, 2500.0).unwrap());
+/// assert!((s.quadratic(&x) - f.quadratic(&x)).abs() < 1e-12);
+/// ```
+pub fn delaunay_factorized(
+    p1: &[[f64; 2]],
+    p2: &[[f64; 2]],
+    scale: f64,
+) -> Result<FactorizedAffinity, MatchingError> {
+    let (e1, e2, l1, l2, inv) = delaunay_parts(p1, p2, scale)?;
+    FactorizedAffinity::from_edges(
+        p1.len(),
+        &e1,
+        p2.len(),
+        &e2,
+        None,
+        |e, f| length_affinity(l1[e], l2[f], inv),
+        false,
+    )
+}
+
+fn length_affinity(d1: f64, d2: f64, inv: f64) -> f64 {
+    let d = d1 - d2;
+    (-d * d * inv).exp()
+}
+
+type Parts = (Vec<[i64; 2]>, Vec<[i64; 2]>, Vec<f64>, Vec<f64>, f64);
+
+/// Both edge lists, their lengths and `1 / scale`.
+fn delaunay_parts(p1: &[[f64; 2]], p2: &[[f64; 2]], scale: f64) -> Result<Parts, MatchingError> {
     if !(scale.is_finite() && scale > 0.0) {
         return Err(MatchingError::InvalidSetting {
             name: "sigma",
@@ -116,17 +173,5 @@ pub fn delaunay_affinity(
     }
     let (e1, e2) = (delaunay_edges(p1)?, delaunay_edges(p2)?);
     let (l1, l2) = (lengths(p1, &e1), lengths(p2, &e2));
-    let inv = 1.0 / scale;
-    SparseAffinity::from_edges(
-        p1.len(),
-        &e1,
-        p2.len(),
-        &e2,
-        None,
-        |e, f| {
-            let d = l1[e] - l2[f];
-            (-d * d * inv).exp()
-        },
-        false,
-    )
+    Ok((e1, e2, l1, l2, 1.0 / scale))
 }

@@ -81,6 +81,15 @@ pub enum MatchingError {
         /// Comma-separated valid names (or "none").
         valid: String,
     },
+    /// The method cannot run on this input (FGM without the graphs' factors, FGM-U on
+    /// directed graphs, a failed SVD).
+    #[error("method {method} cannot run on this input: {reason}")]
+    Unsupported {
+        /// Method name.
+        method: &'static str,
+        /// Why, and what to do instead.
+        reason: String,
+    },
     /// A setting outside its documented range.
     #[error("invalid setting {name} = {value}: {reason}")]
     InvalidSetting {

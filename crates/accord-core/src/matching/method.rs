@@ -1,4 +1,5 @@
 //! Method names, the [`Settings`] trait and [`MethodConfig`] (a method with its settings).
+use super::fgm::FgmSettings;
 use super::ga::GaSettings;
 use super::ipfp::IpfpSettings;
 use super::pm::PmSettings;
@@ -139,6 +140,10 @@ pub enum Method {
     Pm,
     /// Seeded graph matching without seeds, i.e. FAQ (Lyzinski et al. 2015).
     Sgm,
+    /// Factorized graph matching for undirected graphs (Zhou & De la Torre 2012, FGM-U).
+    FgmU,
+    /// Factorized graph matching for directed graphs (Zhou & De la Torre 2016, FGM-D).
+    FgmD,
 }
 
 impl Method {
@@ -152,6 +157,8 @@ impl Method {
         Method::Ga,
         Method::Pm,
         Method::Sgm,
+        Method::FgmU,
+        Method::FgmD,
     ];
 
     /// The name used by the Python API and the CLI.
@@ -165,6 +172,8 @@ impl Method {
             Method::Ga => "ga",
             Method::Pm => "pm",
             Method::Sgm => "sgm",
+            Method::FgmU => "fgm-u",
+            Method::FgmD => "fgm-d",
         }
     }
 
@@ -176,10 +185,13 @@ impl Method {
 
 impl FromStr for Method {
     type Err = MatchingError;
-    /// A name of [`Method::names`]; `"ipfp-u"` is accepted for `"ipfp"`.
+    /// A name of [`Method::names`]; `"ipfp-u"` is accepted for `"ipfp"` and `"fgm"` for
+    /// `"fgm-d"`.
     fn from_str(s: &str) -> Result<Method, MatchingError> {
-        if s == "ipfp-u" {
-            return Ok(Method::Ipfp);
+        match s {
+            "ipfp-u" => return Ok(Method::Ipfp),
+            "fgm" => return Ok(Method::FgmD),
+            _ => {}
         }
         Method::ALL
             .iter()
@@ -214,6 +226,10 @@ pub enum MethodConfig {
     Pm(PmSettings),
     /// [`Method::Sgm`].
     Sgm(SgmSettings),
+    /// [`Method::FgmU`].
+    FgmU(FgmSettings),
+    /// [`Method::FgmD`].
+    FgmD(FgmSettings),
 }
 
 impl MethodConfig {
@@ -228,6 +244,8 @@ impl MethodConfig {
             Method::Ga => MethodConfig::Ga(GaSettings::default()),
             Method::Pm => MethodConfig::Pm(PmSettings::default()),
             Method::Sgm => MethodConfig::Sgm(SgmSettings::default()),
+            Method::FgmU => MethodConfig::FgmU(FgmSettings::default()),
+            Method::FgmD => MethodConfig::FgmD(FgmSettings::default()),
         }
     }
 
@@ -242,6 +260,8 @@ impl MethodConfig {
             MethodConfig::Ga(_) => Method::Ga,
             MethodConfig::Pm(_) => Method::Pm,
             MethodConfig::Sgm(_) => Method::Sgm,
+            MethodConfig::FgmU(_) => Method::FgmU,
+            MethodConfig::FgmD(_) => Method::FgmD,
         }
     }
 
@@ -255,6 +275,7 @@ impl MethodConfig {
             MethodConfig::Ga(s) => s,
             MethodConfig::Pm(s) => s,
             MethodConfig::Sgm(s) => s,
+            MethodConfig::FgmU(s) | MethodConfig::FgmD(s) => s,
         }
     }
 
@@ -268,6 +289,7 @@ impl MethodConfig {
             MethodConfig::Ga(s) => s,
             MethodConfig::Pm(s) => s,
             MethodConfig::Sgm(s) => s,
+            MethodConfig::FgmU(s) | MethodConfig::FgmD(s) => s,
         }
     }
 }

@@ -13,13 +13,14 @@
 //! - [`assignment`]: exact rectangular linear assignment (shortest augmenting paths);
 //! - [`sinkhorn`]: Sinkhorn–Knopp normalisation;
 //! - the solvers, one per file: [`sm`], [`smac`], [`ipfp`], [`rrwm`], [`ga`], [`pm`],
-//!   [`sgm`] (unseeded), all
+//!   [`sgm`] (unseeded), [`fgm`] (FGM-U/FGM-D, on the factorised form only), all
 //!   behind [`solve`], which pads non-square problems with dummy nodes.
 
 pub mod affinity;
 pub mod assignment;
 pub mod delaunay;
 mod error;
+pub mod fgm;
 pub mod ga;
 pub mod ipfp;
 mod method;
@@ -32,9 +33,11 @@ pub mod sm;
 pub mod smac;
 mod solve;
 
-pub use affinity::{Affinity, AffinityOp, DenseAffinity, KoopmansBeckmann, SparseAffinity};
+pub use affinity::{
+    Affinity, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann, SparseAffinity,
+};
 pub use assignment::{linear_assignment, Assignment};
-pub use delaunay::{delaunay_affinity, delaunay_edges};
+pub use delaunay::{delaunay_affinity, delaunay_edges, delaunay_factorized};
 pub use error::MatchingError;
 pub use method::{Method, MethodConfig, Settings};
 pub use solve::{accuracy, objective, solve, MatchResult, SolverOutput};

@@ -1,7 +1,8 @@
 //! The dispatcher [`solve`]: dummy-node padding, the method, discretisation, the score.
 use super::assignment::Lap;
+use super::fgm::Variant;
 use super::ipfp::Start;
-use super::{ga, ipfp, pm, rrwm, sgm, sm, smac};
+use super::{fgm, ga, ipfp, pm, rrwm, sgm, sm, smac};
 use super::{Affinity, AffinityOp, MatchingError, Method, MethodConfig};
 use std::time::Instant;
 
@@ -54,7 +55,8 @@ pub(crate) fn discretise(x: &[f64], n1: usize, n2: usize) -> Vec<usize> {
 ///
 /// # Errors
 /// [`MatchingError::InvalidSetting`] from the settings' `validate()`;
-/// [`MatchingError::TooLarge`] when padding overflows.
+/// [`MatchingError::TooLarge`] when padding overflows; [`MatchingError::Unsupported`] for
+/// FGM on an affinity that is not [`Affinity::Factorized`] (or FGM-U on directed graphs).
 ///
 /// # Example
 /// ```
@@ -86,6 +88,8 @@ pub fn solve(k: &Affinity, config: &MethodConfig) -> Result<MatchResult, Matchin
         MethodConfig::Ga(s) => ga::run(kp, s),
         MethodConfig::Pm(s) => pm::run(kp, s),
         MethodConfig::Sgm(s) => sgm::run(kp, s),
+        MethodConfig::FgmU(s) => fgm::run(kp, s, Variant::Undirected)?,
+        MethodConfig::FgmD(s) => fgm::run(kp, s, Variant::Directed)?,
     };
     let cols = match out.discrete {
         Some(d) => d,

@@ -6,16 +6,21 @@
 //! - [`DenseAffinity`]: the full `n1n2 × n1n2` matrix (small problems, user matrices);
 //! - [`SparseAffinity`]: CSR, built from node and edge affinities, where only pairs of edges
 //!   contribute off the diagonal ([`SparseAffinity::from_edges`]);
-//! - [`KoopmansBeckmann`]: `K = A₂ ⊗ A₁ + diag(vec N)`, applied without forming `K`.
+//! - [`KoopmansBeckmann`]: `K = A₂ ⊗ A₁ + diag(vec N)`, applied without forming `K`;
+//! - [`FactorizedAffinity`]: the graphs, `Kp` and `Kq` of FGM's factorisation
+//!   `K = diag(vec Kp) + (G₂ ⊗ G₁) diag(vec Kq) (H₂ ⊗ H₁)ᵀ`, applied without forming `K`
+//!   (the form FGM needs).
 //!
-//! [`Affinity`] is the enum of the three that the dispatcher [`crate::matching::solve`] and
+//! [`Affinity`] is the enum of the four that the dispatcher [`crate::matching::solve`] and
 //! the Python binding hold.
 
 mod dense;
+mod factorized;
 mod kb;
 mod sparse;
 
 pub use dense::DenseAffinity;
+pub use factorized::FactorizedAffinity;
 pub use kb::KoopmansBeckmann;
 pub use sparse::SparseAffinity;
 
@@ -48,7 +53,7 @@ pub trait AffinityOp: Sync {
     }
 }
 
-/// A Lawler affinity matrix in one of the three storage forms.
+/// A Lawler affinity matrix in one of the four storage forms.
 #[derive(Clone, Debug)]
 pub enum Affinity {
     /// Full matrix.
@@ -57,24 +62,29 @@ pub enum Affinity {
     Sparse(SparseAffinity),
     /// Koopmans–Beckmann factors.
     KoopmansBeckmann(KoopmansBeckmann),
+    /// FGM's factors: the graphs, node and edge affinities.
+    Factorized(FactorizedAffinity),
 }
 
 impl Affinity {
-    /// The form's name: `"dense"`, `"sparse"` or `"koopmans-beckmann"`.
+    /// The form's name: `"dense"`, `"sparse"`, `"koopmans-beckmann"` or `"factorized"`.
     pub fn kind(&self) -> &'static str {
         match self {
             Affinity::Dense(_) => "dense",
             Affinity::Sparse(_) => "sparse",
             Affinity::KoopmansBeckmann(_) => "koopmans-beckmann",
+            Affinity::Factorized(_) => "factorized",
         }
     }
 
-    /// Stored non-zeros (dense: `dim²`; Koopmans–Beckmann: those of `K` if formed).
+    /// Non-zeros of `K` (for the Koopmans–Beckmann and factorised forms: those of `K` if
+    /// formed).
     pub fn nnz(&self) -> usize {
         match self {
             Affinity::Dense(d) => d.values().iter().filter(|v| **v != 0.0).count(),
             Affinity::Sparse(s) => s.nnz(),
             Affinity::KoopmansBeckmann(k) => k.to_sparse().nnz(),
+            Affinity::Factorized(f) => f.to_sparse().nnz(),
         }
     }
 
@@ -97,6 +107,7 @@ impl Affinity {
             Affinity::Dense(d) => Affinity::Dense(d.padded(p1, p2)?),
             Affinity::Sparse(s) => Affinity::Sparse(s.padded(p1, p2)?),
             Affinity::KoopmansBeckmann(k) => Affinity::KoopmansBeckmann(k.padded(p1, p2)),
+            Affinity::Factorized(f) => Affinity::Factorized(f.padded(p1, p2)?),
         })
     }
 
@@ -109,6 +120,7 @@ impl Affinity {
             Affinity::Dense(d) => Ok(d.values().to_vec()),
             Affinity::Sparse(s) => s.to_dense(),
             Affinity::KoopmansBeckmann(k) => k.to_sparse().to_dense(),
+            Affinity::Factorized(f) => f.to_dense(),
         }
     }
 
@@ -118,6 +130,7 @@ impl Affinity {
             Affinity::Dense(d) => d.to_sparse(),
             Affinity::Sparse(s) => s.clone(),
             Affinity::KoopmansBeckmann(k) => k.to_sparse(),
+            Affinity::Factorized(f) => f.to_sparse(),
         }
     }
 }
@@ -128,6 +141,7 @@ impl AffinityOp for Affinity {
             Affinity::Dense(d) => d.n1(),
             Affinity::Sparse(s) => s.n1(),
             Affinity::KoopmansBeckmann(k) => k.n1(),
+            Affinity::Factorized(f) => f.n1(),
         }
     }
     fn n2(&self) -> usize {
@@ -135,6 +149,7 @@ impl AffinityOp for Affinity {
             Affinity::Dense(d) => d.n2(),
             Affinity::Sparse(s) => s.n2(),
             Affinity::KoopmansBeckmann(k) => k.n2(),
+            Affinity::Factorized(f) => f.n2(),
         }
     }
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
@@ -142,6 +157,7 @@ impl AffinityOp for Affinity {
             Affinity::Dense(d) => d.matvec(x, y),
             Affinity::Sparse(s) => s.matvec(x, y),
             Affinity::KoopmansBeckmann(k) => k.matvec(x, y),
+            Affinity::Factorized(f) => f.matvec(x, y),
         }
     }
 }

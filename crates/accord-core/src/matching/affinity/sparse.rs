@@ -15,7 +15,7 @@ pub struct SparseAffinity {
 }
 
 /// One end of an edge in an adjacency list: `(neighbour, edge index, outgoing?)`.
-type Arc = (u32, u32, bool);
+pub(super) type Arc = (u32, u32, bool);
 
 /// The rows of one node of G₂: per-row counts, columns, values.
 type Block = (Vec<usize>, Vec<u32>, Vec<f64>);
@@ -303,7 +303,7 @@ fn merge_duplicates(row: &mut Vec<(u32, f64)>) {
 }
 
 /// Adjacency lists (CSR) of both orientations of every edge, sorted by neighbour.
-fn adjacency(
+pub(super) fn adjacency(
     graph: u8,
     n: usize,
     edges: &[[i64; 2]],
