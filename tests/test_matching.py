@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import importlib.util
 import itertools
 import json
 import subprocess
@@ -70,10 +71,12 @@ def test_koopmans_beckmann_is_the_lawler_form() -> None:
     assert kb.kind == "koopmans-beckmann"
 
 
-@pytest.mark.parametrize("method", M.methods())
+@pytest.mark.parametrize("method", [m for m in M.methods() if m != "schellewald"])
 def test_every_method_recovers_a_permutation(method: str) -> None:
+    # schellewald (an SDP with a PSD block of side 226 here) is tested on small graphs in
+    # test_matching_fgm.py; FGM needs the factorized form
     P, Q, truth = permuted(15, seed=2)
-    K = M.delaunay_affinity(P, Q)
+    K = M.delaunay_affinity(P, Q, factorized=method.startswith("fgm"))
     r = M.solve(K, 15, 15, method=method)
     assert M.accuracy(r.assignment, truth) == 1.0
     assert (
@@ -285,9 +288,13 @@ def test_public_names_are_documented() -> None:
 def test_empty_and_tiny_problems() -> None:
     empty = np.zeros((0, 2))
     for method in M.methods():
-        r = M.solve(M.delaunay_affinity(empty, empty), method=method)
+        if method == "schellewald" and importlib.util.find_spec("cvxpy") is None:
+            continue  # the SDP needs cvxpy (tested in test_matching_fgm.py)
+        f = method.startswith("fgm")
+        r = M.solve(M.delaunay_affinity(empty, empty, factorized=f), method=method)
         assert r.assignment.shape == (0,) and r.objective == 0.0
-        r = M.solve(M.delaunay_affinity([[0.0, 0.0]], [[5.0, 5.0], [1.0, 1.0]]), method=method)
+        K = M.delaunay_affinity([[0.0, 0.0]], [[5.0, 5.0], [1.0, 1.0]], factorized=f)
+        r = M.solve(K, method=method)
         assert r.assignment.shape == (1,) and 0 <= r.assignment[0] < 2
 
 

@@ -197,7 +197,9 @@ def _match(args: argparse.Namespace) -> int:
         settings[key] = value
     p1 = accord.matching.load_points(args.points1)
     p2 = accord.matching.load_points(args.points2)
-    K = accord.matching.delaunay_affinity(p1, p2, sigma=args.sigma)
+    # FGM needs the graphs' factors, every other method runs on the CSR form
+    fgm = args.method.startswith("fgm")
+    K = accord.matching.delaunay_affinity(p1, p2, sigma=args.sigma, factorized=fgm)
     r = accord.matching.solve(K, K.n1, K.n2, args.method, **settings)
     if args.json:
         _print_json({"n1": K.n1, "n2": K.n2, **r.to_dict()})

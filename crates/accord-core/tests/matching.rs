@@ -2,9 +2,9 @@
 //! linear assignment against brute force, Sinkhorn, and every solver on noise-free problems.
 use accord_core::matching::sinkhorn::sinkhorn;
 use accord_core::matching::{
-    accuracy, delaunay_affinity, delaunay_edges, linear_assignment, objective, solve, Affinity,
-    AffinityOp, DenseAffinity, KoopmansBeckmann, MatchingError, Method, MethodConfig,
-    SparseAffinity,
+    accuracy, delaunay_affinity, delaunay_edges, delaunay_factorized, linear_assignment, objective,
+    solve, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann,
+    MatchingError, Method, MethodConfig, SparseAffinity,
 };
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -316,7 +316,7 @@ fn sinkhorn_makes_doubly_stochastic() {
 
 /// Points in a 1000 × 1000 box and the same points listed in a random order: G₂ node `a`
 /// is G₁ node `perm[a]`, so the true match of G₁ node i is `inv[i]`.
-fn permuted_problem(n: usize, seed: u64) -> (Affinity, Vec<Option<usize>>) {
+fn permuted_problem(n: usize, seed: u64) -> (Affinity, Affinity, Vec<Option<usize>>) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let p: Vec<[f64; 2]> = (0..n)
         .map(|_| [rng.gen_range(0.0..1000.0), rng.gen_range(0.0..1000.0)])
@@ -329,18 +329,25 @@ fn permuted_problem(n: usize, seed: u64) -> (Affinity, Vec<Option<usize>>) {
         truth[i] = Some(a);
     }
     let k = delaunay_affinity(&p, &q, 2500.0).unwrap();
-    (Affinity::Sparse(k), truth)
+    let f = delaunay_factorized(&p, &q, 2500.0).unwrap();
+    (Affinity::Sparse(k), Affinity::Factorized(f), truth)
+}
+
+fn is_fgm(method: Method) -> bool {
+    matches!(method, Method::FgmU | Method::FgmD)
 }
 
 #[test]
 fn every_solver_recovers_a_noise_free_permutation() {
     for (n, seed) in [(10, 1), (12, 2), (15, 3), (18, 4), (20, 5)] {
-        let (k, truth) = permuted_problem(n, seed);
-        let best = objective(&k, &truth).unwrap();
-        let dense = Affinity::Dense(DenseAffinity::new(n, n, k.to_dense().unwrap()).unwrap());
+        let (sparse, fact, truth) = permuted_problem(n, seed);
+        let best = objective(&sparse, &truth).unwrap();
+        let dense = Affinity::Dense(DenseAffinity::new(n, n, sparse.to_dense().unwrap()).unwrap());
         for &method in Method::ALL {
             let config = MethodConfig::default_for(method);
-            let r = solve(&k, &config).unwrap();
+            // FGM needs the factorised form; the others give the same answer on it
+            let k = if is_fgm(method) { &fact } else { &sparse };
+            let r = solve(k, &config).unwrap();
             assert_eq!(
                 accuracy(&r.assignment, &truth),
                 1.0,
@@ -349,9 +356,13 @@ fn every_solver_recovers_a_noise_free_permutation() {
             assert!((r.objective - best).abs() < 1e-9 * best);
             assert_eq!(r.x.len(), n * n);
             // dense K gives the same matching; a second run is identical (deterministic)
-            let rd = solve(&dense, &config).unwrap();
-            assert_eq!(rd.assignment, r.assignment, "{method} dense vs sparse");
-            let again = solve(&k, &config).unwrap();
+            if !is_fgm(method) {
+                let rd = solve(&dense, &config).unwrap();
+                assert_eq!(rd.assignment, r.assignment, "{method} dense vs sparse");
+                let rf = solve(&fact, &config).unwrap();
+                assert_eq!(rf.assignment, r.assignment, "{method} factorised vs sparse");
+            }
+            let again = solve(k, &config).unwrap();
             assert_eq!(again.x, r.x);
         }
     }
@@ -366,10 +377,12 @@ fn unequal_sizes_use_dummy_nodes() {
         .collect();
     let p = q[..12].to_vec();
     for (a, b, n1, n2) in [(&p, &q, 12, 16), (&q, &p, 16, 12)] {
-        let k = Affinity::Sparse(delaunay_affinity(a, b, 2500.0).unwrap());
-        assert_eq!((k.n1(), k.n2()), (n1, n2));
+        let sparse = Affinity::Sparse(delaunay_affinity(a, b, 2500.0).unwrap());
+        let fact = Affinity::Factorized(delaunay_factorized(a, b, 2500.0).unwrap());
+        assert_eq!((sparse.n1(), sparse.n2()), (n1, n2));
         for &method in Method::ALL {
-            let r = solve(&k, &MethodConfig::default_for(method)).unwrap();
+            let k = if is_fgm(method) { &fact } else { &sparse };
+            let r = solve(k, &MethodConfig::default_for(method)).unwrap();
             assert_eq!(r.assignment.len(), n1);
             let matched: Vec<usize> = r.assignment.iter().flatten().copied().collect();
             assert_eq!(matched.len(), n1.min(n2), "{method}");
@@ -379,7 +392,7 @@ fn unequal_sizes_use_dummy_nodes() {
             assert_eq!(s.len(), matched.len());
             assert!(matched.iter().all(|&x| x < n2));
             assert_eq!(r.x.len(), n1 * n2);
-            assert!((objective(&k, &r.assignment).unwrap() - r.objective).abs() < 1e-9);
+            assert!((objective(k, &r.assignment).unwrap() - r.objective).abs() < 1e-9);
         }
     }
 }
@@ -400,4 +413,56 @@ fn delaunay_edges_of_degenerate_inputs() {
     let e = delaunay_edges(&pts).unwrap();
     assert!(e.len() <= 3 * 200 - 6 && e.len() >= 2 * 200 - 3);
     assert!(e.iter().all(|&[u, v]| u < v));
+}
+
+#[test]
+fn factorized_form_equals_the_sparse_one() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    for directed in [false, true] {
+        let (n1, n2) = (5, 6);
+        let e1 = random_edges(&mut rng, n1, 0.5);
+        let mut e2 = random_edges(&mut rng, n2, 0.5);
+        if directed {
+            e2.iter_mut().for_each(|e| e.swap(0, 1));
+        }
+        let node: Vec<f64> = (0..n1 * n2).map(|_| rng.gen()).collect();
+        let w: Vec<f64> = (0..e1.len() * e2.len()).map(|_| rng.gen()).collect();
+        let m2 = e2.len();
+        let aff = |e: usize, f: usize| w[e * m2 + f];
+        let s = SparseAffinity::from_edges(n1, &e1, n2, &e2, Some(&node), aff, directed).unwrap();
+        let f =
+            FactorizedAffinity::from_edges(n1, &e1, n2, &e2, Some(&node), aff, directed).unwrap();
+        let (ds, df) = (dense_of(&s), dense_of(&f));
+        assert!(ds.iter().zip(&df).all(|(a, b)| (a - b).abs() < 1e-12));
+        let fp = Affinity::Factorized(f).padded(7, 7).unwrap();
+        let sp = Affinity::Sparse(s).padded(7, 7).unwrap();
+        assert_eq!(dense_of(&fp), dense_of(&sp));
+    }
+}
+
+#[test]
+fn fgm_recovers_a_permutation_and_needs_the_factors() {
+    for seed in 0..3 {
+        let mut rng = ChaCha8Rng::seed_from_u64(100 + seed);
+        let n = 18;
+        let p: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.gen_range(0.0..400.0), rng.gen_range(0.0..400.0)])
+            .collect();
+        let mut perm: Vec<usize> = (0..n).collect();
+        perm.shuffle(&mut rng);
+        let q: Vec<[f64; 2]> = perm.iter().map(|&i| p[i]).collect();
+        let mut truth = vec![None; n];
+        for (a, &i) in perm.iter().enumerate() {
+            truth[i] = Some(a);
+        }
+        let k = Affinity::Factorized(delaunay_factorized(&p, &q, 2500.0).unwrap());
+        for method in [Method::FgmU, Method::FgmD] {
+            let r = solve(&k, &MethodConfig::default_for(method)).unwrap();
+            assert_eq!(accuracy(&r.assignment, &truth), 1.0, "{method} seed {seed}");
+        }
+        let sparse = Affinity::Sparse(delaunay_affinity(&p, &q, 2500.0).unwrap());
+        let e = solve(&sparse, &MethodConfig::default_for(Method::FgmD));
+        assert!(matches!(e, Err(MatchingError::Unsupported { .. })));
+    }
+    assert_eq!("fgm".parse::<Method>().unwrap(), Method::FgmD);
 }

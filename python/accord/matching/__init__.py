@@ -2,7 +2,9 @@
 
 Build an affinity matrix ``K`` (:func:`affinity` for attributed graphs,
 :func:`delaunay_affinity` for the CMU House/Hotel setting), then :func:`solve` it with one
-of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM, SGM (unseeded, i.e. FAQ).
+of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM, SGM (unseeded, i.e. FAQ), FGM-U and
+FGM-D (on a factorized ``K``), and the SDP relaxation of Schellewald & Schnörr
+(:func:`schellewald`, small graphs).
 Evaluate with :func:`accuracy` and :func:`objective_ratio`.
 
 Example
@@ -23,6 +25,7 @@ from __future__ import annotations
 from .affinity import Affinity, GraphLike, affinity, delaunay_affinity, delaunay_edges
 from .data import load_cmu, load_points
 from .metrics import accuracy, objective_ratio
+from .schellewald import SdpMatchResult, schellewald
 from .solve import (
     MatchResult,
     linear_assignment,
@@ -37,6 +40,7 @@ __all__ = [
     "Affinity",
     "GraphLike",
     "MatchResult",
+    "SdpMatchResult",
     "accuracy",
     "affinity",
     "delaunay_affinity",
@@ -48,6 +52,7 @@ __all__ = [
     "method_settings",
     "methods",
     "objective_ratio",
+    "schellewald",
     "sinkhorn",
     "solve",
 ]

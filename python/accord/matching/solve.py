@@ -69,19 +69,28 @@ class MatchResult:
         }
 
 
+SDP_SETTINGS: dict[str, tuple[int, str]] = {
+    "rounds": (100, "Gaussian samples drawn in the randomized rounding"),
+    "seed": (0, "seed of the samples"),
+}
+"""The settings :func:`solve` passes to :func:`accord.matching.schellewald`."""
+
+
 def methods() -> list[str]:
     """Names of the matching methods.
 
     ``"ipfp"`` is IPFP-U (uniform start; ``"ipfp-u"`` is accepted too) and ``"ipfp-s"``
-    starts from SM.
+    starts from SM. ``"fgm-u"`` and ``"fgm-d"`` (``"fgm"``) need a factorized
+    :class:`Affinity`. ``"schellewald"`` is the SDP relaxation
+    (:func:`accord.matching.schellewald`, needs cvxpy), for small graphs.
 
     Example
     -------
     >>> import accord.matching as M
     >>> M.methods()
-    ['sm', 'smac', 'ipfp', 'ipfp-s', 'rrwm', 'ga', 'pm', 'sgm']
+    ['sm', 'smac', 'ipfp', 'ipfp-s', 'rrwm', 'ga', 'pm', 'sgm', 'fgm-u', 'fgm-d', 'schellewald']
     """
-    return list(_core.match_methods())
+    return [*_core.match_methods(), "schellewald"]
 
 
 def method_settings(name: str) -> dict[str, int | float]:
@@ -98,11 +107,15 @@ def method_settings(name: str) -> dict[str, int | float]:
     >>> M.method_settings("rrwm")["alpha"], M.method_settings("rrwm")["beta"]
     (0.2, 30.0)
     """
+    if name == "schellewald":
+        return {k: v for k, (v, _) in SDP_SETTINGS.items()}
     return {k: (int(v) if is_int else v) for k, v, is_int, _ in _core.match_settings(name)}
 
 
 def method_setting_docs(name: str) -> dict[str, str]:
     """One-line documentation of each setting of method ``name``."""
+    if name == "schellewald":
+        return {k: doc for k, (_, doc) in SDP_SETTINGS.items()}
     return {k: doc for k, _, _, doc in _core.match_settings(name)}
 
 
@@ -137,7 +150,10 @@ def solve(
     n1, n2 : int, optional
         Node counts; required for arrays, checked for an :class:`Affinity`.
     method : str, default "rrwm"
-        One of :func:`methods`.
+        One of :func:`methods`. FGM (``"fgm-u"``, ``"fgm-d"``, ``"fgm"``) needs ``K`` in the
+        factorized form (``delaunay_affinity(..., factorized=True)`` or
+        ``affinity(..., factorized=True)``); ``"schellewald"`` solves an SDP
+        (:func:`accord.matching.schellewald`; small graphs, needs cvxpy).
     **settings : int or float
         Method settings by name (see :func:`method_settings`).
 
@@ -150,7 +166,7 @@ def solve(
     SolverSettingError
         For an unknown method or setting, or a setting out of range.
     MatchingInputError
-        For a bad ``K`` or ``n1``/``n2``.
+        For a bad ``K`` or ``n1``/``n2``, or FGM on a ``K`` that is not factorized.
 
     Notes
     -----
@@ -168,6 +184,16 @@ def solve(
     """
     if not isinstance(method, str):
         raise SolverSettingError(f"method must be a name (str), got {type(method).__name__}")
+    if method == "schellewald":
+        from .schellewald import schellewald
+
+        unknown = sorted(set(settings) - set(SDP_SETTINGS))
+        if unknown:
+            raise SolverSettingError(
+                f"method schellewald has no setting {unknown[0]!r}; its settings are: "
+                + ", ".join(SDP_SETTINGS)
+            )
+        return schellewald(K, n1, n2, **settings)  # type: ignore[arg-type]
     k = _as_affinity(K, n1, n2)
     clean: dict[str, float] = {}
     for name, value in settings.items():
