@@ -64,6 +64,7 @@ from .geometry import (
 )
 from .graph import Graph
 from .io import read_graph, write_graph
+from .ransac import RansacResult, ransac
 from .pointcloud import (
     PointCloud,
     point_cloud_formats,
@@ -92,6 +93,7 @@ __all__ = [
     "PointCloud",
     "PointCloudFormatError",
     "ProblemTooLargeError",
+    "RansacResult",
     "SettingValue",
     "SolverSettingError",
     "WeightedGraph",
@@ -111,6 +113,7 @@ __all__ = [
     "point_cloud_formats",
     "point_normal_consistency_graph",
     "random_consistency_graph",
+    "ransac",
     "read_graph",
     "read_point_cloud",
     "refine_gnc",

@@ -28,6 +28,8 @@ __all__ = [
     "max_clique",
     "point_cloud_formats",
     "point_normal_graph",
+    "ransac",
+    "ransac_defaults",
     "read_graph",
     "read_point_cloud",
     "refine_gnc",
@@ -112,6 +114,16 @@ def refine_icp(
     translation_tolerance: float,
     threads: int | None,
 ) -> tuple[_F64, str, int, bool, int, float, float, float]: ...
+def ransac_defaults() -> list[tuple[str, float]]: ...
+def ransac(
+    src: _F64,
+    dst: _F64,
+    inlier_threshold: float,
+    confidence: float,
+    max_iterations: int,
+    seed: int,
+    precheck: bool,
+) -> tuple[_F64, npt.NDArray[np.int64], int, int, bool, float]: ...
 def transform_errors(t_est: _F64, t_gt: _F64) -> tuple[float, float]: ...
 def registration_success(
     t_est: _F64, t_gt: _F64, max_rotation_deg: float, max_translation: float

@@ -2,7 +2,8 @@
 //! evaluation against ground truth.
 use crate::errors::raise;
 use accord_core::geometry::{
-    self, GeometryError, GncSettings, IcpMethod, IcpSettings, Rigid, SuccessCriteria,
+    self, GeometryError, GncSettings, IcpMethod, IcpSettings, RansacSettings, Rigid,
+    SuccessCriteria,
 };
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -218,6 +219,63 @@ pub fn refine_icp<'py>(
     ))
 }
 
+/// `(name, default)` of each RANSAC setting (the Python defaults are checked against these).
+#[pyfunction]
+pub fn ransac_defaults() -> Vec<(&'static str, f64)> {
+    let s = RansacSettings::new(1.0);
+    vec![
+        ("confidence", s.confidence),
+        ("max_iterations", s.max_iterations as f64),
+        ("seed", s.seed as f64),
+        ("precheck", f64::from(u8::from(s.precheck))),
+    ]
+}
+
+type RansacRaw<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    usize,
+    usize,
+    bool,
+    f64,
+);
+
+/// `(T, inliers, iterations, models, converged, seconds)` of RANSAC (GIL released).
+#[pyfunction]
+#[pyo3(signature = (src, dst, inlier_threshold, confidence, max_iterations, seed, precheck))]
+#[allow(clippy::too_many_arguments)]
+pub fn ransac<'py>(
+    py: Python<'py>,
+    src: PyReadonlyArray2<'py, f64>,
+    dst: PyReadonlyArray2<'py, f64>,
+    inlier_threshold: f64,
+    confidence: f64,
+    max_iterations: usize,
+    seed: u64,
+    precheck: bool,
+) -> PyResult<RansacRaw<'py>> {
+    let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
+    let settings = RansacSettings {
+        inlier_threshold,
+        confidence,
+        max_iterations,
+        seed,
+        precheck,
+    };
+    let r = py
+        .detach(|| geometry::ransac(&s, &d, &settings))
+        .map_err(|e| geometry_error(py, e))?;
+    let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
+    Ok((
+        rigid_out(py, &r.transform),
+        PyArray1::from_vec(py, inliers),
+        r.iterations,
+        r.models,
+        r.converged,
+        r.seconds,
+    ))
+}
+
 /// `(rotation error in degrees, translation error)` of `t_est` against `t_gt` (4x4 each).
 #[pyfunction]
 pub fn transform_errors(
@@ -272,6 +330,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(refine_gnc, m)?)?;
     m.add_function(wrap_pyfunction!(refine_icp, m)?)?;
     m.add_function(wrap_pyfunction!(transform_errors, m)?)?;
+    m.add_function(wrap_pyfunction!(ransac_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(ransac, m)?)?;
     m.add_function(wrap_pyfunction!(registration_success, m)?)?;
     m.add_function(wrap_pyfunction!(success_presets, m)?)?;
     Ok(())

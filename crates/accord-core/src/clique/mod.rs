@@ -20,6 +20,8 @@ pub mod parra_bustos;
 pub mod pelillo;
 pub mod relax;
 
+/// The seedable generator of the continuous solvers, shared with `geometry::ransac`.
+pub(crate) use continuous::SplitMix64;
 pub use control::Control;
 
 use crate::graph::Graph;
