@@ -2,10 +2,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_graph
 
 import accord
 from accord.bench.mip import mip_max_clique, non_edges
+from conftest import random_graph
 
 
 @pytest.mark.parametrize("formulation", ["mc", "mvc"])

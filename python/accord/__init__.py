@@ -64,7 +64,6 @@ from .geometry import (
 )
 from .graph import Graph
 from .io import read_graph, write_graph
-from .ransac import RansacResult, ransac
 from .pointcloud import (
     PointCloud,
     point_cloud_formats,
@@ -72,6 +71,7 @@ from .pointcloud import (
     voxel_downsample,
     write_point_cloud,
 )
+from .ransac import RansacResult, ransac
 
 __all__ = [
     "SUCCESS_PRESETS",
