@@ -10,8 +10,8 @@ Parra Bustos et al. 2019, Sec. 2.1, write the maximum clique of the consistency 
   complement, ``y`` binary; the clique is ``{i : y_i = 0}``.
 
 The paper solves both with Gurobi under a 1-hour limit. Here they go to HiGHS through
-:func:`scipy.optimize.milp`, with a time limit given per call (the benchmarks use minutes,
-not an hour, and say so). Both programs have one constraint per non-edge, so their size is
+:func:`scipy.optimize.milp`, with a time limit given per call (the benchmarks use seconds to
+minutes, not an hour, and say so). Both programs have one constraint per non-edge, so their size is
 ``n(n-1)/2 - m``; :data:`DEFAULT_MAX_CONSTRAINTS` guards the memory of very large ones.
 """
 
@@ -101,6 +101,7 @@ def mip_max_clique(
     *,
     time_limit: float = 60.0,
     max_constraints: int = DEFAULT_MAX_CONSTRAINTS,
+    presolve: bool = True,
 ) -> MipResult:
     """A maximum clique of ``g`` by HiGHS on the MIP-MC or MIP-MVC program.
 
@@ -114,6 +115,10 @@ def mip_max_clique(
         returned with ``optimal = False``.
     max_constraints : int
         Refuse programs with more constraints (non-edges) than this.
+    presolve : bool
+        HiGHS's presolve. On these programs it does not honour the time limit (measured: a
+        30 s limit ran over 5 minutes on a 1,000-vertex graph with 350,000 non-edges, and 15 s
+        for a 5 s limit at 56,000); off, the limit holds to within the LP set-up time.
 
     Returns
     -------
@@ -169,7 +174,7 @@ def mip_max_clique(
         integrality=np.ones(n),
         bounds=Bounds(0.0, 1.0),
         constraints=constraints,
-        options={"time_limit": float(time_limit), "disp": False},
+        options={"time_limit": float(time_limit), "disp": False, "presolve": bool(presolve)},
     )
     seconds = time.perf_counter() - t1
     optimal = res.status == 0
