@@ -15,8 +15,9 @@ Protocol (the paper's text, with the choices it leaves open stated):
   with ``noise_bound = eps / 2``).
 - Outlier ratio ``o`` from 0 % to 98 % in 2 % steps, 50 runs each. Every solver of
   :func:`accord.solvers` runs on every graph with one thread; ``exact`` gives the ground truth
-  ``omega``, and each solver's accuracy ratio is ``r = omega_hat / omega``. Times are the
-  solver's own (``CliqueResult.seconds``, graph construction excluded).
+  ``omega``, and each solver's accuracy ratio is ``r = omega_hat / omega``. Times are the CPU
+  time of the process around each solve (one solver thread; graph construction excluded), as
+  the machine is shared; the wall-clock ``CliqueResult.seconds`` is kept too.
 
 Run ``python -m accord.bench.bunny_sweep [--quick] [--out FILE] [--plots DIR]``.
 """
@@ -61,8 +62,12 @@ class SweepResult:
     density: npt.NDArray[np.float64]
     sizes: dict[str, npt.NDArray[np.int64]] = field(default_factory=dict)
     seconds: dict[str, npt.NDArray[np.float64]] = field(default_factory=dict)
+    """Wall-clock seconds of each solve (``CliqueResult.seconds``)."""
+    cpu: dict[str, npt.NDArray[np.float64]] = field(default_factory=dict)
+    """CPU seconds of the process during each solve (one solver thread, so the solver's own)."""
     timeouts: dict[str, int] = field(default_factory=dict)
     wall: float = 0.0
+    cpu_total: float = 0.0
 
     def accuracy(self, solver: str) -> npt.NDArray[np.float64]:
         """``r = omega_hat / omega`` of every run, shape (ratios, runs)."""
@@ -79,6 +84,8 @@ class SweepResult:
             "density": self.density.tolist(),
             "sizes": {k: v.tolist() for k, v in self.sizes.items()},
             "seconds": {k: v.tolist() for k, v in self.seconds.items()},
+            "cpu": {k: v.tolist() for k, v in self.cpu.items()},
+            "cpu_total": self.cpu_total,
             "timeouts": self.timeouts,
             "wall": self.wall,
         }
@@ -155,10 +162,11 @@ def run_sweep(
         density=np.zeros(shape),
         sizes={s: np.zeros(shape, dtype=np.int64) for s in solvers},
         seconds={s: np.zeros(shape) for s in solvers},
+        cpu={s: np.zeros(shape) for s in solvers},
         timeouts=dict.fromkeys(solvers, 0),
     )
     rng = np.random.default_rng(seed)
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for k, ratio in enumerate(ratios):
         for run in range(runs):
             src, dst, n_in = bunny_problem(bunny, eps, ratio, rng)
@@ -166,7 +174,9 @@ def run_sweep(
             res.inliers[k, run] = n_in
             res.density[k, run] = g.density
             for s in solvers:
+                cpu = time.process_time()
                 r = accord.max_clique(g, solver=s, time_limit=time_limit, threads=1)
+                res.cpu[s][k, run] = time.process_time() - cpu
                 if not accord.is_clique(g, r.vertices):
                     raise accord.InternalError(f"{s} returned a non-clique")
                 res.sizes[s][k, run] = r.size
@@ -186,6 +196,7 @@ def run_sweep(
             + ", ".join(f"{s} r={np.mean(res.sizes[s][k] / exact):.3f}" for s in solvers)
         )
     res.wall = time.perf_counter() - start
+    res.cpu_total = time.process_time() - cpu_start
     return res
 
 
@@ -235,9 +246,9 @@ def plot(res: SweepResult, folder: Path, stem: str = "bunny") -> list[Path]:
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for s in res.solvers:
-        ax.semilogy(pct, 1e3 * res.seconds[s].mean(axis=1), marker=".", label=s)
+        ax.semilogy(pct, 1e3 * res.cpu[s].mean(axis=1), marker=".", label=s)
     ax.set_xlabel("outlier associations (%)")
-    ax.set_ylabel("mean runtime (ms, one thread)")
+    ax.set_ylabel("mean CPU time (ms, one thread)")
     ax.set_title(f"Fig. 5: mean runtime over {res.runs} runs")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8, ncol=2)
@@ -263,9 +274,11 @@ def report(
         f"points in a {CLUTTER_RADIUS:g} m ball, {ASSOCIATIONS} associations, outlier ratio "
         f"{pct[0]}-{pct[-1]} % ({len(pct)} ratios), {res.runs} Monte Carlo runs each; "
         "consistency threshold eps; ground truth omega from `exact`; every solver with one "
-        "thread; time = the solver's own (graph construction excluded)",
-        f"- wall time of the sweep: {fmt_seconds(res.wall)} s "
-        f"({len(pct) * res.runs} graphs x {len(res.solvers)} solvers)",
+        "thread; times are CPU time of the process around each solve (the machine is shared, "
+        "so wall-clock times are inflated unevenly; both are given), graph construction "
+        "excluded",
+        f"- the sweep took {fmt_seconds(res.wall)} s wall-clock, {fmt_seconds(res.cpu_total)} s "
+        f"CPU ({len(pct) * res.runs} graphs x {len(res.solvers)} solvers)",
         "",
         "### Accuracy ratio r = omega_hat / omega and runtime, over all runs and ratios",
         "",
@@ -273,7 +286,7 @@ def report(
     rows = []
     for s in res.solvers:
         r = res.accuracy(s)
-        t = res.seconds[s]
+        t = res.cpu[s]
         rows.append(
             [
                 s,
@@ -283,6 +296,7 @@ def report(
                 f"{1e3 * t.mean():.3g}",
                 f"{1e3 * np.median(t):.3g}",
                 f"{1e3 * t.max():.3g}",
+                f"{1e3 * res.seconds[s].mean():.3g}",
                 res.timeouts[s],
             ]
         )
@@ -293,9 +307,10 @@ def report(
                 "mean r",
                 "min r",
                 "runs with r = 1",
-                "mean ms",
-                "median ms",
-                "max ms",
+                "mean CPU ms",
+                "median CPU ms",
+                "max CPU ms",
+                "mean wall ms",
                 "timeouts",
             ],
             rows,
@@ -311,8 +326,8 @@ def report(
     ]
     rows += [[s, *(f"{res.accuracy(s)[c].mean():.3f}" for c in cols)] for s in others]
     lines.append(md_table(["outliers", *(f"{p} %" for p in picks)], rows))
-    lines += ["", "### Mean runtime (ms) at selected outlier ratios (Fig. 5)", ""]
-    rows = [[s, *(f"{1e3 * res.seconds[s][c].mean():.3g}" for c in cols)] for s in res.solvers]
+    lines += ["", "### Mean CPU time (ms) at selected outlier ratios (Fig. 5)", ""]
+    rows = [[s, *(f"{1e3 * res.cpu[s][c].mean():.3g}" for c in cols)] for s in res.solvers]
     lines.append(md_table(["outliers", *(f"{p} %" for p in picks)], rows))
     if plots:
         lines.append("")

@@ -20,7 +20,9 @@ suggested in its README, ground truth from ``bun.conf`` with the convention veri
   algorithm), MIP-MC and MIP-MVC (HiGHS via scipy, :mod:`accord.bench.mip`), each with one
   thread and a time limit far below the paper's hour; RANSAC (:func:`accord.ransac`,
   threshold ``eps / 2``, confidence 0.99), median over several seeds;
-- RE / TE: :func:`accord.estimate_rigid` on the clique of ``exact`` against the ground truth.
+- RE / TE: :func:`accord.estimate_rigid` on the clique of ``exact`` against the ground truth;
+- times: CPU time of the process around each call (one thread; the machine is shared), while
+  the time limits are the solvers' own wall-clock limits.
 
 Run ``python -m accord.bench.table1_001 [--quick] [--out FILE]``.
 """
@@ -136,11 +138,13 @@ class Timed:
 
 
 def _clique(g: accord.Graph, solver: str, limit: float) -> tuple[Timed, npt.NDArray[np.int64]]:
+    cpu = time.process_time()
     r = accord.max_clique(g, solver=solver, time_limit=limit, threads=1)
-    return Timed(r.size, r.seconds, r.optimal), r.vertices
+    return Timed(r.size, time.process_time() - cpu, r.optimal), r.vertices
 
 
 def _mip(g: accord.Graph, formulation: str, limit: float, max_constraints: int) -> Timed:
+    cpu = time.process_time()
     try:
         r = mip_max_clique(
             g,
@@ -152,7 +156,15 @@ def _mip(g: accord.Graph, formulation: str, limit: float, max_constraints: int) 
     except accord.ProblemTooLargeError:
         k = g.n * (g.n - 1) // 2 - g.m
         return Timed(0, 0.0, False, f"not run: {k / 1e6:.1f} M constraints")
-    return Timed(r.size, r.seconds, r.optimal)
+    return Timed(r.size, time.process_time() - cpu, r.optimal)
+
+
+def _ransac(
+    src: npt.NDArray[np.float64], dst: npt.NDArray[np.float64], threshold: float, seed: int
+) -> tuple[accord.RansacResult, float]:
+    cpu = time.process_time()
+    r = accord.ransac(src, dst, threshold, seed=seed, max_iterations=10_000_000)
+    return r, time.process_time() - cpu
 
 
 def run(
@@ -193,13 +205,11 @@ def run(
             mvc = _mip(g, "mvc", mip_limit, max_constraints)
             t = accord.estimate_rigid(src[clique], dst[clique])
             re, te = accord.rotation_error_deg(t, t_gt), accord.translation_error(t, t_gt)
-            runs = [
-                accord.ransac(src, dst, eps / 2, seed=s, max_iterations=10_000_000)
-                for s in range(ransac_runs)
-            ]
+            timed = [_ransac(src, dst, eps / 2, s) for s in range(ransac_runs)]
+            runs = [r for r, _ in timed]
             r_re = [accord.rotation_error_deg(r.T_target_source, t_gt) for r in runs]
             r_te = [accord.translation_error(r.T_target_source, t_gt) for r in runs]
-            r_sec = statistics.median(r.seconds for r in runs)
+            r_sec = statistics.median(cpu for _, cpu in timed)
             pair = f"{src_name}→{dst_name}"
             non_isolated = int(np.count_nonzero(g.degrees()))
             rows.append(
@@ -210,7 +220,7 @@ def run(
                     f"{100 * outliers:.1f}",
                     f"{non_isolated}, {g.m}",
                     f"{n}, {n * (n - 1) // 2 - g.m}",
-                    exact.size if exact.optimal else f"≥ {exact.size}",
+                    exact.size if exact.optimal else f">= {exact.size}",
                     exact.cell(),
                     mcq.cell(),
                     pb.cell(),
@@ -260,7 +270,7 @@ HEADERS = [
     "MIP-MVC s",
     "angErr °",
     "trErr mm",
-    "RANSAC s",
+    "RANSAC s (median)",
 ]
 
 
@@ -276,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--sizes", default=",".join(map(str, SIZES)), help="N values (default %(default)s)"
     )
-    p.add_argument("--exact-limit", type=float, default=60.0, help="seconds (default %(default)s)")
+    p.add_argument("--exact-limit", type=float, default=120.0, help="seconds (default %(default)s)")
     p.add_argument(
         "--baseline-limit",
         type=float,
@@ -334,7 +344,10 @@ def main(argv: list[str] | None = None) -> int:
         f"- time limits: exact {args.exact_limit:g} s, mcq and parra_bustos "
         f"{args.baseline_limit:g} s, MIP-MC / MIP-MVC {args.mip_limit:g} s (HiGHS, presolve "
         f"off, programs with more than {args.max_constraints:,} constraints not built); the "
-        "paper's limit was 1 hour; every solver with one thread",
+        "paper's limit was 1 hour (limits are wall-clock); every solver with one thread; times "
+        "are CPU seconds "
+        "(process time around the call: the machine is shared, wall-clock times are not "
+        "comparable), graph construction excluded",
         f"- RANSAC: threshold eps/2, confidence 0.99, at most 10 M samples, median of "
         f"{args.ransac_runs} seeds",
         f"- wall time {fmt_seconds(wall)} s, CPU time of the process {fmt_seconds(cpu)} s",
@@ -352,7 +365,7 @@ def main(argv: list[str] | None = None) -> int:
                 "inliers (median)",
                 "samples (median)",
                 "stopped by confidence",
-                "median s",
+                "median CPU s",
                 "median angErr °",
                 "median trErr mm",
                 "bunny successes",
