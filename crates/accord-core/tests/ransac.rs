@@ -10,15 +10,13 @@ use accord_core::geometry::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Ground truth, source points, target points, inlier flags: `n` pairs in a 2 m box, the
+/// Ground truth, source points, target points, inlier flags.
+type Problem = (Rigid, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<bool>);
+
+/// `n` pairs in a 2 m box, the
 /// first `round(n * outlier_ratio)` replaced by uniform points, the rest with uniform noise of
 /// half-width `noise` per coordinate.
-fn problem(
-    seed: u64,
-    n: usize,
-    outlier_ratio: f64,
-    noise: f64,
-) -> (Rigid, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<bool>) {
+fn problem(seed: u64, n: usize, outlier_ratio: f64, noise: f64) -> Problem {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let axis = [0; 3].map(|_| rng.gen_range(-1.0..1.0));
     let t = [0; 3].map(|_| rng.gen_range(-1.0..1.0));
