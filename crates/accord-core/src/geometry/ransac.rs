@@ -127,6 +127,19 @@ fn index(rng: &mut SplitMix64, n: usize) -> usize {
     ((rng.next_u64() as u128 * n as u128) >> 64) as usize
 }
 
+/// Three distinct uniform indices in `0..n` (`n >= 3`): the second and third are drawn from
+/// the remaining `n - 1` and `n - 2` and shifted past the ones already taken.
+fn sample3(rng: &mut SplitMix64, n: usize) -> [usize; 3] {
+    let a = index(rng, n);
+    let mut b = index(rng, n - 1);
+    b += usize::from(b >= a);
+    let (lo, hi) = (a.min(b), a.max(b));
+    let mut c = index(rng, n - 2);
+    c += usize::from(c >= lo);
+    c += usize::from(c >= hi);
+    [a, b, c]
+}
+
 fn dist(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     (Vector3::from(*a) - Vector3::from(*b)).norm()
 }
@@ -187,14 +200,8 @@ pub fn ransac(
     let (mut iterations, mut models) = (0, 0);
     while iterations < needed.min(settings.max_iterations) {
         iterations += 1;
-        let a = index(&mut rng, n);
-        let mut b = index(&mut rng, n - 1);
-        b += usize::from(b >= a);
-        let (lo, hi) = (a.min(b), a.max(b));
-        let mut c = index(&mut rng, n - 2);
-        c += usize::from(c >= lo);
-        c += usize::from(c >= hi);
-        let sample = [a, b, c];
+        let sample = sample3(&mut rng, n);
+        let [a, b, c] = sample;
         if settings.precheck {
             let consistent = [(a, b), (a, c), (b, c)].iter().all(|&(i, j)| {
                 (dist(&src[i], &src[j]) - dist(&dst[i], &dst[j])).abs() <= pair_tolerance
@@ -270,17 +277,21 @@ mod tests {
     fn samples_are_distinct_and_in_range() {
         let mut rng = SplitMix64::new(5);
         for n in [3usize, 4, 10] {
-            for _ in 0..2000 {
-                let a = index(&mut rng, n);
-                let mut b = index(&mut rng, n - 1);
-                b += usize::from(b >= a);
-                let (lo, hi) = (a.min(b), a.max(b));
-                let mut c = index(&mut rng, n - 2);
-                c += usize::from(c >= lo);
-                c += usize::from(c >= hi);
+            let mut seen = vec![0usize; n];
+            for _ in 0..3000 {
+                let [a, b, c] = sample3(&mut rng, n);
+                for i in [a, b, c] {
+                    seen[i] += 1;
+                }
                 assert!(a < n && b < n && c < n);
                 assert!(a != b && a != c && b != c, "{a} {b} {c}");
             }
+            // Uniform: each index is in a sample with probability 3/n.
+            let want = 9000.0 / n as f64;
+            assert!(
+                seen.iter().all(|&k| (k as f64 - want).abs() < 0.15 * want),
+                "{seen:?}"
+            );
         }
     }
 
