@@ -41,3 +41,11 @@ def test_non_edges_and_errors() -> None:
         mip_max_clique(g, "mc", time_limit=0)
     with pytest.raises(accord.ProblemTooLargeError, match="constraints"):
         mip_max_clique(g, "mc", max_constraints=10)
+
+
+def test_docstring_examples_run() -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module("accord.bench.mip"))
+    assert result.attempted > 0 and result.failed == 0

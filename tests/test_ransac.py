@@ -96,3 +96,11 @@ def test_real_bunny_pair(data_dir: Path) -> None:
     assert accord.registration_success(r.T_target_source, T_gt, "bunny")
     labelled = set(np.flatnonzero(rows[:, 6] == 1).tolist())
     assert len(labelled & set(r.inliers.tolist())) >= 0.9 * len(labelled)
+
+
+def test_docstring_examples_run() -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module("accord.ransac"))
+    assert result.attempted > 0 and result.failed == 0
