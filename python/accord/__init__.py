@@ -72,6 +72,7 @@ from .pointcloud import (
     voxel_downsample,
     write_point_cloud,
 )
+from .ransac import RansacResult, ransac
 from .registration import Registration, auto_voxel, register, register_correspondences
 
 __all__ = [
@@ -94,6 +95,7 @@ __all__ = [
     "PointCloud",
     "PointCloudFormatError",
     "ProblemTooLargeError",
+    "RansacResult",
     "Registration",
     "RegistrationError",
     "SettingValue",
@@ -117,6 +119,7 @@ __all__ = [
     "point_cloud_formats",
     "point_normal_consistency_graph",
     "random_consistency_graph",
+    "ransac",
     "read_graph",
     "read_point_cloud",
     "refine_gnc",
