@@ -30,6 +30,10 @@ fmt:
 	cargo fmt --all
 	$(PYTHON) -m ruff format python tests
 
-## Regenerates BENCHMARK.md (about 20 minutes on 2 cores).
+## Regenerates the maximum-clique and registration reports in bench-results/ and assembles
+## BENCHMARK.md from every report there (about 25 minutes on 2 cores). The slower benchmarks
+## (bunny_sweep, table1_001, matching, joint) are run by their own commands (see BENCHMARK.md).
 bench: install
-	$(PYTHON) -m accord.bench maxclique --out BENCHMARK.md
+	$(PYTHON) -m accord.bench maxclique --out bench-results/maxclique.md
+	$(PYTHON) -m accord.bench.registration --out bench-results/registration.md
+	$(PYTHON) -m accord.bench.assemble

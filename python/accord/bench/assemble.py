@@ -1,0 +1,73 @@
+"""Assemble ``BENCHMARK.md`` from the per-benchmark reports in ``bench-results/``.
+
+Each benchmark writes its own markdown report (and PNG plots) into ``bench-results/``; this
+concatenates them, in a fixed order, after the maximum-clique report, so that one file holds
+every table with the command, machine and date of the run that produced it.
+
+Run ``python -m accord.bench.assemble [--results bench-results] [--out BENCHMARK.md]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["PARTS", "assemble", "main"]
+
+#: (file in bench-results/, the command that regenerates it)
+PARTS = [
+    ("maxclique.md", "python -m accord.bench maxclique --out bench-results/maxclique.md"),
+    ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
+    (
+        "registration_sweep.md",
+        "python -m accord.bench.bunny_sweep --out bench-results/registration_sweep.md",
+    ),
+    ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
+    ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
+    ("joint.md", "python -m accord.bench.joint (see the section for its arguments)"),
+]
+
+
+def assemble(results: Path) -> str:
+    """The concatenated report; parts that are missing are listed as not run."""
+    chunks = []
+    index = ["", "## Contents", ""]
+    missing = []
+    for name, command in PARTS:
+        path = results / name
+        if not path.is_file():
+            missing.append(f"- `{name}`: not generated (`{command}`)")
+            continue
+        text = path.read_text(encoding="utf-8").strip() + "\n"
+        first = next((ln for ln in text.splitlines() if ln.startswith("#")), name)
+        index.append(f"- {first.lstrip('#').strip()} — `{command}`")
+        chunks.append(text)
+    if missing:
+        index += ["", "Not in this file:", *missing]
+    head, *rest = chunks if chunks else ["# accord benchmarks\n"]
+    # the index goes after the first part's introduction (before its first "## ")
+    lines = head.splitlines()
+    cut = next((i for i, ln in enumerate(lines) if ln.startswith("## ")), len(lines))
+    out = [*lines[:cut], *index, "", *lines[cut:]]
+    for part in rest:
+        out += ["", "---", "", part.rstrip()]
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``python -m accord.bench.assemble``."""
+    ap = argparse.ArgumentParser(prog="python -m accord.bench.assemble", description=__doc__)
+    ap.add_argument("--results", default="bench-results", help="folder of the reports")
+    ap.add_argument("--out", default="BENCHMARK.md", help="file to write ('-' = stdout)")
+    args = ap.parse_args(argv)
+    report = assemble(Path(args.results))
+    if args.out == "-":
+        sys.stdout.write(report)
+    else:
+        Path(args.out).write_text(report, encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
