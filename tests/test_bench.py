@@ -69,3 +69,14 @@ def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None
     assert "| 53 |" in reg and "53 ✓" in reg
     assert any(row.startswith("| 2000 |") for row in rows)
     assert "**total**" in text
+
+
+def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
+    from accord.bench import assemble
+
+    (tmp_path / "maxclique.md").write_text("# accord benchmarks\n\nintro\n\n## Machine\n\nx\n")
+    (tmp_path / "matching.md").write_text("## Graph matching\n\ny\n")
+    out = assemble.assemble(tmp_path)
+    assert out.index("intro") < out.index("## Contents") < out.index("## Machine")
+    assert out.index("## Machine") < out.index("## Graph matching")
+    assert "- Graph matching" in out and "`registration.md`: not generated" in out
