@@ -22,14 +22,9 @@
 //! completion to a maximal clique, so a non-clique is never returned. Seeded perturbation of
 //! the start as in the other solvers (the degree start is constant on regular graphs).
 
-use super::continuous::{
-    check_count, check_f64, kcore_bound, perturb, round_to_clique, support, support_is_clique,
-    unknown,
-};
-use super::{
-    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
-    SolveStats, SolverSettings,
-};
+use super::continuous::{kcore_bound, perturb, round_to_clique, support, support_is_clique};
+use super::settings::{check_count, check_f64, fraction, impl_solver_settings, nonneg, positive};
+use super::{Control, RawClique, SolveStats};
 use crate::graph::Graph;
 
 /// Settings of the Belachew–Gillis baseline.
@@ -68,94 +63,24 @@ impl Default for BelachewGillisSettings {
     }
 }
 
-impl SolverSettings for BelachewGillisSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        use SettingValue::{Float, Int};
-        vec![
-            (
-                "max_stages",
-                Int(self.max_stages as i64),
-                "most values of d",
-            ),
-            (
-                "max_sweeps",
-                Int(self.max_sweeps as i64),
-                "most sweeps per value of d",
-            ),
-            (
-                "tol",
-                Float(self.tol),
-                "stage ends when the relative change is below tol",
-            ),
-            ("d_first", Float(self.d_first), "first positive penalty d"),
-            ("d_growth", Float(self.d_growth), "growth factor of d, > 1"),
-            (
-                "eps",
-                Float(self.eps),
-                "support threshold relative to max x",
-            ),
-            (
-                "perturbation",
-                Float(self.perturbation),
-                "relative start perturbation",
-            ),
-            (
-                "seed",
-                Int(self.seed as i64),
-                "seed of the start perturbation",
-            ),
-        ]
-    }
-
-    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "max_stages" => self.max_stages = setting_usize("max_stages", v)?,
-            "max_sweeps" => self.max_sweeps = setting_usize("max_sweeps", v)?,
-            "tol" => self.tol = setting_f64("tol", v)?,
-            "d_first" => self.d_first = setting_f64("d_first", v)?,
-            "d_growth" => self.d_growth = setting_f64("d_growth", v)?,
-            "eps" => self.eps = setting_f64("eps", v)?,
-            "perturbation" => self.perturbation = setting_f64("perturbation", v)?,
-            "seed" => self.seed = setting_u64("seed", v)?,
-            _ => return Err(unknown("belachew_gillis", name, &self.fields())),
-        }
-        Ok(())
-    }
-
-    fn validate(&self) -> Result<(), CliqueError> {
-        check_count("max_stages", self.max_stages)?;
-        check_count("max_sweeps", self.max_sweeps)?;
-        check_f64("tol", self.tol, 0.0, false, f64::MAX, false, "must be >= 0")?;
-        check_f64(
-            "d_first",
-            self.d_first,
-            0.0,
-            true,
-            f64::MAX,
-            false,
-            "must be > 0",
-        )?;
-        check_f64(
-            "d_growth",
-            self.d_growth,
-            1.0,
-            true,
-            f64::MAX,
-            false,
-            "must be > 1",
-        )?;
-        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")?;
-        check_f64(
-            "perturbation",
-            self.perturbation,
-            0.0,
-            false,
-            1.0,
-            true,
-            "must be in [0, 1)",
-        )
-    }
-}
+impl_solver_settings!(BelachewGillisSettings, "belachew_gillis", [
+    max_stages, "most values of d";
+    max_sweeps, "most sweeps per value of d";
+    tol, "stage ends when the relative change is below tol";
+    d_first, "first positive penalty d";
+    d_growth, "growth factor of d, > 1";
+    eps, "support threshold relative to max x";
+    perturbation, "relative start perturbation";
+    seed, "seed of the start perturbation";
+], |s| {
+    check_count("max_stages", s.max_stages)?;
+    check_count("max_sweeps", s.max_sweeps)?;
+    nonneg("tol", s.tol)?;
+    positive("d_first", s.d_first)?;
+    check_f64("d_growth", s.d_growth, 1.0, true, f64::MAX, false, "must be > 1")?;
+    fraction("eps", s.eps)?;
+    fraction("perturbation", s.perturbation)
+});
 
 /// Minimiser over `t ≥ 0` of `¼t⁴ + ½p t² - q t`.
 fn coordinate_min(p: f64, q: f64) -> f64 {

@@ -12,13 +12,11 @@
 //! maximal clique, so a non-clique is never returned. `M_d` is applied implicitly (O(n + m)).
 
 use super::continuous::{
-    check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, round_to_clique,
-    support_is_clique, unknown, AdjOp, SplitMix64,
+    kcore_bound, mbar_entry, md_from_au, norm2, round_to_clique, support_is_clique, AdjOp,
+    SplitMix64,
 };
-use super::{
-    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
-    SolveStats, SolverSettings,
-};
+use super::settings::{check_count, fraction, impl_solver_settings, nonneg, open_unit, positive};
+use super::{Control, RawClique, SolveStats};
 use crate::graph::Graph;
 
 /// Settings of the original CLIPPER solver.
@@ -60,85 +58,26 @@ impl Default for ClipperSettings {
     }
 }
 
-impl SolverSettings for ClipperSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        use SettingValue::{Float, Int};
-        vec![
-            ("max_outer", Int(self.max_outer as i64), "most d increases"),
-            (
-                "max_inner",
-                Int(self.max_inner as i64),
-                "most gradient steps per d",
-            ),
-            (
-                "max_line_search",
-                Int(self.max_line_search as i64),
-                "most step reductions",
-            ),
-            (
-                "step",
-                Float(self.step),
-                "initial step of every gradient step",
-            ),
-            ("beta", Float(self.beta), "step reduction factor, in (0, 1)"),
-            (
-                "tol_u",
-                Float(self.tol_u),
-                "inner loop stops when |du| < tol_u",
-            ),
-            (
-                "tol_f",
-                Float(self.tol_f),
-                "inner loop stops when |dF| < tol_f",
-            ),
-            ("eps", Float(self.eps), "numerical zero for u"),
-            ("seed", Int(self.seed as i64), "seed of the random start"),
-        ]
-    }
-
-    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "max_outer" => self.max_outer = setting_usize("max_outer", v)?,
-            "max_inner" => self.max_inner = setting_usize("max_inner", v)?,
-            "max_line_search" => self.max_line_search = setting_usize("max_line_search", v)?,
-            "step" => self.step = setting_f64("step", v)?,
-            "beta" => self.beta = setting_f64("beta", v)?,
-            "tol_u" => self.tol_u = setting_f64("tol_u", v)?,
-            "tol_f" => self.tol_f = setting_f64("tol_f", v)?,
-            "eps" => self.eps = setting_f64("eps", v)?,
-            "seed" => self.seed = setting_u64("seed", v)?,
-            _ => return Err(unknown("clipper", name, &self.fields())),
-        }
-        Ok(())
-    }
-
-    fn validate(&self) -> Result<(), CliqueError> {
-        check_count("max_outer", self.max_outer)?;
-        check_count("max_inner", self.max_inner)?;
-        check_count("max_line_search", self.max_line_search)?;
-        check_f64("step", self.step, 0.0, true, f64::MAX, false, "must be > 0")?;
-        check_f64("beta", self.beta, 0.0, true, 1.0, true, "must be in (0, 1)")?;
-        check_f64(
-            "tol_u",
-            self.tol_u,
-            0.0,
-            false,
-            f64::MAX,
-            false,
-            "must be >= 0",
-        )?;
-        check_f64(
-            "tol_f",
-            self.tol_f,
-            0.0,
-            false,
-            f64::MAX,
-            false,
-            "must be >= 0",
-        )?;
-        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")
-    }
-}
+impl_solver_settings!(ClipperSettings, "clipper", [
+    max_outer, "most d increases";
+    max_inner, "most gradient steps per d";
+    max_line_search, "most step reductions";
+    step, "initial step of every gradient step";
+    beta, "step reduction factor, in (0, 1)";
+    tol_u, "inner loop stops when |du| < tol_u";
+    tol_f, "inner loop stops when |dF| < tol_f";
+    eps, "numerical zero for u";
+    seed, "seed of the random start";
+], |s| {
+    check_count("max_outer", s.max_outer)?;
+    check_count("max_inner", s.max_inner)?;
+    check_count("max_line_search", s.max_line_search)?;
+    positive("step", s.step)?;
+    open_unit("beta", s.beta)?;
+    nonneg("tol_u", s.tol_u)?;
+    nonneg("tol_f", s.tol_f)?;
+    fraction("eps", s.eps)
+});
 
 /// The `clipper` solver.
 pub(crate) fn solve(g: &Graph, st: &ClipperSettings, control: &Control) -> RawClique {

@@ -28,9 +28,9 @@
 //! every first run ends on a different clique, so their restarts are kept.
 
 use super::bounds::coloring_bound;
-use super::continuous::unknown;
 use super::greedy::greedy_clique;
 use super::relax::{relax_from, RelaxSettings, RelaxStats};
+use super::settings::unknown;
 use super::{
     setting_bool, setting_usize, CliqueError, Control, RawClique, SettingValue, SolveStats,
     SolverSettings,

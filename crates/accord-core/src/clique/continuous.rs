@@ -17,7 +17,7 @@
 //! formed: memory stays O(n + m). The unit test `md_identity_matches_dense` checks the identity
 //! against the dense definition.
 
-use super::{extend_to_maximal, CliqueError};
+use super::{extend_to_maximal, Control, RawClique, SolveStats};
 use crate::graph::Graph;
 
 /// `y = A x` through whichever of `A` and its complement `Ā` is sparser:
@@ -422,52 +422,41 @@ pub(crate) fn norm2(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `Err(InvalidSetting)` unless `lo <op> v <op> hi` (open or closed ends as given).
-pub(crate) fn check_f64(
-    name: &'static str,
-    v: f64,
-    lo: f64,
-    lo_open: bool,
-    hi: f64,
-    hi_open: bool,
-    reason: &'static str,
-) -> Result<(), CliqueError> {
-    let ok_lo = if lo_open { v > lo } else { v >= lo };
-    let ok_hi = if hi_open { v < hi } else { v <= hi };
-    if v.is_finite() && ok_lo && ok_hi {
-        Ok(())
-    } else {
-        Err(CliqueError::InvalidSetting {
-            name,
-            value: v.to_string(),
-            reason,
-        })
-    }
+/// One run of the multiplicative simplex dynamics of [`simplex_clique`].
+pub(crate) struct SimplexRun {
+    /// Diagonal regularisation `c` of `B = A + c I`.
+    pub c: f64,
+    /// Exponent `p` of the update ratio.
+    pub p: f64,
+    /// Most steps.
+    pub max_iter: usize,
+    /// Stop when the ℓ1 change of `x` in one step falls below this.
+    pub tol: f64,
+    /// Relative size of the seeded start perturbation, and its seed.
+    pub perturbation: f64,
+    pub seed: u64,
+    /// Support threshold relative to the barycentre value `1/n`.
+    pub eps: f64,
 }
 
-/// `Err(InvalidSetting)` unless `v >= 1`.
-pub(crate) fn check_count(name: &'static str, v: usize) -> Result<(), CliqueError> {
-    if v >= 1 {
-        Ok(())
-    } else {
-        Err(CliqueError::InvalidSetting {
-            name,
-            value: v.to_string(),
-            reason: "must be at least 1",
-        })
+/// The clique of the `pelillo` and `ding` solvers: [`simplex_dynamics`], then the entries
+/// above `eps / n` rounded greedily in decreasing `x` and completed to a maximal clique.
+/// The upper bound reported is the k-core bound; `nodes` counts the steps.
+pub(crate) fn simplex_clique(g: &Graph, run: &SimplexRun, control: &Control) -> RawClique {
+    let n = g.n();
+    if n == 0 {
+        return RawClique::default();
     }
-}
-
-/// The error for a setting name a solver does not have.
-pub(crate) fn unknown(
-    solver: &'static str,
-    name: &str,
-    fields: &[(&'static str, super::SettingValue, &'static str)],
-) -> CliqueError {
-    CliqueError::UnknownSetting {
-        solver,
-        name: name.to_string(),
-        valid: fields.iter().map(|f| f.0).collect::<Vec<_>>().join(", "),
+    let (x, iters, timed_out) = simplex_dynamics(g, run, control);
+    let (vertices, _) = round_to_clique(g, &x, &support(&x, run.eps / n as f64));
+    RawClique {
+        vertices,
+        optimal: false,
+        upper_bound: kcore_bound(g),
+        stats: SolveStats {
+            nodes: iters,
+            timed_out,
+        },
     }
 }
 
@@ -477,17 +466,16 @@ pub(crate) fn unknown(
 /// replicator (Baum–Eagon) update, `p = ½` the square-root update. Starts at the barycentre
 /// perturbed by `perturbation` (seeded); stops when `‖Δx‖₁ < tol`, after `max_iter` steps or
 /// on the time limit. Returns `x`, the steps taken and whether the time limit stopped it.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn simplex_dynamics(
-    g: &Graph,
-    c: f64,
-    p: f64,
-    max_iter: usize,
-    tol: f64,
-    perturbation: f64,
-    seed: u64,
-    control: &super::Control,
-) -> (Vec<f64>, u64, bool) {
+fn simplex_dynamics(g: &Graph, run: &SimplexRun, control: &Control) -> (Vec<f64>, u64, bool) {
+    let SimplexRun {
+        c,
+        p,
+        max_iter,
+        tol,
+        perturbation,
+        seed,
+        ..
+    } = *run;
     let n = g.n();
     let mut x = vec![1.0 / n as f64; n];
     perturb(&mut x, perturbation, seed);

@@ -13,13 +13,9 @@
 //! [`pelillo`](super::pelillo): barycentre start with a seeded perturbation, ℓ1 stopping test,
 //! extraction by greedy rounding in decreasing `x` and completion to a maximal clique.
 
-use super::continuous::{
-    check_count, check_f64, kcore_bound, round_to_clique, simplex_dynamics, support, unknown,
-};
-use super::{
-    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
-    SolveStats, SolverSettings,
-};
+use super::continuous::{simplex_clique, SimplexRun};
+use super::settings::{check_count, check_f64, fraction, impl_solver_settings, nonneg};
+use super::{Control, RawClique};
 use crate::graph::Graph;
 
 /// Settings of the Ding–Li–Jordan baseline.
@@ -52,101 +48,31 @@ impl Default for DingSettings {
     }
 }
 
-impl SolverSettings for DingSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        use SettingValue::{Float, Int};
-        vec![
-            (
-                "max_iter",
-                Int(self.max_iter as i64),
-                "most multiplicative steps",
-            ),
-            (
-                "tol",
-                Float(self.tol),
-                "stop when the l1 change of x is below tol",
-            ),
-            (
-                "exponent",
-                Float(self.exponent),
-                "exponent of the update ratio, in (0, 1]",
-            ),
-            ("eps", Float(self.eps), "support threshold relative to 1/n"),
-            (
-                "perturbation",
-                Float(self.perturbation),
-                "relative start perturbation",
-            ),
-            (
-                "seed",
-                Int(self.seed as i64),
-                "seed of the start perturbation",
-            ),
-        ]
-    }
-
-    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "max_iter" => self.max_iter = setting_usize("max_iter", v)?,
-            "tol" => self.tol = setting_f64("tol", v)?,
-            "exponent" => self.exponent = setting_f64("exponent", v)?,
-            "eps" => self.eps = setting_f64("eps", v)?,
-            "perturbation" => self.perturbation = setting_f64("perturbation", v)?,
-            "seed" => self.seed = setting_u64("seed", v)?,
-            _ => return Err(unknown("ding", name, &self.fields())),
-        }
-        Ok(())
-    }
-
-    fn validate(&self) -> Result<(), CliqueError> {
-        check_count("max_iter", self.max_iter)?;
-        check_f64("tol", self.tol, 0.0, false, f64::MAX, false, "must be >= 0")?;
-        check_f64(
-            "exponent",
-            self.exponent,
-            0.0,
-            true,
-            1.0,
-            false,
-            "must be in (0, 1]",
-        )?;
-        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")?;
-        check_f64(
-            "perturbation",
-            self.perturbation,
-            0.0,
-            false,
-            1.0,
-            true,
-            "must be in [0, 1)",
-        )
-    }
-}
+impl_solver_settings!(DingSettings, "ding", [
+    max_iter, "most multiplicative steps";
+    tol, "stop when the l1 change of x is below tol";
+    exponent, "exponent of the update ratio, in (0, 1]";
+    eps, "support threshold relative to 1/n";
+    perturbation, "relative start perturbation";
+    seed, "seed of the start perturbation";
+], |s| {
+    check_count("max_iter", s.max_iter)?;
+    nonneg("tol", s.tol)?;
+    check_f64("exponent", s.exponent, 0.0, true, 1.0, false, "must be in (0, 1]")?;
+    fraction("eps", s.eps)?;
+    fraction("perturbation", s.perturbation)
+});
 
 /// The `ding` solver.
 pub(crate) fn solve(g: &Graph, s: &DingSettings, control: &Control) -> RawClique {
-    let n = g.n();
-    if n == 0 {
-        return RawClique::default();
-    }
-    let (x, iters, timed_out) = simplex_dynamics(
-        g,
-        0.0,
-        s.exponent,
-        s.max_iter,
-        s.tol,
-        s.perturbation,
-        s.seed,
-        control,
-    );
-    let (vertices, _) = round_to_clique(g, &x, &support(&x, s.eps / n as f64));
-    RawClique {
-        vertices,
-        optimal: false,
-        upper_bound: kcore_bound(g),
-        stats: SolveStats {
-            nodes: iters,
-            timed_out,
-        },
-    }
+    let run = SimplexRun {
+        c: 0.0,
+        p: s.exponent,
+        max_iter: s.max_iter,
+        tol: s.tol,
+        perturbation: s.perturbation,
+        seed: s.seed,
+        eps: s.eps,
+    };
+    simplex_clique(g, &run, control)
 }

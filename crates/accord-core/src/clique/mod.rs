@@ -19,6 +19,7 @@ pub mod mcq;
 pub mod parra_bustos;
 pub mod pelillo;
 pub mod relax;
+mod settings;
 
 pub use control::Control;
 

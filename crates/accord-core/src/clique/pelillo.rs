@@ -14,13 +14,9 @@
 //!   far, then completed to a maximal clique in decreasing `x` (a converged clique vector is
 //!   returned as is; an unconverged one is repaired).
 
-use super::continuous::{
-    check_count, check_f64, kcore_bound, round_to_clique, simplex_dynamics, support, unknown,
-};
-use super::{
-    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
-    SolveStats, SolverSettings,
-};
+use super::continuous::{simplex_clique, SimplexRun};
+use super::settings::{check_count, fraction, impl_solver_settings, nonneg};
+use super::{Control, RawClique};
 use crate::graph::Graph;
 
 /// Settings of the replicator-dynamics baseline.
@@ -53,101 +49,31 @@ impl Default for PelilloSettings {
     }
 }
 
-impl SolverSettings for PelilloSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        use SettingValue::{Float, Int};
-        vec![
-            (
-                "max_iter",
-                Int(self.max_iter as i64),
-                "most replicator steps",
-            ),
-            (
-                "tol",
-                Float(self.tol),
-                "stop when the l1 change of x is below tol",
-            ),
-            (
-                "regularization",
-                Float(self.regularization),
-                "c in A + cI, in [0, 1)",
-            ),
-            ("eps", Float(self.eps), "support threshold relative to 1/n"),
-            (
-                "perturbation",
-                Float(self.perturbation),
-                "relative start perturbation",
-            ),
-            (
-                "seed",
-                Int(self.seed as i64),
-                "seed of the start perturbation",
-            ),
-        ]
-    }
-
-    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "max_iter" => self.max_iter = setting_usize("max_iter", v)?,
-            "tol" => self.tol = setting_f64("tol", v)?,
-            "regularization" => self.regularization = setting_f64("regularization", v)?,
-            "eps" => self.eps = setting_f64("eps", v)?,
-            "perturbation" => self.perturbation = setting_f64("perturbation", v)?,
-            "seed" => self.seed = setting_u64("seed", v)?,
-            _ => return Err(unknown("pelillo", name, &self.fields())),
-        }
-        Ok(())
-    }
-
-    fn validate(&self) -> Result<(), CliqueError> {
-        check_count("max_iter", self.max_iter)?;
-        check_f64("tol", self.tol, 0.0, false, f64::MAX, false, "must be >= 0")?;
-        check_f64(
-            "regularization",
-            self.regularization,
-            0.0,
-            false,
-            1.0,
-            true,
-            "must be in [0, 1)",
-        )?;
-        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")?;
-        check_f64(
-            "perturbation",
-            self.perturbation,
-            0.0,
-            false,
-            1.0,
-            true,
-            "must be in [0, 1)",
-        )
-    }
-}
+impl_solver_settings!(PelilloSettings, "pelillo", [
+    max_iter, "most replicator steps";
+    tol, "stop when the l1 change of x is below tol";
+    regularization, "c in A + cI, in [0, 1)";
+    eps, "support threshold relative to 1/n";
+    perturbation, "relative start perturbation";
+    seed, "seed of the start perturbation";
+], |s| {
+    check_count("max_iter", s.max_iter)?;
+    nonneg("tol", s.tol)?;
+    fraction("regularization", s.regularization)?;
+    fraction("eps", s.eps)?;
+    fraction("perturbation", s.perturbation)
+});
 
 /// The `pelillo` solver.
 pub(crate) fn solve(g: &Graph, s: &PelilloSettings, control: &Control) -> RawClique {
-    let n = g.n();
-    if n == 0 {
-        return RawClique::default();
-    }
-    let (x, iters, timed_out) = simplex_dynamics(
-        g,
-        s.regularization,
-        1.0,
-        s.max_iter,
-        s.tol,
-        s.perturbation,
-        s.seed,
-        control,
-    );
-    let (vertices, _) = round_to_clique(g, &x, &support(&x, s.eps / n as f64));
-    RawClique {
-        vertices,
-        optimal: false,
-        upper_bound: kcore_bound(g),
-        stats: SolveStats {
-            nodes: iters,
-            timed_out,
-        },
-    }
+    let run = SimplexRun {
+        c: s.regularization,
+        p: 1.0,
+        max_iter: s.max_iter,
+        tol: s.tol,
+        perturbation: s.perturbation,
+        seed: s.seed,
+        eps: s.eps,
+    };
+    simplex_clique(g, &run, control)
 }

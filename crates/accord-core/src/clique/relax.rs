@@ -41,13 +41,13 @@
 //!   limit) is repaired and never returned as a clique.
 
 use super::continuous::{
-    check_count, check_f64, kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique,
-    support, support_is_clique, unknown, AdjOp, Scratch,
+    kcore_bound, mbar_entry, md_from_au, norm2, perturb, round_to_clique, support,
+    support_is_clique, AdjOp, Scratch,
 };
-use super::{
-    setting_f64, setting_u64, setting_usize, CliqueError, Control, RawClique, SettingValue,
-    SolveStats, SolverSettings,
+use super::settings::{
+    check_count, check_f64, fraction, impl_solver_settings, nonneg, open_unit, positive,
 };
+use super::{Control, RawClique, SolveStats};
 use crate::graph::Graph;
 
 /// Settings of the continuous relaxation (CLIPPER+ Alg. 2).
@@ -101,146 +101,33 @@ impl Default for RelaxSettings {
     }
 }
 
-impl SolverSettings for RelaxSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        use SettingValue::{Float, Int};
-        vec![
-            (
-                "max_outer",
-                Int(self.max_outer as i64),
-                "most d increases (outer loop)",
-            ),
-            (
-                "max_inner",
-                Int(self.max_inner as i64),
-                "most gradient steps per d",
-            ),
-            (
-                "max_line_search",
-                Int(self.max_line_search as i64),
-                "most backtracking steps",
-            ),
-            ("sigma", Float(self.sigma), "Armijo constant, in (0, 1)"),
-            ("beta", Float(self.beta), "step reduction factor, in (0, 1)"),
-            (
-                "alpha_min",
-                Float(self.alpha_min),
-                "smallest step after a line search",
-            ),
-            (
-                "alpha_max",
-                Float(self.alpha_max),
-                "largest step after a line search",
-            ),
-            (
-                "tol_u",
-                Float(self.tol_u),
-                "inner loop stops when |du| < tol_u",
-            ),
-            (
-                "tol_f",
-                Float(self.tol_f),
-                "inner loop stops when |dF| < tol_f",
-            ),
-            (
-                "eps",
-                Float(self.eps),
-                "support threshold on the unit-norm u",
-            ),
-            (
-                "perturbation",
-                Float(self.perturbation),
-                "relative start perturbation",
-            ),
-            (
-                "seed",
-                Int(self.seed as i64),
-                "seed of the start perturbation",
-            ),
-        ]
-    }
-
-    fn set(&mut self, name: &str, v: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "max_outer" => self.max_outer = setting_usize("max_outer", v)?,
-            "max_inner" => self.max_inner = setting_usize("max_inner", v)?,
-            "max_line_search" => self.max_line_search = setting_usize("max_line_search", v)?,
-            "sigma" => self.sigma = setting_f64("sigma", v)?,
-            "beta" => self.beta = setting_f64("beta", v)?,
-            "alpha_min" => self.alpha_min = setting_f64("alpha_min", v)?,
-            "alpha_max" => self.alpha_max = setting_f64("alpha_max", v)?,
-            "tol_u" => self.tol_u = setting_f64("tol_u", v)?,
-            "tol_f" => self.tol_f = setting_f64("tol_f", v)?,
-            "eps" => self.eps = setting_f64("eps", v)?,
-            "perturbation" => self.perturbation = setting_f64("perturbation", v)?,
-            "seed" => self.seed = setting_u64("seed", v)?,
-            _ => return Err(unknown("relax", name, &self.fields())),
-        }
-        Ok(())
-    }
-
-    fn validate(&self) -> Result<(), CliqueError> {
-        check_count("max_outer", self.max_outer)?;
-        check_count("max_inner", self.max_inner)?;
-        check_count("max_line_search", self.max_line_search)?;
-        check_f64(
-            "sigma",
-            self.sigma,
-            0.0,
-            true,
-            1.0,
-            true,
-            "must be in (0, 1)",
-        )?;
-        check_f64("beta", self.beta, 0.0, true, 1.0, true, "must be in (0, 1)")?;
-        check_f64(
-            "alpha_min",
-            self.alpha_min,
-            0.0,
-            true,
-            f64::MAX,
-            false,
-            "must be > 0",
-        )?;
-        check_f64(
-            "alpha_max",
-            self.alpha_max,
-            self.alpha_min,
-            false,
-            f64::MAX,
-            false,
-            "must be finite and >= alpha_min",
-        )?;
-        check_f64(
-            "tol_u",
-            self.tol_u,
-            0.0,
-            false,
-            f64::MAX,
-            false,
-            "must be >= 0",
-        )?;
-        check_f64(
-            "tol_f",
-            self.tol_f,
-            0.0,
-            false,
-            f64::MAX,
-            false,
-            "must be >= 0",
-        )?;
-        check_f64("eps", self.eps, 0.0, false, 1.0, true, "must be in [0, 1)")?;
-        check_f64(
-            "perturbation",
-            self.perturbation,
-            0.0,
-            false,
-            1.0,
-            true,
-            "must be in [0, 1)",
-        )
-    }
-}
+impl_solver_settings!(RelaxSettings, "relax", [
+    max_outer, "most d increases (outer loop)";
+    max_inner, "most gradient steps per d";
+    max_line_search, "most backtracking steps";
+    sigma, "Armijo constant, in (0, 1)";
+    beta, "step reduction factor, in (0, 1)";
+    alpha_min, "smallest step after a line search";
+    alpha_max, "largest step after a line search";
+    tol_u, "inner loop stops when |du| < tol_u";
+    tol_f, "inner loop stops when |dF| < tol_f";
+    eps, "support threshold on the unit-norm u";
+    perturbation, "relative start perturbation";
+    seed, "seed of the start perturbation";
+], |s| {
+    check_count("max_outer", s.max_outer)?;
+    check_count("max_inner", s.max_inner)?;
+    check_count("max_line_search", s.max_line_search)?;
+    open_unit("sigma", s.sigma)?;
+    open_unit("beta", s.beta)?;
+    positive("alpha_min", s.alpha_min)?;
+    let why = "must be finite and >= alpha_min";
+    check_f64("alpha_max", s.alpha_max, s.alpha_min, false, f64::MAX, false, why)?;
+    nonneg("tol_u", s.tol_u)?;
+    nonneg("tol_f", s.tol_f)?;
+    fraction("eps", s.eps)?;
+    fraction("perturbation", s.perturbation)
+});
 
 /// What one run of the relaxation did.
 #[derive(Clone, Debug, Default, PartialEq)]
