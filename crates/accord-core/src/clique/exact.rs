@@ -34,6 +34,10 @@ pub struct ExactSettings {
     /// (gen200_p0.9_44, p_hat300-3, brock200_4) but costs as much per node as it saves, and
     /// slows MANN_a27 by a third.
     pub infra_chromatic: bool,
+    /// Failed-literal (MaxSAT-style) pruning of the branching set: unit propagation over the
+    /// colour classes, as in MaxCLQ/IncMaxCLQ/LMC; subsumes `infra_chromatic`. Default
+    /// `false`.
+    pub maxsat: bool,
     /// Largest pruned graph (vertices) held as a bitset matrix for building subproblems by
     /// word operations; larger graphs build each subproblem from neighbour lists. Memory is
     /// `limit² / 8` bytes at most. Default 20,000 (50 MB); 0 disables the bitset path.
@@ -45,6 +49,7 @@ impl Default for ExactSettings {
         ExactSettings {
             recolour: true,
             infra_chromatic: false,
+            maxsat: false,
             bitset_limit: 20_000,
         }
     }
@@ -55,6 +60,7 @@ impl ExactSettings {
         Bounds {
             recolour: self.recolour,
             infra: self.infra_chromatic,
+            maxsat: self.maxsat,
         }
     }
 }
@@ -73,6 +79,11 @@ impl SolverSettings for ExactSettings {
                 "prune vertices by infra-chromatic (MaxSAT-style) colour-class triples",
             ),
             (
+                "maxsat",
+                SettingValue::Bool(self.maxsat),
+                "prune branching vertices by failed-literal tests on the colour classes",
+            ),
+            (
                 "bitset_limit",
                 SettingValue::Int(self.bitset_limit as i64),
                 "largest pruned graph held as a bitset matrix (0 = never)",
@@ -85,12 +96,13 @@ impl SolverSettings for ExactSettings {
             "infra_chromatic" => {
                 self.infra_chromatic = super::setting_bool("infra_chromatic", value)?
             }
+            "maxsat" => self.maxsat = super::setting_bool("maxsat", value)?,
             "bitset_limit" => self.bitset_limit = super::setting_usize("bitset_limit", value)?,
             _ => {
                 return Err(CliqueError::UnknownSetting {
                     solver: "exact",
                     name: name.to_string(),
-                    valid: "recolour, infra_chromatic, bitset_limit".into(),
+                    valid: "recolour, infra_chromatic, maxsat, bitset_limit".into(),
                 })
             }
         }
