@@ -64,18 +64,25 @@ fn load(spec: &str) -> Graph {
     Graph::from_edges(n, edges).unwrap()
 }
 
-/// CPU seconds (user + system) of this process, from /proc (10 ms resolution).
+/// CPU seconds (user + system) of this process, all threads including finished ones
+/// (`CLOCK_PROCESS_CPUTIME_ID`; nanosecond resolution, unlike the 10 ms ticks of /proc).
 fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat
-        .rsplit(')')
-        .next()
-        .unwrap_or("")
-        .split_whitespace()
-        .collect();
-    let ticks: f64 = fields.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0)
-        + fields.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
-    ticks / 100.0
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+    let mut t = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    t.sec as f64 + t.nsec as f64 * 1e-9
 }
 
 fn main() {
@@ -116,7 +123,7 @@ fn main() {
     cpu.sort_by(f64::total_cmp);
     let r = last.unwrap();
     println!(
-        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.3}s",
+        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.4}s",
         args[1],
         g.n(),
         g.m(),
