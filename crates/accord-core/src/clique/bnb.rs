@@ -6,6 +6,7 @@
 //! that, together with an already fixed prefix, beats a shared [`Incumbent`]. It allocates only
 //! when a new depth is first reached; all per-node buffers are reused.
 
+use super::maxsat::MaxSat;
 use super::Control;
 use crate::graph::BitGraph;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -61,22 +62,12 @@ pub(crate) struct Bounds {
     /// Infra-chromatic pruning (San Segundo, Nikolaev & Batsyn 2015, BBMCX): a vertex v with
     /// a single neighbour w in class C_i and no common neighbour with w in class C_j makes
     /// {v} ∪ C_i ∪ C_j hold a clique of at most 2, so v joins the pruned set and both classes
-    /// are frozen (each such triple is disjoint from the others).
+    /// are frozen (each such triple is disjoint from the others). Ignored with `maxsat`,
+    /// whose relaxed classes must not be frozen.
     pub infra: bool,
-    /// Failed-literal test by unit propagation over the colour classes (MaxCLQ, Li & Quan
-    /// 2010; IncMaxCLQ/MoMC/LMC): a vertex v that would open a class above k_min is kept out
-    /// of the branching set when setting v true and propagating the classes at most k_min as
-    /// clauses ("at least one vertex of the class is in the clique") empties a class. The
-    /// classes the conflict depends on (found by implication analysis) and v form an
-    /// inconsistent set, so they are frozen like the infra-chromatic triples, which this
-    /// test subsumes.
+    /// Incremental MaxSAT reasoning on the branching classes ([`MaxSat`], after LMC).
     pub maxsat: bool,
 }
-
-/// States of a class during a failed-literal test.
-const FREE: u8 = 0;
-const QUEUED: u8 = 1;
-const PROPAGATED: u8 = 2;
 
 /// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
 /// subproblem sizes we build, so this keeps time limits within a millisecond or so.
@@ -102,27 +93,21 @@ pub(crate) struct Search<'a> {
     uncoloured: Vec<u64>,
     class_cand: Vec<u64>,
     classes: Vec<u64>,
+    /// The classes at most k_min as a whole (the set A), the class of each of their
+    /// vertices, and the size of each class: the neighbours of v in a class are its size
+    /// minus its non-neighbours of v, and on dense graphs A \ N(v) is small.
+    inclass: Vec<u64>,
+    class_of: Vec<u32>,
+    class_size: Vec<u32>,
     /// Per class at most k_min: frozen by an infra-chromatic triple.
     locked: Vec<bool>,
-    /// Scratch of `prune_into_classes`: (class, its single neighbour of v), and N(v) ∩ N(u).
+    /// Scratch of `prune_into_classes`: non-neighbours of v per class, (class, its single
+    /// neighbour of v), and N(v) ∩ N(u).
+    missing: Vec<u32>,
     single: Vec<(u32, u32)>,
     common: Vec<u64>,
-    /// Scratch of the failed-literal test: the vertices still allowed by the literals set
-    /// so far, the literals (vertex, class; v first), a class's state (0 free, 1 queued,
-    /// 2 propagated), the unit queue, which literals a conflict needs, the vertices left to
-    /// explain.
-    alive: Vec<u64>,
-    lits: Vec<u32>,
-    state: Vec<u8>,
-    units: Vec<(u32, u32)>,
-    needed: Vec<bool>,
-    /// With `maxsat`: the vertices in classes at most k_min, the class of each of them, and
-    /// the literal that excluded a vertex during the current test.
-    inclass: Vec<u64>,
-    removed: Vec<u64>,
-    class_of: Vec<u32>,
-    reason: Vec<u32>,
     current: Vec<u32>,
+    maxsat: MaxSat,
     /// Nodes explored.
     pub nodes: u64,
     /// Colour bound of the subproblem's root (prefix + colours), once it was coloured.
@@ -159,19 +144,15 @@ impl<'a> Search<'a> {
             uncoloured: vec![0; w],
             class_cand: vec![0; w],
             classes: Vec::new(),
+            inclass: vec![0; w],
+            class_of: vec![0; g.n()],
+            class_size: Vec::new(),
             locked: Vec::new(),
+            missing: Vec::new(),
             single: Vec::new(),
             common: vec![0; w],
-            alive: vec![0; w],
-            lits: Vec::new(),
-            state: Vec::new(),
-            units: Vec::new(),
-            needed: Vec::new(),
-            inclass: vec![0; w],
-            removed: vec![0; w],
-            class_of: vec![0; g.n()],
-            reason: vec![0; g.n()],
             current: Vec::new(),
+            maxsat: MaxSat::new(g.n(), w),
             nodes: 0,
             root_bound: None,
             stopped: false,
@@ -216,8 +197,9 @@ impl<'a> Search<'a> {
     /// Greedy sequential colouring of the candidates at `depth`, class by class in index
     /// order (BBMC). Vertices whose colour is at most `kmin` cannot lead to a better clique
     /// through the colour bound and are not listed; with `recolour`, a vertex that would get
-    /// a colour above `kmin` is moved into a lower class when one swap allows it (Re-NUMBER).
-    /// Returns (number of listed vertices, number of colours).
+    /// a colour above `kmin` is moved into a lower class when one swap allows it (Re-NUMBER);
+    /// with `maxsat`, branching classes refuted by MaxSAT reasoning are dropped and the
+    /// colours renumbered. Returns (number of listed vertices, number of colours).
     fn colour_classes(&mut self, depth: usize, kmin: usize) -> (usize, usize) {
         let w = self.w;
         let n = self.g.n();
@@ -226,16 +208,15 @@ impl<'a> Search<'a> {
             .copy_from_slice(&self.cand[depth * w..(depth + 1) * w]);
         let use_classes =
             (self.bounds.recolour || self.bounds.infra || self.bounds.maxsat) && kmin > 0;
-        if use_classes && self.classes.len() < kmin * w {
-            self.classes.resize(kmin * w, 0);
-        }
         if use_classes {
+            if self.classes.len() < kmin * w {
+                self.classes.resize(kmin * w, 0);
+            }
             self.locked.clear();
             self.locked.resize(kmin, false);
-        }
-        let track = use_classes && self.bounds.maxsat;
-        if track {
-            self.inclass.iter_mut().for_each(|x| *x = 0);
+            self.class_size.clear();
+            self.class_size.resize(kmin, 0);
+            self.inclass.fill(0);
         }
         let mut k = 0usize;
         let mut listed = 0usize;
@@ -243,9 +224,7 @@ impl<'a> Search<'a> {
             k += 1;
             self.class_cand.copy_from_slice(&self.uncoloured);
             if use_classes && k <= kmin {
-                self.classes[(k - 1) * w..k * w]
-                    .iter_mut()
-                    .for_each(|x| *x = 0);
+                self.classes[(k - 1) * w..k * w].fill(0);
             }
             for wi in 0..w {
                 while self.class_cand[wi] != 0 {
@@ -262,11 +241,7 @@ impl<'a> Search<'a> {
                     }
                     if k <= kmin {
                         if use_classes {
-                            self.classes[(k - 1) * w + wi] |= 1u64 << bit;
-                        }
-                        if track {
-                            self.inclass[wi] |= 1u64 << bit;
-                            self.class_of[v] = (k - 1) as u32;
+                            self.class_add(k - 1, v);
                         }
                     } else {
                         self.order[base + listed] = v as u32;
@@ -276,21 +251,62 @@ impl<'a> Search<'a> {
                 }
             }
         }
+        if self.bounds.maxsat && listed > 0 && kmin > 0 {
+            let (left, refuted) = self.maxsat.prune(
+                self.g,
+                &self.classes,
+                kmin,
+                &mut self.order[base..base + listed],
+                &mut self.colour[base..base + listed],
+                listed,
+            );
+            return (left, k - refuted);
+        }
         (listed, k)
+    }
+
+    /// Puts `v` into class `c`.
+    #[inline]
+    fn class_add(&mut self, c: usize, v: usize) {
+        self.classes[c * self.w + (v >> 6)] |= 1u64 << (v & 63);
+        self.inclass[v >> 6] |= 1u64 << (v & 63);
+        self.class_of[v] = c as u32;
+        self.class_size[c] += 1;
     }
 
     /// Tries to keep `v` out of the branching set (classes above `kmin`): Re-NUMBER (put it
     /// into a class where it has no neighbour, or where it has one neighbour `u` that can move
-    /// to a later class without conflict), then the infra-chromatic test. Each class's
-    /// intersection with N(v) is counted once and shared by both rules.
+    /// to a later class without conflict), then the infra-chromatic test. The neighbours of
+    /// `v` per class are counted once and shared by both rules.
     fn prune_into_classes(&mut self, v: usize, kmin: usize) -> bool {
         let w = self.w;
         let row_v = self.g.row(v);
-        // Classes where v has exactly one neighbour, with that neighbour, for the
-        // infra-chromatic pass if Re-NUMBER fails.
+        // Non-neighbours of v per class, from A \ N(v) when that is the cheaper side.
+        self.missing.clear();
+        self.missing.resize(kmin, 0);
+        let outside: u32 = self
+            .inclass
+            .iter()
+            .zip(row_v)
+            .map(|(&a, &r)| (a & !r).count_ones())
+            .sum();
+        let by_complement = (outside as usize) < kmin * w;
+        if by_complement {
+            for j in 0..w {
+                let mut x = self.inclass[j] & !row_v[j];
+                while x != 0 {
+                    let y = j * 64 + x.trailing_zeros() as usize;
+                    x &= x - 1;
+                    self.missing[self.class_of[y] as usize] += 1;
+                }
+            }
+        }
         self.single.clear();
         for c1 in 0..kmin {
             if self.locked[c1] {
+                continue;
+            }
+            if by_complement && self.class_size[c1] - self.missing[c1] > 1 {
                 continue;
             }
             let class = &self.classes[c1 * w..(c1 + 1) * w];
@@ -311,8 +327,7 @@ impl<'a> Search<'a> {
             }
             if only == usize::MAX {
                 if self.bounds.recolour {
-                    self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
-                    self.joined(v, c1);
+                    self.class_add(c1, v);
                     return true;
                 }
                 continue;
@@ -330,20 +345,16 @@ impl<'a> Search<'a> {
                         .all(|(&a, &b)| a & b == 0);
                     if free {
                         self.classes[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
-                        self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
-                        self.classes[c2 * w + (u >> 6)] |= 1u64 << (u & 63);
-                        self.joined(v, c1);
-                        self.joined(u, c2);
+                        self.class_size[c1] -= 1;
+                        self.class_add(c1, v);
+                        self.class_add(c2, u);
                         return true;
                     }
                 }
             }
             self.single.push((c1 as u32, u as u32));
         }
-        if self.bounds.maxsat {
-            return self.failed_literal(v, kmin);
-        }
-        if !self.bounds.infra {
+        if !self.bounds.infra || self.bounds.maxsat {
             return false;
         }
         for t in 0..self.single.len() {
@@ -369,156 +380,6 @@ impl<'a> Search<'a> {
             }
         }
         false
-    }
-
-    /// Records that `v` joined class `c` (with `maxsat`, which needs each class vertex's class).
-    #[inline]
-    fn joined(&mut self, v: usize, c: usize) {
-        if self.bounds.maxsat {
-            self.inclass[v >> 6] |= 1u64 << (v & 63);
-            self.class_of[v] = c as u32;
-        }
-    }
-
-    /// The failed-literal test of [`Bounds::maxsat`] for `v`, starting from the classes where
-    /// `v` has a single neighbour (`self.single`, filled by `prune_into_classes`; a class
-    /// with no neighbour of `v` is a conflict at once). On a conflict, freezes the classes it
-    /// depends on and returns true.
-    ///
-    /// Cost: one pass over the words of N(v) and, per propagated unit, over the vertices it
-    /// excludes (each touched class is recounted on its words), so a test is about as cheap
-    /// as the Re-NUMBER scan that precedes it.
-    fn failed_literal(&mut self, v: usize, kmin: usize) -> bool {
-        let w = self.w;
-        let row_v = self.g.row(v);
-        for ((a, &r), &m) in self.alive.iter_mut().zip(row_v).zip(&self.inclass) {
-            *a = r & m;
-        }
-        self.lits.clear();
-        self.lits.push(v as u32);
-        self.state.clear();
-        self.state.resize(kmin, FREE);
-        self.units.clear();
-        let mut conflict = None;
-        if !self.bounds.recolour {
-            // A class without a neighbour of v (Re-NUMBER would have moved v there).
-            conflict = (0..kmin).find(|&c| {
-                !self.locked[c]
-                    && self.classes[c * w..(c + 1) * w]
-                        .iter()
-                        .zip(&self.alive)
-                        .all(|(&a, &b)| a & b == 0)
-            });
-        }
-        if conflict.is_none() {
-            for &(c, u) in &self.single {
-                self.state[c as usize] = QUEUED;
-                self.units.push((c, u));
-            }
-        }
-        let mut head = 0;
-        while conflict.is_none() && head < self.units.len() {
-            let (c, u) = self.units[head];
-            head += 1;
-            let (c, u) = (c as usize, u as usize);
-            if self.alive[u >> 6] >> (u & 63) & 1 == 0 {
-                conflict = Some(c); // the unit's last vertex was excluded meanwhile
-                break;
-            }
-            self.state[c] = PROPAGATED;
-            let lit = self.lits.len() as u32;
-            self.lits.push(u as u32);
-            let row_u = self.g.row(u);
-            for j in 0..w {
-                let removed = self.alive[j] & !row_u[j];
-                self.removed[j] = removed;
-                self.alive[j] &= row_u[j];
-                let mut x = removed;
-                while x != 0 {
-                    self.reason[j * 64 + x.trailing_zeros() as usize] = lit;
-                    x &= x - 1;
-                }
-            }
-            'words: for j in 0..w {
-                let mut removed = self.removed[j];
-                while removed != 0 {
-                    let x = j * 64 + removed.trailing_zeros() as usize;
-                    removed &= removed - 1;
-                    let c2 = self.class_of[x] as usize;
-                    if self.locked[c2] || self.state[c2] != FREE {
-                        continue;
-                    }
-                    let class = &self.classes[c2 * w..(c2 + 1) * w];
-                    let mut count = 0u32;
-                    let mut only = 0usize;
-                    for (i, (&a, &b)) in class.iter().zip(&self.alive).enumerate() {
-                        let y = a & b;
-                        if y != 0 {
-                            count += y.count_ones();
-                            only = i * 64 + y.trailing_zeros() as usize;
-                            if count > 1 {
-                                break;
-                            }
-                        }
-                    }
-                    if count == 0 {
-                        conflict = Some(c2);
-                        break 'words;
-                    }
-                    if count == 1 {
-                        self.state[c2] = QUEUED;
-                        self.units.push((c2 as u32, only as u32));
-                    }
-                }
-            }
-        }
-        let Some(e) = conflict else {
-            return false;
-        };
-        // Implication analysis: each vertex of a class that became empty, or of a unit's
-        // class other than the unit, was excluded first by v or by the literal in
-        // `reason`; the conflict needs those literals, and the classes of the units among
-        // them. Reasons precede the literals they explain, so one backward pass suffices.
-        let t = self.lits.len();
-        self.needed.clear();
-        self.needed.resize(t, false);
-        self.mark_reasons(e, usize::MAX, row_v);
-        for i in (1..t).rev() {
-            if self.needed[i] {
-                let u = self.lits[i] as usize;
-                let c = self.class_of[u] as usize;
-                self.mark_reasons(c, u, row_v);
-            }
-        }
-        self.locked[e] = true;
-        for i in 1..t {
-            if self.needed[i] {
-                self.locked[self.class_of[self.lits[i] as usize] as usize] = true;
-            }
-        }
-        true
-    }
-
-    /// Marks in `needed` the literal that excluded each vertex of class `c` except `skip`
-    /// (literal 0, v itself, for the non-neighbours of v).
-    fn mark_reasons(&mut self, c: usize, skip: usize, row_v: &[u64]) {
-        let w = self.w;
-        for j in 0..w {
-            let mut x = self.classes[c * w + j];
-            while x != 0 {
-                let y = j * 64 + x.trailing_zeros() as usize;
-                x &= x - 1;
-                if y == skip {
-                    continue;
-                }
-                let by = if row_v[j] >> (y & 63) & 1 == 0 {
-                    0
-                } else {
-                    self.reason[y] as usize
-                };
-                self.needed[by] = true;
-            }
-        }
     }
 
     /// Expands the node at `depth`.
