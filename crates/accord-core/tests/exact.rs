@@ -77,10 +77,18 @@ fn exact_solvers_match_brute_force() {
 #[test]
 fn exact_variants_match_brute_force() {
     use accord_core::clique::SettingValue;
-    let variants = [
-        ("recolour", SettingValue::Bool(false)),
-        ("bitset_limit", SettingValue::Int(0)), // neighbour-list subproblem construction
-        ("infra_chromatic", SettingValue::Bool(true)),
+    let variants: [&[(&str, SettingValue)]; 5] = [
+        &[("recolour", SettingValue::Bool(false))],
+        &[("bitset_limit", SettingValue::Int(0))], // neighbour-list subproblem construction
+        &[("maxsat", SettingValue::Bool(false))],
+        &[
+            ("maxsat", SettingValue::Bool(false)),
+            ("infra_chromatic", SettingValue::Bool(true)),
+        ],
+        &[
+            ("maxsat", SettingValue::Bool(true)),
+            ("recolour", SettingValue::Bool(false)),
+        ],
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     for trial in 0..400 {
@@ -88,11 +96,13 @@ fn exact_variants_match_brute_force() {
         let p = [0.3, 0.6, 0.85, 0.95][trial % 4];
         let g = random_graph(&mut rng, n, p);
         let omega = brute_force_omega(&g);
-        for (name, value) in variants {
+        for variant in variants {
             let mut config = SolverConfig::default_for(Solver::Exact);
-            config.settings_mut().set(name, value).unwrap();
+            for (name, value) in variant {
+                config.settings_mut().set(name, *value).unwrap();
+            }
             let r = max_clique(&g, &config, &SolveOptions::default()).unwrap();
-            assert_eq!(r.size(), omega, "trial {trial} {name}");
+            assert_eq!(r.size(), omega, "trial {trial} {variant:?}");
         }
     }
 }
@@ -184,6 +194,7 @@ fn exact_variants_and_baselines_agree_on_larger_graphs() {
             ("infra_chromatic", SettingValue::Bool(true)),
             ("recolour", SettingValue::Bool(false)),
             ("bitset_limit", SettingValue::Int(0)),
+            ("maxsat", SettingValue::Bool(false)),
         ] {
             let mut c = SolverConfig::default_for(Solver::Exact);
             c.settings_mut().set(name, value).unwrap();

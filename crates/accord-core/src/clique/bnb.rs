@@ -89,24 +89,22 @@ pub(crate) struct Search<'a> {
     /// Branching order and colours, `n` entries per depth.
     order: Vec<u32>,
     colour: Vec<u32>,
-    /// Scratch: the uncoloured set, the current class's candidates, the colour classes.
+    /// Scratch: the uncoloured set, the current class's candidates.
     uncoloured: Vec<u64>,
     class_cand: Vec<u64>,
-    classes: Vec<u64>,
-    /// The classes at most k_min as a whole (the set A), the class of each of their
-    /// vertices, and the size of each class: the neighbours of v in a class are its size
-    /// minus its non-neighbours of v, and on dense graphs A \ N(v) is small.
-    inclass: Vec<u64>,
-    class_of: Vec<u32>,
-    class_size: Vec<u32>,
     /// Per class at most k_min: frozen by an infra-chromatic triple.
     locked: Vec<bool>,
     /// Scratch of `prune_into_classes`: non-neighbours of v per class, (class, its single
     /// neighbour of v), and N(v) ∩ N(u).
     missing: Vec<u32>,
+    missing_u: Vec<u32>,
     single: Vec<(u32, u32)>,
+    /// `stuck[u] == epoch`: u found no later class to move to during this colouring.
+    stuck: Vec<u32>,
+    epoch: u32,
     common: Vec<u64>,
     current: Vec<u32>,
+    /// The classes at most k_min (the set A) and the MaxSAT reasoning on them.
     maxsat: MaxSat,
     /// Nodes explored.
     pub nodes: u64,
@@ -143,13 +141,12 @@ impl<'a> Search<'a> {
             colour: Vec::new(),
             uncoloured: vec![0; w],
             class_cand: vec![0; w],
-            classes: Vec::new(),
-            inclass: vec![0; w],
-            class_of: vec![0; g.n()],
-            class_size: Vec::new(),
             locked: Vec::new(),
             missing: Vec::new(),
+            missing_u: Vec::new(),
             single: Vec::new(),
+            stuck: vec![0; g.n()],
+            epoch: 0,
             common: vec![0; w],
             current: Vec::new(),
             maxsat: MaxSat::new(g.n(), w),
@@ -209,14 +206,14 @@ impl<'a> Search<'a> {
         let use_classes =
             (self.bounds.recolour || self.bounds.infra || self.bounds.maxsat) && kmin > 0;
         if use_classes {
-            if self.classes.len() < kmin * w {
-                self.classes.resize(kmin * w, 0);
+            self.epoch = self.epoch.wrapping_add(1);
+            if self.epoch == 0 {
+                self.stuck.fill(0);
+                self.epoch = 1;
             }
+            self.maxsat.reset(kmin);
             self.locked.clear();
             self.locked.resize(kmin, false);
-            self.class_size.clear();
-            self.class_size.resize(kmin, 0);
-            self.inclass.fill(0);
         }
         let mut k = 0usize;
         let mut listed = 0usize;
@@ -224,7 +221,7 @@ impl<'a> Search<'a> {
             k += 1;
             self.class_cand.copy_from_slice(&self.uncoloured);
             if use_classes && k <= kmin {
-                self.classes[(k - 1) * w..k * w].fill(0);
+                self.maxsat.clauses[(k - 1) * w..k * w].fill(0);
             }
             for wi in 0..w {
                 while self.class_cand[wi] != 0 {
@@ -254,7 +251,6 @@ impl<'a> Search<'a> {
         if self.bounds.maxsat && listed > 0 && kmin > 0 {
             let (left, refuted) = self.maxsat.prune(
                 self.g,
-                &self.classes,
                 kmin,
                 &mut self.order[base..base + listed],
                 &mut self.colour[base..base + listed],
@@ -268,10 +264,7 @@ impl<'a> Search<'a> {
     /// Puts `v` into class `c`.
     #[inline]
     fn class_add(&mut self, c: usize, v: usize) {
-        self.classes[c * self.w + (v >> 6)] |= 1u64 << (v & 63);
-        self.inclass[v >> 6] |= 1u64 << (v & 63);
-        self.class_of[v] = c as u32;
-        self.class_size[c] += 1;
+        self.maxsat.add(c, v);
     }
 
     /// Tries to keep `v` out of the branching set (classes above `kmin`): Re-NUMBER (put it
@@ -285,6 +278,7 @@ impl<'a> Search<'a> {
         self.missing.clear();
         self.missing.resize(kmin, 0);
         let outside: u32 = self
+            .maxsat
             .inclass
             .iter()
             .zip(row_v)
@@ -293,11 +287,11 @@ impl<'a> Search<'a> {
         let by_complement = (outside as usize) < kmin * w;
         if by_complement {
             for j in 0..w {
-                let mut x = self.inclass[j] & !row_v[j];
+                let mut x = self.maxsat.inclass[j] & !row_v[j];
                 while x != 0 {
                     let y = j * 64 + x.trailing_zeros() as usize;
                     x &= x - 1;
-                    self.missing[self.class_of[y] as usize] += 1;
+                    self.missing[self.maxsat.class_of[y] as usize] += 1;
                 }
             }
         }
@@ -306,10 +300,10 @@ impl<'a> Search<'a> {
             if self.locked[c1] {
                 continue;
             }
-            if by_complement && self.class_size[c1] - self.missing[c1] > 1 {
+            if by_complement && self.maxsat.size[c1] - self.missing[c1] > 1 {
                 continue;
             }
-            let class = &self.classes[c1 * w..(c1 + 1) * w];
+            let class = &self.maxsat.clauses[c1 * w..(c1 + 1) * w];
             let mut only = usize::MAX;
             let mut many = false;
             for (j, (&a, &b)) in class.iter().zip(row_v).enumerate() {
@@ -333,24 +327,53 @@ impl<'a> Search<'a> {
                 continue;
             }
             let u = only;
-            if self.bounds.recolour {
+            if self.bounds.recolour && self.stuck[u] != self.epoch {
                 let row_u = self.g.row(u);
+                // A later class without a neighbour of u: the classes whose vertices are all
+                // in A \ N(u), counted on that (small, on dense graphs) set.
+                let outside_u: u32 = self
+                    .maxsat
+                    .inclass
+                    .iter()
+                    .zip(row_u)
+                    .map(|(&a, &r)| (a & !r).count_ones())
+                    .sum();
+                let u_by_complement = (outside_u as usize) < kmin - c1;
+                if u_by_complement {
+                    self.missing_u.clear();
+                    self.missing_u.resize(kmin, 0);
+                    for j in 0..w {
+                        let mut x = self.maxsat.inclass[j] & !row_u[j];
+                        while x != 0 {
+                            let y = j * 64 + x.trailing_zeros() as usize;
+                            x &= x - 1;
+                            self.missing_u[self.maxsat.class_of[y] as usize] += 1;
+                        }
+                    }
+                }
                 for c2 in c1 + 1..kmin {
                     if self.locked[c2] {
                         continue;
                     }
-                    let free = self.classes[c2 * w..(c2 + 1) * w]
-                        .iter()
-                        .zip(row_u)
-                        .all(|(&a, &b)| a & b == 0);
+                    let free = if u_by_complement {
+                        self.missing_u[c2] == self.maxsat.size[c2]
+                    } else {
+                        self.maxsat.clauses[c2 * w..(c2 + 1) * w]
+                            .iter()
+                            .zip(row_u)
+                            .all(|(&a, &b)| a & b == 0)
+                    };
                     if free {
-                        self.classes[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
-                        self.class_size[c1] -= 1;
+                        self.maxsat.clauses[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
+                        self.maxsat.size[c1] -= 1;
                         self.class_add(c1, v);
                         self.class_add(c2, u);
                         return true;
                     }
                 }
+                // Classes only gain vertices during a colouring (a swap replaces one), so
+                // u will rarely fit later either: it is not tried again at this node.
+                self.stuck[u] = self.epoch;
             }
             self.single.push((c1 as u32, u as u32));
         }
@@ -368,7 +391,7 @@ impl<'a> Search<'a> {
                 if cj == ci || self.locked[cj] {
                     continue;
                 }
-                let disjoint = self.classes[cj * w..(cj + 1) * w]
+                let disjoint = self.maxsat.clauses[cj * w..(cj + 1) * w]
                     .iter()
                     .zip(&self.common)
                     .all(|(&c, &x)| c & x == 0);
@@ -546,6 +569,36 @@ mod tests {
                 let start = c[..c.len().saturating_sub(2)].to_vec();
                 assert_eq!(search(&g, bounds, start).len(), omega, "trial {trial} warm");
             }
+        }
+    }
+
+    #[test]
+    fn maxsat_refutes_branching_classes_on_dense_graphs() {
+        // The reasoning must actually fire: fewer nodes than the colour bound alone, on every
+        // one of a few dense random graphs, for the same optimum.
+        let mut rng = SplitMix64::new(31);
+        for _ in 0..5 {
+            let g = random_bitgraph(&mut rng, 90, 0.9);
+            let nodes = |maxsat| {
+                let map: Vec<u32> = (0..g.n() as u32).collect();
+                let control = Control::unlimited();
+                let incumbent = Incumbent::new(vec![]);
+                let bounds = Bounds {
+                    recolour: true,
+                    infra: false,
+                    maxsat,
+                };
+                let mut s = Search::new(&g, &map, &[], bounds, &control, &incumbent);
+                s.run(crate::graph::BitSet::full(g.n(), g.n()).words());
+                (s.nodes, incumbent.into_clique().len())
+            };
+            let (with, omega_with) = nodes(true);
+            let (without, omega_without) = nodes(false);
+            assert_eq!(omega_with, omega_without);
+            assert!(
+                with < without,
+                "{with} nodes with maxsat, {without} without"
+            );
         }
     }
 }

@@ -32,11 +32,13 @@ pub struct ExactSettings {
     /// Infra-chromatic pruning (BBMCX, San Segundo et al. 2015) on top of the colour bound.
     /// Default `false`: measured here it halves the nodes on dense random graphs
     /// (gen200_p0.9_44, p_hat300-3, brock200_4) but costs as much per node as it saves, and
-    /// slows MANN_a27 by a third.
+    /// slows MANN_a27 by a third. Has no effect with `maxsat`, which subsumes it.
     pub infra_chromatic: bool,
-    /// Failed-literal (MaxSAT-style) pruning of the branching set: unit propagation over the
-    /// colour classes, as in MaxCLQ/IncMaxCLQ/LMC; subsumes `infra_chromatic`. Default
-    /// `false`.
+    /// Incremental MaxSAT reasoning on the branching colour classes (failed literals with
+    /// unit propagation and relaxation, after MaxCLQ/IncMaxCLQ/LMC; see `clique::maxsat`).
+    /// Default `true`: measured here (1 thread, CPU) it takes gen200_p0.9_44 from 0.26 to
+    /// 0.10 s, MANN_a27 from 0.11 to 0.04 s, p_hat500-3 from 14 to 8 s, and costs nothing
+    /// measurable on the sparse and registration graphs.
     pub maxsat: bool,
     /// Largest pruned graph (vertices) held as a bitset matrix for building subproblems by
     /// word operations; larger graphs build each subproblem from neighbour lists. Memory is
@@ -49,7 +51,7 @@ impl Default for ExactSettings {
         ExactSettings {
             recolour: true,
             infra_chromatic: false,
-            maxsat: false,
+            maxsat: true,
             bitset_limit: 20_000,
         }
     }
@@ -81,7 +83,7 @@ impl SolverSettings for ExactSettings {
             (
                 "maxsat",
                 SettingValue::Bool(self.maxsat),
-                "prune branching vertices by failed-literal tests on the colour classes",
+                "prune branching colour classes by incremental MaxSAT reasoning",
             ),
             (
                 "bitset_limit",
@@ -121,10 +123,17 @@ const SPARSE_AVERAGE_DEGREE: usize = 64;
 /// most 2 MB), whatever the density.
 const SMALL_PRUNED_GRAPH: usize = 4096;
 
-/// Nodes after which a subproblem is re-searched in smallest-last order (measured: 30 keeps
-/// most of the gain on dense DIMACS graphs, gen200_p0.9_44 0.50 s -> 0.34 s, while the many
-/// easy registration subproblems never pay for the reordering).
-const SMALLEST_LAST_AFTER: u64 = 30;
+/// Nodes after which a subproblem is re-searched in smallest-last order: 1 (a subproblem
+/// that its root colouring does not close is relabelled at once) from
+/// `SMALLEST_LAST_FROM` vertices, 30 below. Measured with the MaxSAT bound (1 thread, CPU),
+/// against 30 everywhere: gen200_p0.9_44 0.121 -> 0.099 s, p_hat300-3 0.198 -> 0.159 s,
+/// 3DMatch τ = 0.05 0.178 -> 0.150 s; relabelling every subproblem up front instead costs
+/// the registration graphs (τ = 0.10: 0.94 s against 0.65 s), whose many subproblems mostly
+/// close at the root; and the small subproblems of p_hat300-1/-2 are cheaper to finish in
+/// degree order (p_hat300-2: 0.0125 s with 1 everywhere, 0.0106 s with the split).
+const SMALLEST_LAST_AFTER: u64 = 1;
+const SMALLEST_LAST_AFTER_SMALL: u64 = 30;
+const SMALLEST_LAST_FROM: usize = 96;
 
 /// Per-thread scratch for building subproblems.
 struct Scratch {
@@ -284,7 +293,11 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                     // Most subproblems finish in a handful of nodes in the cheap degree order;
                     // one that exceeds the budget is hard and is searched again from scratch
                     // in smallest-last order (what it found meanwhile stays in the incumbent).
-                    search.node_budget = SMALLEST_LAST_AFTER;
+                    search.node_budget = if sub.n() >= SMALLEST_LAST_FROM {
+                        SMALLEST_LAST_AFTER
+                    } else {
+                        SMALLEST_LAST_AFTER_SMALL
+                    };
                     search.run(all.words());
                     let mut explored = search.nodes;
                     let mut stopped = search.stopped;
@@ -528,36 +541,64 @@ fn search_hard(
 
 /// Relabels a subproblem in smallest-last (degeneracy) order, the vertex peeled last first
 /// (ties: the later vertex of the current order is peeled first): the initial order of
-/// BBMC/MCS, under which greedy colouring needs fewer colours. O(k²) selection, used only
-/// for subproblems that turned out hard, where the search dwarfs it.
+/// BBMC/MCS, under which greedy colouring needs fewer colours. The peeling keeps one bitset
+/// of vertices per degree, so a step costs a few word operations plus the neighbours of the
+/// peeled vertex: O(k·w + m) for k vertices and m edges, and the relabelled graph is built
+/// from the rows in O(m).
 fn smallest_last(sub: &BitGraph, map: &[u32]) -> (BitGraph, Vec<u32>) {
     let k = sub.n();
+    let w = sub.words();
     let mut degree: Vec<usize> = (0..k).map(|i| sub.degree(i)).collect();
-    let mut alive = vec![true; k];
+    let max_degree = degree.iter().copied().max().unwrap_or(0);
+    let mut bucket = vec![0u64; (max_degree + 1) * w];
+    for (i, &d) in degree.iter().enumerate() {
+        bucket[d * w + (i >> 6)] |= 1u64 << (i & 63);
+    }
+    let mut alive = vec![0u64; w];
+    for i in 0..k {
+        alive[i >> 6] |= 1u64 << (i & 63);
+    }
     let mut order = vec![0usize; k];
+    let mut low = 0usize;
     for slot in (0..k).rev() {
-        let v = (0..k)
-            .filter(|&i| alive[i])
-            .min_by_key(|&i| (degree[i], std::cmp::Reverse(i)))
-            .expect("a vertex is left");
-        alive[v] = false;
+        // the smallest non-empty degree, then its largest vertex
+        let v = loop {
+            let words = &bucket[low * w..(low + 1) * w];
+            if let Some(j) = (0..w).rev().find(|&j| words[j] != 0) {
+                break j * 64 + 63 - words[j].leading_zeros() as usize;
+            }
+            low += 1;
+        };
+        bucket[degree[v] * w + (v >> 6)] &= !(1u64 << (v & 63));
+        alive[v >> 6] &= !(1u64 << (v & 63));
         order[slot] = v;
-        for (wi, &word) in sub.row(v).iter().enumerate() {
-            let mut word = word;
+        for (wi, (&r, &a)) in sub.row(v).iter().zip(&alive).enumerate() {
+            let mut word = r & a;
             while word != 0 {
                 let y = wi * 64 + word.trailing_zeros() as usize;
                 word &= word - 1;
-                if alive[y] {
-                    degree[y] -= 1;
-                }
+                let d = degree[y];
+                bucket[d * w + wi] &= !(1u64 << (y & 63));
+                bucket[(d - 1) * w + wi] |= 1u64 << (y & 63);
+                degree[y] = d - 1;
             }
         }
+        low = low.saturating_sub(1);
+    }
+    let mut position = vec![0usize; k];
+    for (a, &v) in order.iter().enumerate() {
+        position[v] = a;
     }
     let mut out = BitGraph::new(k);
-    for a in 0..k {
-        for b in a + 1..k {
-            if sub.has_edge(order[a], order[b]) {
-                out.add_edge(a, b);
+    for (a, &v) in order.iter().enumerate() {
+        for (wi, &word) in sub.row(v).iter().enumerate() {
+            let mut word = word;
+            while word != 0 {
+                let b = position[wi * 64 + word.trailing_zeros() as usize];
+                word &= word - 1;
+                if b > a {
+                    out.add_edge(a, b);
+                }
             }
         }
     }

@@ -40,22 +40,26 @@ struct Lit {
     id: u32,
 }
 
-/// Scratch of the MaxSAT reasoning for one search (sized for its subproblem).
+/// The classes of A at a node and the scratch of the MaxSAT reasoning on them, for one
+/// search (sized for its subproblem). The colouring of [`bnb`](super::bnb) fills the classes
+/// at most k_min ([`MaxSat::reset`], [`MaxSat::add`]); refuted classes are appended.
 pub(crate) struct MaxSat {
     w: usize,
     /// Clause bitsets, `w` words each: the classes at most k_min, then the refuted classes.
-    clauses: Vec<u64>,
+    pub clauses: Vec<u64>,
     nclauses: usize,
-    /// The vertices of A and the clause of each of them.
-    inclass: Vec<u64>,
-    class_of: Vec<u32>,
+    /// The vertices of A, the clause of each of them, and the number of literals of each
+    /// clause (outside a propagation: all of them). The colouring uses the sizes too: the
+    /// neighbours of v in a class are its size minus its non-neighbours of v, and on dense
+    /// graphs A \ N(v) is small.
+    pub inclass: Vec<u64>,
+    pub class_of: Vec<u32>,
+    pub size: Vec<u32>,
     /// Relaxation variables of each clause, and the clauses of each relaxation variable.
     cvirt: Vec<Vec<u32>>,
     vclauses: Vec<Vec<u32>>,
     nvirt: usize,
-    /// Literals of each clause not yet falsified (outside a propagation: all of them), and
-    /// the clauses decremented by the current propagation, to restore them.
-    size: Vec<u32>,
+    /// The clauses decremented by the current propagation, to restore them.
     decremented: Vec<u32>,
     /// Propagation state: the vertices of A still allowed, the literal that excluded each vertex, the literal that used each relaxation
     /// variable, each clause's state, the literals set (the tested vertex first) and the
@@ -98,21 +102,40 @@ impl MaxSat {
         }
     }
 
-    /// Shrinks the branching set of a node. `classes` holds the `kmin` classes of A (`w`
-    /// words each); `order[..listed]` are the branching vertices in increasing colour with
+    /// Empties A for a node with `kmin` classes at most k_min (the caller clears each
+    /// class's words when it opens it).
+    pub fn reset(&mut self, kmin: usize) {
+        if self.clauses.len() < kmin * self.w {
+            self.clauses.resize(kmin * self.w, 0);
+        }
+        self.size.clear();
+        self.size.resize(kmin, 0);
+        self.inclass.fill(0);
+    }
+
+    /// Puts `v` into class `c` of A.
+    #[inline]
+    pub fn add(&mut self, c: usize, v: usize) {
+        self.clauses[c * self.w + (v >> 6)] |= 1u64 << (v & 63);
+        self.inclass[v >> 6] |= 1u64 << (v & 63);
+        self.class_of[v] = c as u32;
+        self.size[c] += 1;
+    }
+
+    /// Shrinks the branching set of a node whose `kmin` classes of A are filled;
+    /// `order[..listed]` are the branching vertices in increasing colour with
     /// their colours in `colour`. Refuted classes are removed from the front of the list
     /// and the later colours renumbered. Returns (vertices still listed, classes refuted).
     pub fn prune(
         &mut self,
         g: &BitGraph,
-        classes: &[u64],
         kmin: usize,
         order: &mut [u32],
         colour: &mut [u32],
         listed: usize,
     ) -> (usize, usize) {
         let w = self.w;
-        self.load(classes, kmin);
+        self.load(kmin);
         let mut i = 0;
         let mut refuted = 0;
         while i < listed {
@@ -171,35 +194,14 @@ impl MaxSat {
     }
 
     /// Makes the `kmin` classes of A the clauses, without relaxations.
-    fn load(&mut self, classes: &[u64], kmin: usize) {
-        let w = self.w;
+    fn load(&mut self, kmin: usize) {
         self.nclauses = kmin;
         self.nvirt = 0;
-        if self.clauses.len() < kmin * w {
-            self.clauses.resize(kmin * w, 0);
-        }
-        self.clauses[..kmin * w].copy_from_slice(&classes[..kmin * w]);
         if self.cvirt.len() < kmin {
             self.cvirt.resize_with(kmin, Vec::new);
         }
-        self.inclass.fill(0);
-        self.size.clear();
         for c in 0..kmin {
             self.cvirt[c].clear();
-            self.size.push(
-                self.clauses[c * w..(c + 1) * w]
-                    .iter()
-                    .map(|x| x.count_ones())
-                    .sum(),
-            );
-            for j in 0..w {
-                let mut x = self.clauses[c * w + j];
-                self.inclass[j] |= x;
-                while x != 0 {
-                    self.class_of[j * 64 + x.trailing_zeros() as usize] = c as u32;
-                    x &= x - 1;
-                }
-            }
         }
     }
 
