@@ -4,6 +4,7 @@
 //! GRAPH is a DIMACS `.clq` file, a 0-based edge list, or `corr:TAU:FILE` for the consistency
 //! graph of a correspondence file (`xs ys zs xt yt zt` rows; edge iff the pairwise distances
 //! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
+//! `time_limit=SECONDS` among the settings replaces the default limit of 60 s.
 use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
 use std::time::Instant;
@@ -91,13 +92,17 @@ fn main() {
     let solver: Solver = args[2].parse().unwrap();
     let runs: usize = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(3);
     let threads: Option<usize> = args.get(4).map(|s| s.parse().unwrap());
-    let opts = SolveOptions {
+    let mut opts = SolveOptions {
         time_limit: Some(std::time::Duration::from_secs(60)),
         threads,
     };
     let mut config = SolverConfig::default_for(solver);
     for kv in args.iter().skip(5) {
         let (k, v) = kv.split_once('=').expect("KEY=VALUE");
+        if k == "time_limit" {
+            opts.time_limit = Some(std::time::Duration::from_secs_f64(v.parse().unwrap()));
+            continue;
+        }
         let value = match v {
             "true" => SettingValue::Bool(true),
             "false" => SettingValue::Bool(false),
