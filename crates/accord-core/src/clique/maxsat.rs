@@ -61,9 +61,9 @@ pub(crate) struct MaxSat {
     nvirt: usize,
     /// The clauses decremented by the current propagation, to restore them.
     decremented: Vec<u32>,
-    /// Propagation state: the vertices of A still allowed, the literal that excluded each vertex, the literal that used each relaxation
-    /// variable, each clause's state, the literals set (the tested vertex first) and the
-    /// queue of unit clauses.
+    /// Propagation state: the vertices of A still allowed, the literal that excluded each
+    /// vertex, the literal that used each relaxation variable, each clause's state, the
+    /// literals set (the tested vertex first) and the queue of unit clauses.
     alive: Vec<u64>,
     reason: Vec<u32>,
     vused: Vec<u32>,
