@@ -8,7 +8,8 @@
 //!    core number cannot beat the incumbent are dropped.
 //! 3. Each subproblem is reduced to the `(lb − 1)`-core of `N⁺(v)` against the current
 //!    incumbent `lb`, re-indexed in decreasing global core number, and solved on bitsets by
-//!    [`bnb`](super::bnb) (colour bounds, k_min branching, re-colouring).
+//!    [`bnb`](super::bnb) (colour bounds, k_min branching, re-colouring, and the incremental
+//!    MaxSAT reasoning of [`maxsat`](super::maxsat) on the branching colour classes).
 //! 4. Subproblems run in parallel with rayon and share the incumbent; the answer's size does
 //!    not depend on the thread count.
 //!
