@@ -4,6 +4,7 @@
 //! GRAPH is a DIMACS `.clq` file, a 0-based edge list, or `corr:TAU:FILE` for the consistency
 //! graph of a correspondence file (`xs ys zs xt yt zt` rows; edge iff the pairwise distances
 //! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
+//! `time_limit=SECONDS` among the settings replaces the default limit of 60 s.
 use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
 use std::time::Instant;
@@ -64,18 +65,25 @@ fn load(spec: &str) -> Graph {
     Graph::from_edges(n, edges).unwrap()
 }
 
-/// CPU seconds (user + system) of this process, from /proc (10 ms resolution).
+/// CPU seconds (user + system) of this process, all threads including finished ones
+/// (`CLOCK_PROCESS_CPUTIME_ID`; nanosecond resolution, unlike the 10 ms ticks of /proc).
 fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = stat
-        .rsplit(')')
-        .next()
-        .unwrap_or("")
-        .split_whitespace()
-        .collect();
-    let ticks: f64 = fields.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0)
-        + fields.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
-    ticks / 100.0
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
+    let mut t = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    if rc != 0 {
+        return f64::NAN;
+    }
+    t.sec as f64 + t.nsec as f64 * 1e-9
 }
 
 fn main() {
@@ -84,13 +92,17 @@ fn main() {
     let solver: Solver = args[2].parse().unwrap();
     let runs: usize = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(3);
     let threads: Option<usize> = args.get(4).map(|s| s.parse().unwrap());
-    let opts = SolveOptions {
+    let mut opts = SolveOptions {
         time_limit: Some(std::time::Duration::from_secs(60)),
         threads,
     };
     let mut config = SolverConfig::default_for(solver);
     for kv in args.iter().skip(5) {
         let (k, v) = kv.split_once('=').expect("KEY=VALUE");
+        if k == "time_limit" {
+            opts.time_limit = Some(std::time::Duration::from_secs_f64(v.parse().unwrap()));
+            continue;
+        }
         let value = match v {
             "true" => SettingValue::Bool(true),
             "false" => SettingValue::Bool(false),
@@ -116,7 +128,7 @@ fn main() {
     cpu.sort_by(f64::total_cmp);
     let r = last.unwrap();
     println!(
-        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.3}s",
+        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.4}s",
         args[1],
         g.n(),
         g.m(),

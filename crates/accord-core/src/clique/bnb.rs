@@ -6,6 +6,7 @@
 //! that, together with an already fixed prefix, beats a shared [`Incumbent`]. It allocates only
 //! when a new depth is first reached; all per-node buffers are reused.
 
+use super::maxsat::MaxSat;
 use super::Control;
 use crate::graph::BitGraph;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -61,8 +62,11 @@ pub(crate) struct Bounds {
     /// Infra-chromatic pruning (San Segundo, Nikolaev & Batsyn 2015, BBMCX): a vertex v with
     /// a single neighbour w in class C_i and no common neighbour with w in class C_j makes
     /// {v} ∪ C_i ∪ C_j hold a clique of at most 2, so v joins the pruned set and both classes
-    /// are frozen (each such triple is disjoint from the others).
+    /// are frozen (each such triple is disjoint from the others). Ignored with `maxsat`,
+    /// whose relaxed classes must not be frozen.
     pub infra: bool,
+    /// Incremental MaxSAT reasoning on the branching classes ([`MaxSat`], after LMC).
+    pub maxsat: bool,
 }
 
 /// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
@@ -85,16 +89,23 @@ pub(crate) struct Search<'a> {
     /// Branching order and colours, `n` entries per depth.
     order: Vec<u32>,
     colour: Vec<u32>,
-    /// Scratch: the uncoloured set, the current class's candidates, the colour classes.
+    /// Scratch: the uncoloured set, the current class's candidates.
     uncoloured: Vec<u64>,
     class_cand: Vec<u64>,
-    classes: Vec<u64>,
     /// Per class at most k_min: frozen by an infra-chromatic triple.
     locked: Vec<bool>,
-    /// Scratch of `prune_into_classes`: (class, its single neighbour of v), and N(v) ∩ N(u).
+    /// Scratch of `prune_into_classes`: non-neighbours of v per class, (class, its single
+    /// neighbour of v), and N(v) ∩ N(u).
+    missing: Vec<u32>,
+    missing_u: Vec<u32>,
     single: Vec<(u32, u32)>,
+    /// `stuck[u] == epoch`: u found no later class to move to during this colouring.
+    stuck: Vec<u32>,
+    epoch: u32,
     common: Vec<u64>,
     current: Vec<u32>,
+    /// The classes at most k_min (the set A) and the MaxSAT reasoning on them.
+    maxsat: MaxSat,
     /// Nodes explored.
     pub nodes: u64,
     /// Colour bound of the subproblem's root (prefix + colours), once it was coloured.
@@ -130,11 +141,15 @@ impl<'a> Search<'a> {
             colour: Vec::new(),
             uncoloured: vec![0; w],
             class_cand: vec![0; w],
-            classes: Vec::new(),
             locked: Vec::new(),
+            missing: Vec::new(),
+            missing_u: Vec::new(),
             single: Vec::new(),
+            stuck: vec![0; g.n()],
+            epoch: 0,
             common: vec![0; w],
             current: Vec::new(),
+            maxsat: MaxSat::new(g.n(), w),
             nodes: 0,
             root_bound: None,
             stopped: false,
@@ -179,19 +194,24 @@ impl<'a> Search<'a> {
     /// Greedy sequential colouring of the candidates at `depth`, class by class in index
     /// order (BBMC). Vertices whose colour is at most `kmin` cannot lead to a better clique
     /// through the colour bound and are not listed; with `recolour`, a vertex that would get
-    /// a colour above `kmin` is moved into a lower class when one swap allows it (Re-NUMBER).
-    /// Returns (number of listed vertices, number of colours).
+    /// a colour above `kmin` is moved into a lower class when one swap allows it (Re-NUMBER);
+    /// with `maxsat`, branching classes refuted by MaxSAT reasoning are dropped and the
+    /// colours renumbered. Returns (number of listed vertices, number of colours).
     fn colour_classes(&mut self, depth: usize, kmin: usize) -> (usize, usize) {
         let w = self.w;
         let n = self.g.n();
         let base = depth * n;
         self.uncoloured
             .copy_from_slice(&self.cand[depth * w..(depth + 1) * w]);
-        let use_classes = (self.bounds.recolour || self.bounds.infra) && kmin > 0;
-        if use_classes && self.classes.len() < kmin * w {
-            self.classes.resize(kmin * w, 0);
-        }
+        let use_classes =
+            (self.bounds.recolour || self.bounds.infra || self.bounds.maxsat) && kmin > 0;
         if use_classes {
+            self.epoch = self.epoch.wrapping_add(1);
+            if self.epoch == 0 {
+                self.stuck.fill(0);
+                self.epoch = 1;
+            }
+            self.maxsat.reset(kmin);
             self.locked.clear();
             self.locked.resize(kmin, false);
         }
@@ -201,9 +221,7 @@ impl<'a> Search<'a> {
             k += 1;
             self.class_cand.copy_from_slice(&self.uncoloured);
             if use_classes && k <= kmin {
-                self.classes[(k - 1) * w..k * w]
-                    .iter_mut()
-                    .for_each(|x| *x = 0);
+                self.maxsat.clauses[(k - 1) * w..k * w].fill(0);
             }
             for wi in 0..w {
                 while self.class_cand[wi] != 0 {
@@ -220,7 +238,7 @@ impl<'a> Search<'a> {
                     }
                     if k <= kmin {
                         if use_classes {
-                            self.classes[(k - 1) * w + wi] |= 1u64 << bit;
+                            self.class_add(k - 1, v);
                         }
                     } else {
                         self.order[base + listed] = v as u32;
@@ -230,24 +248,62 @@ impl<'a> Search<'a> {
                 }
             }
         }
+        if self.bounds.maxsat && listed > 0 && kmin > 0 {
+            let (left, refuted) = self.maxsat.prune(
+                self.g,
+                kmin,
+                &mut self.order[base..base + listed],
+                &mut self.colour[base..base + listed],
+                listed,
+            );
+            return (left, k - refuted);
+        }
         (listed, k)
+    }
+
+    /// Puts `v` into class `c`.
+    #[inline]
+    fn class_add(&mut self, c: usize, v: usize) {
+        self.maxsat.add(c, v);
     }
 
     /// Tries to keep `v` out of the branching set (classes above `kmin`): Re-NUMBER (put it
     /// into a class where it has no neighbour, or where it has one neighbour `u` that can move
-    /// to a later class without conflict), then the infra-chromatic test. Each class's
-    /// intersection with N(v) is counted once and shared by both rules.
+    /// to a later class without conflict), then the infra-chromatic test. The neighbours of
+    /// `v` per class are counted once and shared by both rules.
     fn prune_into_classes(&mut self, v: usize, kmin: usize) -> bool {
         let w = self.w;
         let row_v = self.g.row(v);
-        // Classes where v has exactly one neighbour, with that neighbour, for the
-        // infra-chromatic pass if Re-NUMBER fails.
+        // Non-neighbours of v per class, from A \ N(v) when that is the cheaper side.
+        self.missing.clear();
+        self.missing.resize(kmin, 0);
+        let outside: u32 = self
+            .maxsat
+            .inclass
+            .iter()
+            .zip(row_v)
+            .map(|(&a, &r)| (a & !r).count_ones())
+            .sum();
+        let by_complement = (outside as usize) < kmin * w;
+        if by_complement {
+            for j in 0..w {
+                let mut x = self.maxsat.inclass[j] & !row_v[j];
+                while x != 0 {
+                    let y = j * 64 + x.trailing_zeros() as usize;
+                    x &= x - 1;
+                    self.missing[self.maxsat.class_of[y] as usize] += 1;
+                }
+            }
+        }
         self.single.clear();
         for c1 in 0..kmin {
             if self.locked[c1] {
                 continue;
             }
-            let class = &self.classes[c1 * w..(c1 + 1) * w];
+            if by_complement && self.maxsat.size[c1] - self.missing[c1] > 1 {
+                continue;
+            }
+            let class = &self.maxsat.clauses[c1 * w..(c1 + 1) * w];
             let mut only = usize::MAX;
             let mut many = false;
             for (j, (&a, &b)) in class.iter().zip(row_v).enumerate() {
@@ -265,33 +321,63 @@ impl<'a> Search<'a> {
             }
             if only == usize::MAX {
                 if self.bounds.recolour {
-                    self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
+                    self.class_add(c1, v);
                     return true;
                 }
                 continue;
             }
             let u = only;
-            if self.bounds.recolour {
+            if self.bounds.recolour && self.stuck[u] != self.epoch {
                 let row_u = self.g.row(u);
+                // A later class without a neighbour of u: the classes whose vertices are all
+                // in A \ N(u), counted on that (small, on dense graphs) set.
+                let outside_u: u32 = self
+                    .maxsat
+                    .inclass
+                    .iter()
+                    .zip(row_u)
+                    .map(|(&a, &r)| (a & !r).count_ones())
+                    .sum();
+                let u_by_complement = (outside_u as usize) < kmin - c1;
+                if u_by_complement {
+                    self.missing_u.clear();
+                    self.missing_u.resize(kmin, 0);
+                    for j in 0..w {
+                        let mut x = self.maxsat.inclass[j] & !row_u[j];
+                        while x != 0 {
+                            let y = j * 64 + x.trailing_zeros() as usize;
+                            x &= x - 1;
+                            self.missing_u[self.maxsat.class_of[y] as usize] += 1;
+                        }
+                    }
+                }
                 for c2 in c1 + 1..kmin {
                     if self.locked[c2] {
                         continue;
                     }
-                    let free = self.classes[c2 * w..(c2 + 1) * w]
-                        .iter()
-                        .zip(row_u)
-                        .all(|(&a, &b)| a & b == 0);
+                    let free = if u_by_complement {
+                        self.missing_u[c2] == self.maxsat.size[c2]
+                    } else {
+                        self.maxsat.clauses[c2 * w..(c2 + 1) * w]
+                            .iter()
+                            .zip(row_u)
+                            .all(|(&a, &b)| a & b == 0)
+                    };
                     if free {
-                        self.classes[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
-                        self.classes[c1 * w + (v >> 6)] |= 1u64 << (v & 63);
-                        self.classes[c2 * w + (u >> 6)] |= 1u64 << (u & 63);
+                        self.maxsat.clauses[c1 * w + (u >> 6)] &= !(1u64 << (u & 63));
+                        self.maxsat.size[c1] -= 1;
+                        self.class_add(c1, v);
+                        self.class_add(c2, u);
                         return true;
                     }
                 }
+                // Classes only gain vertices during a colouring (a swap replaces one), so
+                // u will rarely fit later either: it is not tried again at this node.
+                self.stuck[u] = self.epoch;
             }
             self.single.push((c1 as u32, u as u32));
         }
-        if !self.bounds.infra {
+        if !self.bounds.infra || self.bounds.maxsat {
             return false;
         }
         for t in 0..self.single.len() {
@@ -305,7 +391,7 @@ impl<'a> Search<'a> {
                 if cj == ci || self.locked[cj] {
                     continue;
                 }
-                let disjoint = self.classes[cj * w..(cj + 1) * w]
+                let disjoint = self.maxsat.clauses[cj * w..(cj + 1) * w]
                     .iter()
                     .zip(&self.common)
                     .all(|(&c, &x)| c & x == 0);
@@ -377,5 +463,142 @@ impl<'a> Search<'a> {
         let mut clique = self.prefix.clone();
         clique.extend(self.current.iter().map(|&i| self.map[i as usize]));
         self.incumbent.offer(&clique);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clique::continuous::SplitMix64;
+
+    fn random_bitgraph(rng: &mut SplitMix64, n: usize, p: f64) -> BitGraph {
+        let mut g = BitGraph::new(n);
+        for u in 0..n {
+            for v in u + 1..n {
+                if rng.next_f64() < p {
+                    g.add_edge(u, v);
+                }
+            }
+        }
+        g
+    }
+
+    fn brute_force(g: &BitGraph) -> usize {
+        let n = g.n();
+        let adj: Vec<u32> = (0..n).map(|v| g.row(v)[0] as u32).collect();
+        let mut best = 0;
+        for mask in 0u32..(1u32 << n) {
+            let size = mask.count_ones() as usize;
+            if size > best && (0..n).all(|v| mask >> v & 1 == 0 || mask & !(1 << v) & !adj[v] == 0)
+            {
+                best = size;
+            }
+        }
+        best
+    }
+
+    fn all_bounds() -> Vec<Bounds> {
+        let mut out = vec![];
+        for bits in 0..8 {
+            out.push(Bounds {
+                recolour: bits & 1 != 0,
+                infra: bits & 2 != 0,
+                maxsat: bits & 4 != 0,
+            });
+        }
+        out
+    }
+
+    /// Searches `g` from the incumbent `start`; returns the final incumbent.
+    fn search(g: &BitGraph, bounds: Bounds, start: Vec<u32>) -> Vec<u32> {
+        let map: Vec<u32> = (0..g.n() as u32).collect();
+        let control = Control::unlimited();
+        let incumbent = Incumbent::new(start);
+        let mut s = Search::new(g, &map, &[], bounds, &control, &incumbent);
+        s.run(crate::graph::BitSet::full(g.n(), g.n()).words());
+        assert!(!s.stopped && !s.exhausted);
+        incumbent.into_clique()
+    }
+
+    fn assert_clique(g: &BitGraph, c: &[u32]) {
+        for (i, &a) in c.iter().enumerate() {
+            for &b in &c[i + 1..] {
+                assert!(g.has_edge(a as usize, b as usize), "{a} {b} not adjacent");
+            }
+        }
+    }
+
+    #[test]
+    fn every_bound_combination_matches_brute_force() {
+        let mut rng = SplitMix64::new(17);
+        for trial in 0..400 {
+            let n = 1 + trial % 20;
+            let p = [0.3, 0.6, 0.8, 0.9, 0.95][trial % 5];
+            let g = random_bitgraph(&mut rng, n, p);
+            let omega = brute_force(&g);
+            for bounds in all_bounds() {
+                let c = search(&g, bounds, vec![]);
+                assert_clique(&g, &c);
+                assert_eq!(c.len(), omega, "trial {trial} {bounds:?}");
+                // from an incumbent one short of the optimum (k_min > 0 at the root)
+                let mut start = c.clone();
+                start.pop();
+                let c = search(&g, bounds, start);
+                assert_eq!(c.len(), omega, "trial {trial} {bounds:?} warm");
+            }
+        }
+    }
+
+    #[test]
+    fn every_bound_combination_agrees_on_larger_graphs() {
+        let mut rng = SplitMix64::new(23);
+        for trial in 0..48 {
+            let n = 30 + (trial * 7) % 41;
+            let p = [0.5, 0.7, 0.85, 0.9, 0.95, 0.98][trial % 6];
+            let g = random_bitgraph(&mut rng, n, p);
+            let plain = Bounds {
+                recolour: false,
+                infra: false,
+                maxsat: false,
+            };
+            let omega = search(&g, plain, vec![]).len();
+            for bounds in all_bounds() {
+                let c = search(&g, bounds, vec![]);
+                assert_clique(&g, &c);
+                assert_eq!(c.len(), omega, "trial {trial} n={n} p={p} {bounds:?}");
+                let start = c[..c.len().saturating_sub(2)].to_vec();
+                assert_eq!(search(&g, bounds, start).len(), omega, "trial {trial} warm");
+            }
+        }
+    }
+
+    #[test]
+    fn maxsat_refutes_branching_classes_on_dense_graphs() {
+        // The reasoning must actually fire: fewer nodes than the colour bound alone, on every
+        // one of a few dense random graphs, for the same optimum.
+        let mut rng = SplitMix64::new(31);
+        for _ in 0..5 {
+            let g = random_bitgraph(&mut rng, 90, 0.9);
+            let nodes = |maxsat| {
+                let map: Vec<u32> = (0..g.n() as u32).collect();
+                let control = Control::unlimited();
+                let incumbent = Incumbent::new(vec![]);
+                let bounds = Bounds {
+                    recolour: true,
+                    infra: false,
+                    maxsat,
+                };
+                let mut s = Search::new(&g, &map, &[], bounds, &control, &incumbent);
+                s.run(crate::graph::BitSet::full(g.n(), g.n()).words());
+                (s.nodes, incumbent.into_clique().len())
+            };
+            let (with, omega_with) = nodes(true);
+            let (without, omega_without) = nodes(false);
+            assert_eq!(omega_with, omega_without);
+            assert!(
+                with < without,
+                "{with} nodes with maxsat, {without} without"
+            );
+        }
     }
 }

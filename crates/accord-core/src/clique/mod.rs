@@ -15,10 +15,12 @@ pub mod ding;
 pub mod exact;
 pub mod greedy;
 mod listbnb;
+mod maxsat;
 pub mod mcq;
 pub mod parra_bustos;
 pub mod pelillo;
 pub mod relax;
+mod settings;
 
 /// The seedable generator of the continuous solvers, shared with `geometry::ransac`.
 pub(crate) use continuous::SplitMix64;
