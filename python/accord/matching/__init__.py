@@ -22,7 +22,8 @@ from __future__ import annotations
 
 from .affinity import Affinity, GraphLike, affinity, delaunay_affinity, delaunay_edges
 from .data import load_cmu, load_points
-from .metrics import accuracy, objective_ratio
+from .joint import JointResult, joint, joint_match, point_affinity
+from .metrics import accuracy, cluster_accuracy, fscore, joint_accuracy, objective_ratio
 from .solve import (
     MatchResult,
     linear_assignment,
@@ -36,11 +37,17 @@ from .solve import (
 __all__ = [
     "Affinity",
     "GraphLike",
+    "JointResult",
     "MatchResult",
     "accuracy",
     "affinity",
+    "cluster_accuracy",
     "delaunay_affinity",
     "delaunay_edges",
+    "fscore",
+    "joint",
+    "joint_accuracy",
+    "joint_match",
     "linear_assignment",
     "load_cmu",
     "load_points",
@@ -48,6 +55,7 @@ __all__ = [
     "method_settings",
     "methods",
     "objective_ratio",
+    "point_affinity",
     "sinkhorn",
     "solve",
 ]

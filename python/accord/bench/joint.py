@@ -1,0 +1,404 @@
+"""Joint matching + clustering benchmarks of 002_…txt: Figs. 6-7 and the joint rows of Fig. 5.
+
+* **Figs. 6-7, synthetic.** Two primitives in 3-D, their corners as nodes (11 nodes: a
+  triangular prism and a square pyramid; 28 nodes: a heptagonal prism and a 13-gon
+  pyramid), Delaunay edges, edge affinity ``exp(-(l1 - l2)² / 2500)``. G2 is G1 under a
+  random rotation and translation, with its node order permuted and Gaussian noise of
+  standard deviation s on its coordinates; the clusters are the two primitives. The
+  "non-uniform" set adds a clustered outlier blob of 5 nodes to the first primitive's
+  cluster, placed between the two primitives (33 nodes). Per method and s: m-acc, c-acc
+  (``sqrt(F1 F2)``) and m&c-acc (``(m-acc F1 F2)^(1/3)``), averaged over seeds.
+  Methods: the joint SDP, the same without coupling, RRWM (or FGM-D where installed) +
+  k-means on G1's coordinates carried to G2 by the matching, and SGM as Lyzinski et al.
+  (cluster each graph by adjacency spectral embedding + k-means, pair the clusters, match
+  inside each pair by FAQ).
+* **Fig. 5, CMU House, joint rows.** The 3DV protocol: frames ``(i, i + gap)`` for the first
+  pairs of every gap 0…90, second frame permuted; m-acc and time per pair of
+  :func:`accord.matching.joint_match`.
+* **Formulation choices**: solver time (CPU seconds, user + sys of this process, Clarabel runs
+  two threads) of the split vs. unsplit blocks, Clarabel vs. SCS, and the number of
+  Kronecker terms, on one instance of each size.
+
+Run ``python -m accord.bench.joint [--quick] [--out bench-results/joint.md]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import os
+import platform
+import sys
+import time
+from functools import partial
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+import accord.matching as M
+
+__all__ = ["cmu_rows", "main", "primitives", "synthetic_instance"]
+
+PAPER_HOUSE_FIRST10 = [1, 1, 1, 1, 0.993, 1, 1, 1, 1, 0.937]
+
+
+def _prism(sides: int, radius: float, height: float) -> np.ndarray:
+    a = 2 * np.pi * np.arange(sides) / sides
+    ring = np.stack([radius * np.cos(a), radius * np.sin(a)], axis=1)
+    return np.vstack([np.c_[ring, np.zeros(sides)], np.c_[ring, np.full(sides, height)]])
+
+
+def _pyramid(sides: int, radius: float, height: float) -> np.ndarray:
+    a = 2 * np.pi * (np.arange(sides) + 0.5) / sides
+    base = np.c_[radius * np.cos(a), radius * np.sin(a), np.zeros(sides)]
+    return np.vstack([base, [[0.0, 0.0, height]]])
+
+
+def primitives(nodes: int, outliers: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The scene of ``nodes`` corners (11 or 28) plus ``outliers``; points and 0/1 clusters."""
+    if nodes == 11:
+        a, b = _prism(3, 60.0, 90.0), _pyramid(4, 70.0, 100.0)
+    elif nodes == 28:
+        a, b = _prism(7, 80.0, 110.0), _pyramid(13, 90.0, 120.0)
+    else:
+        raise ValueError("nodes must be 11 or 28")
+    b = b + np.array([300.0, 40.0, 0.0])
+    parts = [a, b]
+    labels = [np.zeros(len(a), np.int64), np.ones(len(b), np.int64)]
+    if outliers:
+        rng = np.random.default_rng(12345)  # the same blob in every instance
+        blob = np.array([170.0, 20.0, 50.0]) + rng.normal(0, 12.0, (outliers, 3))
+        parts.append(blob)
+        labels.append(np.zeros(outliers, np.int64))
+    return np.vstack(parts), np.concatenate(labels)
+
+
+def _rotation(rng: np.random.Generator) -> np.ndarray:
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    q = q * np.sign(np.diag(r))
+    if np.linalg.det(q) < 0:
+        q[:, 0] = -q[:, 0]
+    return q
+
+
+def synthetic_instance(
+    nodes: int, sigma: float, seed: int, outliers: int = 0
+) -> dict[str, np.ndarray]:
+    """One pair: ``P1``, ``P2`` (rotated, translated, permuted, noisy) and the ground truth."""
+    rng = np.random.default_rng(seed)
+    P, lab = primitives(nodes, outliers)
+    n = len(P)
+    perm = rng.permutation(n)  # node a of G2 is node perm[a] of G1
+    Q = (P @ _rotation(rng).T + rng.uniform(-50, 50, 3))[perm] + rng.normal(0, sigma, (n, 3))
+    return {"P1": P, "P2": Q, "truth": np.argsort(perm), "c1": lab, "c2": lab[perm]}
+
+
+def _kmeans(X: np.ndarray, seed: int) -> np.ndarray:
+    from scipy.cluster.vq import kmeans2
+
+    _, lab = kmeans2(X, 2, seed=seed, minit="++")
+    return np.asarray(lab, dtype=np.int64)
+
+
+def _matched_kmeans(inst: dict[str, np.ndarray], method: str, seed: int) -> dict[str, Any]:
+    K = M.point_affinity(inst["P1"], inst["P2"])
+    r = M.solve(K, method=method)
+    c1 = _kmeans(inst["P1"], seed)
+    c2 = np.zeros(len(inst["P2"]), np.int64)
+    ok = r.assignment >= 0
+    c2[r.assignment[ok]] = c1[ok]  # matched nodes share a cluster (the naive extension)
+    return {"assignment": r.assignment, "c1": c1, "c2": c2, "seconds": r.seconds}
+
+
+def _spectral_clusters(P: np.ndarray, seed: int) -> np.ndarray:
+    from accord.matching.joint import _delaunay3
+
+    n = len(P)
+    e = _delaunay3(P)
+    A = np.zeros((n, n))
+    A[e[:, 0], e[:, 1]] = A[e[:, 1], e[:, 0]] = 1.0
+    w, U = np.linalg.eigh(A)
+    emb = U[:, np.argsort(-np.abs(w))[:2]] * np.sqrt(np.abs(w[np.argsort(-np.abs(w))[:2]]))
+    return _kmeans(emb, seed)
+
+
+def _sgm(inst: dict[str, np.ndarray], seed: int) -> dict[str, Any]:
+    """Lyzinski et al. 2015: cluster both graphs, pair the clusters, match inside pairs."""
+    t0 = time.perf_counter()
+    K = M.point_affinity(inst["P1"], inst["P2"])
+    D = K.to_dense()
+    n1 = K.n1
+    c1 = _spectral_clusters(inst["P1"], seed)
+    c2 = _spectral_clusters(inst["P2"], seed)
+    best: tuple[float, np.ndarray] | None = None
+    for flip in (0, 1):
+        assign = np.full(n1, -1, np.int64)
+        for c in (0, 1):
+            i = np.flatnonzero(c1 == c)
+            j = np.flatnonzero(c2 == (c ^ flip))
+            if len(i) == 0 or len(j) == 0:
+                continue
+            idx = (j[:, None] * n1 + i[None, :]).reshape(-1)  # a * n1 + i, G2-major
+            sub = D[np.ix_(idx, idx)]
+            r = M.solve(sub, len(i), len(j), method="sgm")
+            ok = r.assignment >= 0
+            assign[i[ok]] = j[r.assignment[ok]]
+        obj = K.objective(assign)
+        if best is None or obj > best[0]:
+            best = (obj, assign)
+    assert best is not None
+    return {"assignment": best[1], "c1": c1, "c2": c2, "seconds": time.perf_counter() - t0}
+
+
+def _joint(inst: dict[str, np.ndarray], coupling: str, k: int, **kw: Any) -> dict[str, Any]:
+    r = M.joint(inst["P1"], inst["P2"], k=k, coupling=coupling, **kw)
+    return {
+        "assignment": r.assignment,
+        "c1": r.clusters1,
+        "c2": r.clusters2,
+        "seconds": r.seconds,
+        "active": r.coupling_active,
+    }
+
+
+def _methods(k: int) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
+    base = "fgm-d" if "fgm-d" in M.methods() else "rrwm"
+    return {
+        "joint": lambda inst, s: _joint(inst, "joint", k),
+        "joint w/o coupling": lambda inst, s: _joint(inst, "none", k),
+        f"{base.upper()} + k-means": lambda inst, s: _matched_kmeans(inst, base, s),
+        "SGM": _sgm,
+    }
+
+
+def synthetic_sweep(
+    nodes: int, sigmas: list[float], seeds: int, k: int, outliers: int = 0
+) -> dict[str, Any]:
+    """Every method on ``seeds`` instances per noise level; mean metrics per s."""
+    methods = _methods(k)
+    out: dict[str, Any] = {"nodes": nodes + outliers, "sigmas": sigmas, "k": k, "methods": {}}
+    for name in methods:
+        out["methods"][name] = {"m": [], "c": [], "mc": [], "seconds": [], "active": []}
+    for sigma in sigmas:
+        acc: dict[str, dict[str, list[float]]] = {
+            name: {"m": [], "c": [], "mc": [], "seconds": [], "active": []} for name in methods
+        }
+        for seed in range(seeds):
+            inst = synthetic_instance(nodes, sigma, seed, outliers)
+            for name, fn in methods.items():
+                r = fn(inst, seed)
+                m = M.accuracy(r["assignment"], inst["truth"])
+                f1, f2 = M.fscore(r["c1"], inst["c1"]), M.fscore(r["c2"], inst["c2"])
+                a = acc[name]
+                a["m"].append(m)
+                a["c"].append(float(np.sqrt(f1 * f2)))
+                a["mc"].append(float(np.cbrt(m * f1 * f2)))
+                a["seconds"].append(r["seconds"])
+                a["active"].append(float(r.get("active", 0)))
+        for name in methods:
+            for key, vals in acc[name].items():
+                out["methods"][name][key].append(float(np.mean(vals)))
+        print(f"  {nodes + outliers} nodes, sigma {sigma}: done", file=sys.stderr, flush=True)
+    return out
+
+
+def cmu_rows(
+    frames: np.ndarray, gaps: list[int], pairs: int, seed: int = 0, **kw: Any
+) -> dict[str, Any]:
+    """:func:`accord.matching.joint_match` on the first ``pairs`` pairs of every gap."""
+    rng = np.random.default_rng(seed)
+    res: dict[str, Any] = {"gaps": gaps, "pairs": pairs, "acc": [], "refined": [], "seconds": []}
+    for gap in gaps:
+        acc, ref, secs = [], [], []
+        for i in range(min(pairs, len(frames) - gap)):
+            perm = rng.permutation(frames.shape[1])
+            truth = np.argsort(perm)
+            K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, **kw)
+            acc.append(M.accuracy(r.assignment, truth))
+            # the IPFP polish of the same rounded matching (refine=True), without re-solving
+            from accord.matching.joint import ipfp_refine
+
+            ref.append(M.accuracy(ipfp_refine(K, np.asarray(r.assignment)), truth))
+            secs.append(r.seconds)
+        res["acc"].append(float(np.mean(acc)))
+        res["refined"].append(float(np.mean(ref)))
+        res["seconds"].append(float(np.median(secs)))
+        print(f"  CMU gap {gap}: m-acc {res['acc'][-1]:.3f}", file=sys.stderr, flush=True)
+    return res
+
+
+def _cpu(fn: Callable[[], Any]) -> tuple[float, float, Any]:
+    c0, t0 = time.process_time(), time.perf_counter()
+    out = fn()
+    return time.process_time() - c0, time.perf_counter() - t0, out
+
+
+def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, float, float, float]]:
+    """Formulation choices on one instance each: (instance, choice, cpu s, wall s, m-acc)."""
+    rows: list[tuple[str, str, float, float, float]] = []
+    inst = synthetic_instance(11, 2.0, 0)
+    variants: list[tuple[str, dict[str, Any]]] = [
+        ("k=6, d<=2, split, Clarabel", {"k": 6, "split": True}),
+        ("k=6, d<=2, unsplit, Clarabel", {"k": 6, "split": False}),
+        ("k=6, d<=2, auto, SCS", {"k": 6, "solver": "scs"}),
+        ("k=2, d<=2, auto, Clarabel", {"k": 2}),
+        ("k=6, d<=3, auto, Clarabel", {"k": 6, "max_dim": 3}),
+        ("k=6, d<=2, auto, Clarabel, eps 1e-5", {"k": 6, "eps": 1e-5}),
+    ]
+    for label, kw in variants[: 3 if quick else None]:
+        cpu, wall, r = _cpu(partial(M.joint, inst["P1"], inst["P2"], **kw))
+        rows.append(("11 nodes, joint", label, cpu, wall, M.accuracy(r.assignment, inst["truth"])))
+    if frames is not None:
+        perm = np.random.default_rng(0).permutation(30)
+        truth = np.argsort(perm)
+        cmu: list[tuple[str, dict[str, Any]]] = [
+            ("k=2, d=2, split, Clarabel", {"k": 2, "split": True}),
+            ("k=2, d=2, unsplit, Clarabel", {"k": 2, "split": False}),
+            ("k=2, d=2, split, Clarabel, eps 1e-5", {"k": 2, "split": True, "eps": 1e-5}),
+        ]
+        if not quick:
+            cmu.append(("k=7, d=2, split, Clarabel, eps 1e-5", {"k": 7, "eps": 1e-5}))
+        for label, kw in cmu:
+            cpu, wall, r = _cpu(partial(M.joint_match, frames[0], frames[50][perm], **kw))
+            rows.append(
+                ("CMU House 0-50, match", label, cpu, wall, M.accuracy(r.assignment, truth))
+            )
+    return rows
+
+
+def _plot(res: dict[str, Any], path: Path, title: str) -> bool:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return False
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+    for ax, key, label in zip(axes, ("m", "c", "mc"), ("m-acc", "c-acc", "m&c-acc")):
+        for name, d in res["methods"].items():
+            ax.plot(res["sigmas"], d[key], marker="o", label=name)
+        ax.set_xlabel("noise sigma")
+        ax.set_ylabel(label)
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def _sweep_table(res: dict[str, Any]) -> str:
+    sig = res["sigmas"]
+    lines = [
+        "| method | metric | " + " | ".join(f"sigma={v:g}" for v in sig) + " | median s |",
+        "|---|---" + "|---" * len(sig) + "|---|",
+    ]
+    for name, d in res["methods"].items():
+        for key, label in (("m", "m-acc"), ("c", "c-acc"), ("mc", "m&c-acc")):
+            cells = " | ".join(f"{v:.3f}" for v in d[key])
+            sec = f"{np.median(d['seconds']):.2f}" if key == "m" else ""
+            lines.append(f"| {name} | {label} | {cells} | {sec} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    p = argparse.ArgumentParser(prog="python -m accord.bench.joint", description=__doc__)
+    p.add_argument("--data", default=os.environ.get("ACCORD_DATA", "../shared/data"))
+    p.add_argument("--quick", action="store_true", help="few seeds, noise levels and pairs")
+    p.add_argument("--seeds", type=int, default=None)
+    p.add_argument("--pairs", type=int, default=None, help="CMU pairs per gap (3DV: 10)")
+    p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
+    args = p.parse_args(argv)
+    quick = args.quick
+    seeds = args.seeds or (1 if quick else 3)
+    pairs = args.pairs or (1 if quick else 10)
+    sigmas = [0.0, 4.0, 8.0] if quick else [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    try:
+        frames: np.ndarray | None = M.load_cmu("house", args.data)
+    except FileNotFoundError:
+        frames = None
+
+    parts = [
+        "## Joint graph matching and clustering (002_…txt Figs. 5-7)",
+        "",
+        f"Command: `python -m accord.bench.joint{' --quick' if quick else ''}"
+        f"{f' --seeds {args.seeds}' if args.seeds else ''}"
+        f"{f' --pairs {args.pairs}' if args.pairs else ''}`; "
+        f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
+        f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
+        "per pair unless marked CPU.",
+        "",
+    ]
+    print("formulation choices", file=sys.stderr, flush=True)
+    rows = choices(frames, quick)
+    parts += [
+        "### Formulation choices (one instance each; CPU = user + sys of the process)",
+        "",
+        "| instance | choice | CPU s | wall s | m-acc |",
+        "|---|---|---|---|---|",
+    ]
+    parts += [f"| {a} | {b} | {c:.2f} | {d:.2f} | {e:.3f} |" for a, b, c, d, e in rows]
+    parts.append("")
+
+    sweeps = [
+        ("fig6-11", 11, 0, 6, "Fig. 6 (left): 11 nodes, Gaussian noise"),
+        ("fig6-28", 28, 0, 3, "Fig. 6 (right): 28 nodes, Gaussian noise"),
+        ("fig7-33", 28, 5, 3, "Fig. 7: 28 nodes + 5 clustered outliers (non-uniform clusters)"),
+    ]
+    for tag, nodes, outl, k, title in sweeps:
+        print(title, file=sys.stderr, flush=True)
+        res = synthetic_sweep(nodes, sigmas, seeds, k, outl)
+        png = args.out.parent / f"joint-{tag}.png"
+        plotted = _plot(res, png, title)
+        active = res["methods"]["joint"]["active"]
+        parts += [
+            f"### {title}",
+            "",
+            f"{seeds} seed(s) per sigma; joint SDP with k = {k} Kronecker terms, HOPE d ≤ 2, "
+            "Clarabel. Coupling inequalities active at the optimum (dual > 1e-6), mean per sigma: "
+            + ", ".join(f"{a:.0f}" for a in active)
+            + ".",
+            "",
+            _sweep_table(res),
+            "",
+        ]
+        if plotted:
+            parts += [f"![{title}]({png.name})", ""]
+
+    if frames is not None:
+        gaps = list(range(0, 91, 10))
+        print("CMU House", file=sys.stderr, flush=True)
+        cmu = cmu_rows(frames, gaps, pairs, k=7, eps=1e-5)
+        parts += [
+            f"### Fig. 5, CMU House, joint rows ({pairs} first pair(s) per gap; 3DV protocol)",
+            "",
+            "`joint_match(k=7, max_dim=2, eps=1e-5)`; '+ IPFP' polishes the same rounded "
+            "matching by IPFP on K (`refine=True`).",
+            "",
+            "| | " + " | ".join(str(g) for g in gaps) + " |",
+            "|---" * (len(gaps) + 1) + "|",
+            "| paper (first 10, MOSEK, ≈1.5 h/pair) | "
+            + " | ".join(f"{v:g}" for v in PAPER_HOUSE_FIRST10)
+            + " |",
+            "| joint SDP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["acc"]) + " |",
+            "| + IPFP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["refined"]) + " |",
+            "| median s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["seconds"]) + " |",
+            "",
+        ]
+    parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
+    text = "\n".join(parts) + "\n"
+    args.out.write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

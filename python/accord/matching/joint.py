@@ -1,0 +1,763 @@
+"""Joint graph matching and two-way clustering by one SDP (Krahn, Bernard & Golyanik 2021).
+
+Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``n2``):
+
+1. ``K``: the Lawler affinity of their Delaunay graphs (edge affinity
+   ``exp(-(l1 - l2)² / sigma)``, no node affinity; 2-D through
+   :func:`~accord.matching.delaunay_affinity`, 3-D through scipy's Delaunay), padded with
+   dummy nodes to ``n = max(n1, n2)``; ``W1``, ``W2``: Euclidean distances (§2.1).
+2. KPSVD: ``K ≈ Σ_{c<k} A_c ⊗ B_c`` (:mod:`~accord.matching.kpsvd`, Eq. 8).
+3. HOPE embeddings of every ``B_c`` (G1) and ``A_c`` (G2) (:mod:`~accord.matching.hope`).
+4. One SDP: the point-registration relaxation of every embedding pair sharing ``X``
+   (:mod:`~accord.matching.pmsdp`, Eq. 10), the MAX-CUT relaxation of both graphs
+   (:mod:`~accord.matching.maxcut`, Eq. 11) and the coupling (Eqs. 6, 12-14).
+5. Rounding: ``X`` by linear assignment and interleaved Procrustes, the clusters by random
+   hyperplanes.
+
+The coupling
+------------
+Eq. 6 asks ``X_ij ≤ (y1_i y2_j + 1) / 2``: a matched pair lies in the same cluster.
+``coupling="joint"`` (default) relaxes it exactly as written: the two graphs' Gram
+matrices are the diagonal blocks of one ``[[1, yᵀ], [y, G]] ⪰ 0`` over the stacked
+``y = [y1; y2]``, ``diag(G) = 1``, and ``X_ij ≤ (1 + G[i, n + j]) / 2`` reads the cross
+block. Through ``z = (1 + y) / 2`` and ``L̄ = (11ᵀ + 1yᵀ + y1ᵀ + G) / 4`` this is the paper's
+``[[1, zᵀ], [z, L̄]] ⪰ 0`` (Eq. 14) with ``diag(L̄) = z`` (``z_i² = z_i``) and with ``L̄``'s
+diagonal blocks being the clustering's own lifts.
+
+``coupling="paper"`` is Eqs. 11-14 literally: separate clustering blocks per graph, a
+third block ``[[1, zᵀ], [z, L̄]] ⪰ 0`` with ``diag(L̄) = z`` tied, and ``X_ij ≤ L̄[i, n + j]``
+(the cross block). ``L̄ = zzᵀ`` makes ``L̄[i, n + j] = 1`` only when both nodes have
+``y = +1``, so Eq. 13 is *not* equivalent to Eq. 6: it allows matches inside the ``+1``
+cluster only. ``coupling="none"`` drops the coupling (the paper's "without clustering
+constraint" ablation): the matching and the two cuts are then separate SDPs.
+
+Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp.md``)
+---------------------------------------------------------------------------------------
+* The coupling uses the cross block ``(i, n + j)`` as Eq. 13 says, not ``(n + i, n + j)``,
+  and ties ``diag(L̄) = z``; without the tie ``L̄`` can grow on its diagonal and the
+  coupling never binds.
+* Every Kronecker term's embedding reaches the SDP. For a symmetric ``K`` (every undirected
+  affinity) the factors are symmetric, so HOPE's left and right embeddings coincide and only
+  one of them is registered (registering both counts the same term twice). The published
+  code passes ``U1, V1, U2, V2, U3, V3, U4`` for ``k = 7``: four terms, the first three
+  twice.
+* ``R`` is a full orthogonal matrix as in Eq. 10 (the published code declares it symmetric
+  and banded); ``band`` restores the banding as an option.
+* Each Maron block is split exactly into small blocks (see :mod:`~accord.matching.pmsdp`),
+  and the program is assembled in vectorised form and passed to Clarabel/SCS directly
+  (cvxpy's per-constraint compilation took longer than the solve); ``solver="mosek"``
+  goes through cvxpy.
+* The matching term is scaled by ``1 / Σ_c ‖P_c‖_F ‖Q_c‖_F`` and each cut by
+  ``1 / Σ_{u<v} W_uv``, so that both lie in ``[0, 1]`` and ``cluster_weight`` (default 1,
+  the published weight) means the same on every instance.
+* Rounding tries both interleavings (from ``X`` and from ``R``) and, in addition, the plain
+  assignment of ``X``, and keeps the one with the best Lawler objective ``vec(X)ᵀ K vec(X)``
+  (the problem being solved) rather than the lowest embedding residual. Clusters come from
+  random hyperplanes through the Gram matrix (``sign(y)`` is 0 by symmetry), choosing
+  the best cut among those that agree most with the rounded matching.
+"""
+
+from __future__ import annotations
+
+import numbers
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import MatchingInputError, SolverSettingError
+from ._conic import ConicProgram, ConicSolution
+from .affinity import Affinity, affinity, delaunay_affinity
+from .hope import Embedding, hope
+from .kpsvd import KronTerms, kpsvd
+from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
+from .pmsdp import Registration, add_registration, polar
+from .solve import linear_assignment
+
+__all__ = ["COUPLINGS", "JointResult", "ipfp_refine", "joint", "joint_match", "point_affinity"]
+
+COUPLINGS = ("joint", "paper", "none")
+"""Coupling variants of :func:`joint` (see the module docs)."""
+
+
+@dataclass(frozen=True, eq=False)
+class JointResult:
+    """A matching (and clustering) by :func:`joint` or :func:`joint_match`.
+
+    Attributes
+    ----------
+    assignment : numpy.ndarray of int64, shape (n1,)
+        Node of G2 matched to each node of G1, ``-1`` for a dummy.
+    clusters1, clusters2 : numpy.ndarray of int64 or None
+        0/1 cluster labels of the nodes of G1 and G2 (``None`` for :func:`joint_match`).
+    objective : float
+        ``vec(X)ᵀ K vec(X)`` of the assignment (the Lawler objective, Eq. 2).
+    seconds : float
+        Wall-clock time of the whole call (``K``, KPSVD, HOPE, SDP, rounding).
+    sdp_seconds : float
+        Time inside the SDP solver(s).
+    sdp_value : float
+        Optimum of the relaxation (in the normalised units described in the module docs).
+    status : str
+        The solver's status.
+    dims : tuple of int
+        Embedding dimension of each registered Kronecker term.
+    coupling_active : int
+        Coupling inequalities with a dual value above ``1e-6`` (0 without coupling): the
+        number of constraints that bind at the optimum.
+    X : numpy.ndarray, shape (n, n)
+        The relaxed ``X`` (with dummy rows/columns when ``n1 ≠ n2``).
+    stages : dict
+        Seconds per stage.
+    """
+
+    assignment: npt.NDArray[np.int64]
+    clusters1: npt.NDArray[np.int64] | None
+    clusters2: npt.NDArray[np.int64] | None
+    objective: float
+    seconds: float
+    sdp_seconds: float
+    sdp_value: float
+    status: str
+    dims: tuple[int, ...]
+    coupling_active: int
+    X: npt.NDArray[np.float64]
+    stages: dict[str, float] = field(default_factory=dict)
+
+
+def _points(P: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
+    a = np.asarray(P, dtype=np.float64) if not isinstance(P, np.ndarray) else P
+    if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number):
+        raise MatchingInputError(f"{what} must be numbers, got dtype {a.dtype}")
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] not in (2, 3) or a.shape[0] < 3:
+        raise MatchingInputError(
+            f"{what} must have shape (n, 2) or (n, 3) with n >= 3, got {a.shape}"
+        )
+    if not np.isfinite(a).all():
+        raise MatchingInputError(f"{what} holds NaN or inf")
+    return a
+
+
+def _delaunay3(P: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+    from scipy.spatial import Delaunay
+
+    # QJ joggles coplanar corners (prisms, pyramids), which plain Qhull rejects.
+    tri = Delaunay(P, qhull_options="QJ")
+    s = tri.simplices
+    pairs = np.concatenate([s[:, [a, b]] for a in range(4) for b in range(a + 1, 4)])
+    pairs = np.sort(pairs, axis=1)
+    out: npt.NDArray[np.int64] = np.unique(pairs, axis=0).astype(np.int64)
+    return out
+
+
+def point_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0) -> Affinity:
+    """The Delaunay affinity of two 2-D or 3-D point sets (the CMU setting in 2-D).
+
+    Edge weights are Euclidean lengths, edge affinity ``exp(-(l1 - l2)² / sigma)``, no node
+    affinity. 2-D sets use :func:`~accord.matching.delaunay_affinity`; 3-D sets the edges of
+    scipy's Delaunay tetrahedralisation.
+
+    Raises
+    ------
+    MatchingInputError
+        For point arrays of different dimension, or not ``(n, 2)``/``(n, 3)``.
+    """
+    a, b = _points(P1, "P1"), _points(P2, "P2")
+    if a.shape[1] != b.shape[1]:
+        raise MatchingInputError(f"P1 is {a.shape[1]}-D and P2 {b.shape[1]}-D")
+    if a.shape[1] == 2:
+        return delaunay_affinity(a, b, sigma=sigma)
+    if not (isinstance(sigma, numbers.Real) and np.isfinite(sigma) and sigma > 0):
+        raise SolverSettingError(f"sigma must be positive and finite, got {sigma!r}")
+    e1, e2 = _delaunay3(a), _delaunay3(b)
+    l1 = np.linalg.norm(a[e1[:, 0]] - a[e1[:, 1]], axis=1)
+    l2 = np.linalg.norm(b[e2[:, 0]] - b[e2[:, 1]], axis=1)
+    aff = np.exp(-((l1[:, None] - l2[None, :]) ** 2) / float(sigma))
+    return affinity((len(a), e1), (len(b), e2), edge_aff=aff)
+
+
+def _distances(P: npt.NDArray[np.float64], n: int) -> npt.NDArray[np.float64]:
+    W = np.zeros((n, n))
+    m = len(P)
+    W[:m, :m] = np.linalg.norm(P[:, None, :] - P[None, :, :], axis=2)
+    return W
+
+
+@dataclass(frozen=True)
+class _Settings:
+    k: int
+    threshold: float
+    max_dim: int | None
+    dims: tuple[int, ...] | None
+    band: int | None
+    split: bool | None
+    solver: str
+    eps: float | None
+    coupling: str
+    cluster_weight: float
+    tries: int
+    seed: int
+
+
+def _check(
+    k: object,
+    threshold: object,
+    max_dim: object,
+    band: object,
+    solver: object,
+    coupling: object,
+    cluster_weight: object,
+    tries: object,
+) -> None:
+    def positive_int(v: object, what: str, allow_none: bool = False, zero: bool = False) -> None:
+        if allow_none and v is None:
+            return
+        lo = 0 if zero else 1
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or int(v) < lo:
+            raise SolverSettingError(f"{what} must be an integer >= {lo}, got {v!r}")
+
+    positive_int(k, "k")
+    positive_int(max_dim, "max_dim", allow_none=True)
+    positive_int(band, "band", allow_none=True, zero=True)
+    positive_int(tries, "tries")
+    if isinstance(threshold, bool) or not isinstance(threshold, numbers.Real):
+        raise SolverSettingError(f"threshold must be a number, got {threshold!r}")
+    if not 0 < float(threshold) <= 1:
+        raise SolverSettingError(f"threshold must be in (0, 1], got {threshold}")
+    if not isinstance(solver, str):
+        raise SolverSettingError(f"solver must be a name, got {type(solver).__name__}")
+    if coupling not in COUPLINGS:
+        raise SolverSettingError(f"coupling must be one of {COUPLINGS}, got {coupling!r}")
+    if (
+        isinstance(cluster_weight, bool)
+        or not isinstance(cluster_weight, numbers.Real)
+        or not np.isfinite(float(cluster_weight))
+        or float(cluster_weight) < 0
+    ):
+        raise SolverSettingError(f"cluster_weight must be >= 0, got {cluster_weight!r}")
+
+
+def _embeddings(
+    terms: KronTerms, s: _Settings
+) -> list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]]:
+    """The ``(P_c, Q_c)`` point pairs (G1, G2), one per registered embedding."""
+    out = []
+    n = terms.B.shape[1]
+    for c in range(terms.k):
+        if s.dims is not None:
+            d = min(s.dims[c] if c < len(s.dims) else s.dims[-1], n)
+            e1, e2 = hope(terms.B[c], dim=d), hope(terms.A[c], dim=d)
+        else:
+            e1, e2 = (
+                hope(terms.B[c], threshold=s.threshold),
+                hope(terms.A[c], threshold=s.threshold),
+            )
+            d = max(e1.dim, e2.dim)  # the published rule: unify to the larger rank
+            if s.max_dim is not None:
+                d = min(d, s.max_dim)
+            e1, e2 = hope(terms.B[c], dim=d), hope(terms.A[c], dim=d)
+        out.append((e1.left, e2.left))
+        if not (_sym(e1) and _sym(e2)):
+            out.append((e1.right, e2.right))
+    return out
+
+
+def _sym(e: Embedding) -> bool:
+    return e.symmetric
+
+
+def _interleave(
+    emb: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+    start: npt.NDArray[np.int64] | None,
+    rotations: list[npt.NDArray[np.float64]] | None,
+    iters: int = 50,
+) -> npt.NDArray[np.int64]:
+    """Alternate Procrustes for every ``R_c`` and an assignment for ``X`` to a fixed point."""
+    perm = start
+    Rs = rotations
+    for _ in range(iters):
+        if perm is not None:
+            Rs = [polar(Q[:, perm] @ P.T) for P, Q in emb]
+        assert Rs is not None
+        score = sum((R @ P).T @ Q for (P, Q), R in zip(emb, Rs))
+        new = linear_assignment(np.asarray(score), maximize=True)
+        if perm is not None and np.array_equal(new, perm):
+            break
+        perm = new
+    assert perm is not None
+    return perm
+
+
+def _build_matching(
+    prog: ConicProgram,
+    n: int,
+    emb: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+    band: int | None,
+    split: bool | None,
+) -> tuple[npt.NDArray[np.int64], list[Registration]]:
+    xv = prog.variables(n * n).reshape(n, n)
+    rows = np.arange(n)
+    prog.equal(n, np.repeat(rows, n), xv.ravel(), 1.0, 1.0)  # rows sum to 1
+    prog.equal(n, np.tile(rows, n), xv.ravel(), 1.0, 1.0)  # columns sum to 1
+    prog.less(n * n, np.arange(n * n), xv.ravel(), -1.0, 0.0)  # X >= 0
+    scale = sum(float(np.linalg.norm(P) * np.linalg.norm(Q)) for P, Q in emb) or 1.0
+    regs = [add_registration(prog, xv, P, Q, 1.0 / scale, band, split) for P, Q in emb]
+    return xv, regs
+
+
+def ipfp_refine(
+    K: Affinity, start: npt.NDArray[np.int64], iters: int = 50
+) -> npt.NDArray[np.int64]:
+    """IPFP (Leordeanu et al. 2009) on the Lawler objective from a permutation ``start``.
+
+    Never returns a permutation with a lower ``vec(X)ᵀ K vec(X)`` than ``start``.
+    """
+    n1, n2 = K.n1, K.n2
+
+    def vec(perm: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
+        X = np.zeros((n1, n2))
+        ok = perm >= 0
+        X[np.flatnonzero(ok), perm[ok]] = 1.0
+        return X.reshape(-1, order="F")
+
+    best, best_obj = start, K.objective(start)
+    x = vec(start)
+    for _ in range(iters):
+        Kx = K.matvec(x)
+        b_perm = linear_assignment(Kx.reshape(n1, n2, order="F"), maximize=True)
+        b = vec(b_perm)
+        obj = K.objective(b_perm)
+        if obj > best_obj:
+            best, best_obj = b_perm, obj
+        step = b - x
+        C = float(Kx @ step)
+        D = float(step @ K.matvec(step))
+        if np.allclose(step, 0) or C <= 1e-12 * max(1.0, abs(best_obj)):
+            break
+        x = b if D >= 0 else x + min(-C / D, 1.0) * step
+    return np.asarray(best, dtype=np.int64)
+
+
+def _round_matching(
+    K: Affinity,
+    n: int,
+    Xr: npt.NDArray[np.float64],
+    x: npt.NDArray[np.float64],
+    regs: list[Registration],
+    emb: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+) -> npt.NDArray[np.int64]:
+    plain = linear_assignment(Xr, maximize=True)
+    Rs = []
+    for reg in regs:
+        r = np.zeros(reg.d * reg.d)
+        r[reg.kept] = x[reg.r]
+        Rs.append(polar(r.reshape(reg.d, reg.d, order="F")))
+    cands = [plain, _interleave(emb, plain, None), _interleave(emb, None, Rs)]
+    objs = [K.objective(c) for c in cands]
+    return cands[int(np.argmax(objs))]
+
+
+def _prepare(
+    P1: npt.ArrayLike, P2: npt.ArrayLike, K: Affinity | None, sigma: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], Affinity, int]:
+    a, b = _points(P1, "P1"), _points(P2, "P2")
+    if K is None:
+        K = point_affinity(a, b, sigma)
+    elif not isinstance(K, Affinity):
+        raise MatchingInputError(f"K must be an accord.matching.Affinity, got {type(K).__name__}")
+    if (K.n1, K.n2) != (len(a), len(b)):
+        raise MatchingInputError(f"K is for {K.n1} x {K.n2} nodes, the points {len(a)} x {len(b)}")
+    return a, b, K, max(len(a), len(b))
+
+
+def _solve(prog: ConicProgram, s: _Settings) -> ConicSolution:
+    sol = prog.solve(s.solver, eps=s.eps)
+    if not np.all(np.isfinite(sol.x)):
+        raise SolverSettingError(f"{s.solver} returned no solution (status {sol.status})")
+    return sol
+
+
+def _settings(
+    k: int,
+    threshold: float,
+    max_dim: int | None,
+    dims: tuple[int, ...] | None,
+    band: int | None,
+    split: bool | None,
+    solver: str,
+    eps: float | None,
+    coupling: str,
+    cluster_weight: float,
+    tries: int,
+    seed: int,
+) -> _Settings:
+    _check(k, threshold, max_dim, band, solver, coupling, cluster_weight, tries)
+    if dims is not None:
+        dims = tuple(int(d) for d in dims)
+        if not dims or min(dims) < 1:
+            raise SolverSettingError(f"dims must be positive integers, got {dims!r}")
+    return _Settings(
+        int(k),
+        float(threshold),
+        max_dim,
+        dims,
+        band,
+        None if split is None else bool(split),
+        solver.lower(),
+        eps,
+        str(coupling),
+        float(cluster_weight),
+        int(tries),
+        int(seed),
+    )
+
+
+def _assignment(perm: npt.NDArray[np.int64], n1: int, n2: int) -> npt.NDArray[np.int64]:
+    out: npt.NDArray[np.int64] = np.asarray(perm[:n1], dtype=np.int64).copy()
+    out[out >= n2] = -1
+    out.setflags(write=False)
+    return out
+
+
+def joint_match(
+    P1: npt.ArrayLike,
+    P2: npt.ArrayLike,
+    *,
+    K: Affinity | None = None,
+    sigma: float = 2500.0,
+    k: int = 7,
+    threshold: float = 0.93,
+    max_dim: int | None = 2,
+    dims: tuple[int, ...] | None = None,
+    band: int | None = None,
+    split: bool | None = None,
+    solver: str = "clarabel",
+    eps: float | None = None,
+    refine: bool = False,
+) -> JointResult:
+    """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
+
+    The parameters are those of :func:`joint` without the clustering ones.
+
+    Example
+    -------
+    >>> import numpy as np, accord.matching as M
+    >>> rng = np.random.default_rng(1)
+    >>> P = rng.uniform(0, 300, (8, 2)); perm = rng.permutation(8)
+    >>> r = M.joint_match(P, P[perm], k=2)
+    >>> M.accuracy(r.assignment, np.argsort(perm))
+    1.0
+    """
+    t0 = time.perf_counter()
+    s = _settings(k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0)
+    a, b, K, n = _prepare(P1, P2, K, sigma)
+    Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
+    stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
+    t = time.perf_counter()
+    terms = kpsvd(Kp, k=s.k)
+    emb = _embeddings(terms, s)
+    stages["kpsvd+hope"] = time.perf_counter() - t
+    t = time.perf_counter()
+    prog = ConicProgram()
+    xv, regs = _build_matching(prog, n, emb, s.band, s.split)
+    stages["build"] = time.perf_counter() - t
+    sol = _solve(prog, s)
+    stages["sdp"] = sol.seconds
+    t = time.perf_counter()
+    Xr = sol.x[xv]
+    perm = _round_matching(Kp, n, Xr, sol.x, regs, emb)
+    if refine:
+        perm = ipfp_refine(Kp, perm)
+    stages["rounding"] = time.perf_counter() - t
+    assignment = _assignment(perm, len(a), len(b))
+    return JointResult(
+        assignment=assignment,
+        clusters1=None,
+        clusters2=None,
+        objective=K.objective(assignment),
+        seconds=time.perf_counter() - t0,
+        sdp_seconds=sol.seconds,
+        sdp_value=-sol.objective,
+        status=sol.status,
+        dims=tuple(P.shape[0] for P, _ in emb),
+        coupling_active=0,
+        X=Xr,
+        stages=stages,
+    )
+
+
+def joint(
+    P1: npt.ArrayLike,
+    P2: npt.ArrayLike,
+    *,
+    K: Affinity | None = None,
+    W1: npt.ArrayLike | None = None,
+    W2: npt.ArrayLike | None = None,
+    sigma: float = 2500.0,
+    k: int = 7,
+    threshold: float = 0.93,
+    max_dim: int | None = 2,
+    dims: tuple[int, ...] | None = None,
+    band: int | None = None,
+    split: bool | None = None,
+    coupling: str = "joint",
+    cluster_weight: float = 1.0,
+    solver: str = "clarabel",
+    eps: float | None = None,
+    refine: bool = False,
+    tries: int = 200,
+    seed: int = 0,
+) -> JointResult:
+    """Match two point sets' Delaunay graphs and split each in two clusters, jointly.
+
+    Parameters
+    ----------
+    P1, P2 : array_like, shape (n1, 2|3) and (n2, 2|3)
+        Node coordinates; they give the graphs (Delaunay) and the clustering weights.
+    K : Affinity, optional
+        A ready-made affinity for the two graphs (default: :func:`point_affinity`).
+    W1, W2 : array_like, optional
+        Intra-graph weights for the cut (default: Euclidean distances, §2.1).
+    sigma : float, default 2500.0
+        Edge-affinity scale s² (pixels² for CMU).
+    k : int, default 7
+        Kronecker terms kept (002_…txt: 7 for CMU and 28 nodes, 6 for 11 nodes).
+    threshold : float, default 0.93
+        HOPE energy threshold that picks each term's dimension (then unified over the two
+        graphs, at least 2).
+    max_dim : int or None, default 2
+        Cap on that dimension (the lift grows as ``d⁴``; ``None``: no cap).
+    dims : tuple of int, optional
+        Fixed dimension per term instead (the last one repeats).
+    band : int, optional
+        Keep only entries ``|row - col| <= band`` of each ``R`` (the published code's Rtol).
+    split : bool, optional
+        Split each Maron block into per-pair blocks (exact; default: when it gives the
+        solver fewer dense entries, see :func:`~accord.matching.pmsdp.split_pays`).
+    coupling : {"joint", "paper", "none"}, default "joint"
+        See the module docs.
+    cluster_weight : float, default 1.0
+        Weight of the (normalised) cuts against the (normalised) matching term.
+    solver : str, default "clarabel"
+        ``"clarabel"``, ``"scs"`` (both called directly), ``"mosek"`` or ``"cvxpy:NAME"``.
+    eps : float, optional
+        Solver tolerance (default: the solver's).
+    refine : bool, default False
+        Polish the rounded matching by IPFP on the Lawler objective (:func:`ipfp_refine`;
+        not part of the paper's method, never lowers the objective).
+    tries : int, default 200
+        Random hyperplanes for the cluster rounding.
+    seed : int, default 0
+        Seed of the hyperplanes.
+
+    Returns
+    -------
+    JointResult
+
+    Raises
+    ------
+    MatchingInputError
+        For bad point arrays, a ``K`` or ``W`` of the wrong size.
+    SolverSettingError
+        For a setting out of range, an unknown or missing solver, or a solver failure.
+
+    Example
+    -------
+    >>> import numpy as np, accord.matching as M
+    >>> rng = np.random.default_rng(0)
+    >>> P = np.vstack([rng.uniform(0, 100, (5, 2)), rng.uniform(400, 500, (5, 2))])
+    >>> perm = rng.permutation(10)
+    >>> r = M.joint(P, P[perm], k=2)
+    >>> M.accuracy(r.assignment, np.argsort(perm))
+    1.0
+    >>> M.fscore(r.clusters1, [0] * 5 + [1] * 5)
+    1.0
+    """
+    t0 = time.perf_counter()
+    s = _settings(
+        k,
+        threshold,
+        max_dim,
+        dims,
+        band,
+        split,
+        solver,
+        eps,
+        coupling,
+        cluster_weight,
+        tries,
+        seed,
+    )
+    a, b, K, n = _prepare(P1, P2, K, sigma)
+    n1, n2 = len(a), len(b)
+    w1 = _distances(a, n) if W1 is None else _pad(weights(W1, "W1"), n1, n, "W1")
+    w2 = _distances(b, n) if W2 is None else _pad(weights(W2, "W2"), n2, n, "W2")
+    Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
+    stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
+    t = time.perf_counter()
+    terms = kpsvd(Kp, k=s.k)
+    emb = _embeddings(terms, s)
+    stages["kpsvd+hope"] = time.perf_counter() - t
+
+    t = time.perf_counter()
+    prog = ConicProgram()
+    xv, regs = _build_matching(prog, n, emb, s.band, s.split)
+    w = s.cluster_weight
+    norm1, norm2 = max(w1.sum() / 2.0, 1e-300), max(w2.sum() / 2.0, 1e-300)
+    coupling_rows = np.zeros(0, dtype=np.int64)
+    grams: list[npt.NDArray[np.int64]] = []
+    separate: list[ConicProgram] = []
+    if s.coupling == "joint":
+        _, G = add_gram(prog, 2 * n)
+        const = cut_objective(prog, G[:n, :n], w1, w / norm1)
+        const += cut_objective(prog, G[n:, n:], w2, w / norm2)
+        # X_ij - G[i, n + j] / 2 <= 1/2
+        rows = np.arange(n * n)
+        coupling_rows = prog.less(
+            n * n,
+            np.concatenate([rows, rows]),
+            np.concatenate([xv.ravel(), G[:n, n:].ravel()]),
+            np.concatenate([np.ones(n * n), -0.5 * np.ones(n * n)]),
+            0.5,
+        )
+        grams = [G[:n, :n], G[n:, n:]]
+        G_all = [G]
+    elif s.coupling == "paper":
+        y1, G1 = add_gram(prog, n)
+        y2, G2 = add_gram(prog, n)
+        const = cut_objective(prog, G1, w1, w / norm1) + cut_objective(prog, G2, w2, w / norm2)
+        coupling_rows = _paper_coupling(prog, xv, np.concatenate([y1, y2]), n)
+        grams = [G1, G2]
+        G_all = [G1, G2]
+    else:
+        const = 0.0
+        for W_, norm in ((w1, norm1), (w2, norm2)):
+            sub = ConicProgram()
+            _, Gs = add_gram(sub, n)
+            const += cut_objective(sub, Gs, W_, w / norm)
+            separate.append(sub)
+            grams.append(Gs)
+        G_all = []
+    stages["build"] = time.perf_counter() - t
+
+    sol = _solve(prog, s)
+    sdp_seconds = sol.seconds
+    value = const - sol.objective
+    xs = [sol.x, sol.x]
+    if separate:
+        xs = []
+        for sub in separate:
+            # the cuts alone: SCS is 100x faster than Clarabel on MAX-CUT at n = 100
+            ssol = sub.solve("scs" if s.solver == "clarabel" else s.solver)
+            sdp_seconds += ssol.seconds
+            value -= ssol.objective
+            xs.append(ssol.x)
+    stages["sdp"] = sdp_seconds
+
+    t = time.perf_counter()
+    Xr = sol.x[xv]
+    perm = _round_matching(Kp, n, Xr, sol.x, regs, emb)
+    if refine:
+        perm = ipfp_refine(Kp, perm)
+    rng = np.random.default_rng(s.seed)
+    if G_all and s.coupling == "joint":
+        labels = hyperplane_labels(gram(sol.x, G_all[0]), s.tries, rng)
+        l1, l2 = labels[:, :n], labels[:, n:]
+    else:
+        l1 = hyperplane_labels(gram(xs[0], grams[0]), s.tries, rng)
+        l2 = hyperplane_labels(gram(xs[1], grams[1]), s.tries, rng)
+        if s.coupling == "none":
+            l1, l2 = l1[[_best_cut(w1, l1)]], l2[[_best_cut(w2, l2)]]
+    c1, c2 = _pick_clusters(w1, w2, l1, l2, perm, n1, n2)
+    stages["rounding"] = time.perf_counter() - t
+    active = 0
+    if len(coupling_rows):
+        active = int(np.count_nonzero(np.abs(sol.duals[coupling_rows]) > 1e-6))
+    assignment = _assignment(perm, n1, n2)
+    c1.setflags(write=False)
+    c2.setflags(write=False)
+    return JointResult(
+        assignment=assignment,
+        clusters1=c1,
+        clusters2=c2,
+        objective=K.objective(assignment),
+        seconds=time.perf_counter() - t0,
+        sdp_seconds=sdp_seconds,
+        sdp_value=float(value),
+        status=sol.status,
+        dims=tuple(P.shape[0] for P, _ in emb),
+        coupling_active=active,
+        X=Xr,
+        stages=stages,
+    )
+
+
+def _pad(W: npt.NDArray[np.float64], m: int, n: int, what: str) -> npt.NDArray[np.float64]:
+    if W.shape != (m, m):
+        raise MatchingInputError(f"{what} must be {m} x {m}, got {W.shape}")
+    out = np.zeros((n, n))
+    out[:m, :m] = W
+    return out
+
+
+def _paper_coupling(
+    prog: ConicProgram, xv: npt.NDArray[np.int64], y: npt.NDArray[np.int64], n: int
+) -> npt.NDArray[np.int64]:
+    """Eqs. 12-14: ``[[1, zᵀ], [z, L̄]] ⪰ 0``, ``z = (1 + y)/2 = diag(L̄)``, ``X_ij ≤ L̄[i, n+j]``."""
+    m = 2 * n
+    p, q = np.tril_indices(m, -1)
+    lv = prog.variables(len(p))
+    L = np.full((m, m), -1, dtype=np.int64)
+    L[p, q] = lv
+    L[q, p] = lv
+    blk = prog.psd([m + 1])[0]
+    idx = np.arange(m)
+    prog.psd_const(blk, 0, 0, 1.0)
+    # z_u = (1 + y_u) / 2 in the border and on the diagonal (the tie diag(L̄) = z)
+    for col in (0, idx + 1):
+        prog.psd_const(blk, idx + 1, col, 0.5)
+        prog.psd_entry(blk, idx + 1, col, y, 0.5)
+    prog.psd_entry(blk, p + 1, q + 1, lv)
+    rows = np.arange(n * n)
+    return prog.less(
+        n * n,
+        np.concatenate([rows, rows]),
+        np.concatenate([xv.ravel(), L[n:, :n].T.ravel()]),
+        np.concatenate([np.ones(n * n), -np.ones(n * n)]),
+        0.0,
+    )
+
+
+def _best_cut(W: npt.NDArray[np.float64], labels: npt.NDArray[np.int64]) -> int:
+    return int(np.argmax([cut_value(W, lab) for lab in labels]))
+
+
+def _pick_clusters(
+    w1: npt.NDArray[np.float64],
+    w2: npt.NDArray[np.float64],
+    l1: npt.NDArray[np.int64],
+    l2: npt.NDArray[np.int64],
+    perm: npt.NDArray[np.int64],
+    n1: int,
+    n2: int,
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """The candidate pair that best agrees with the matching, then has the largest cut."""
+    real = np.flatnonzero((np.arange(len(perm)) < n1) & (perm < n2))
+    best: tuple[float, float] | None = None
+    pick = (l1[0], l2[0])
+    pairs: list[tuple[Any, Any]] = (
+        list(zip(l1, l2)) if len(l1) == len(l2) else [(a, b) for a in l1 for b in l2]
+    )
+    for a, b in pairs:
+        agree = np.mean(a[real] == b[perm[real]]) if len(real) else 1.0
+        agree = max(agree, 1.0 - agree)  # labels are defined up to a swap
+        key = (float(agree), cut_value(w1, a) + cut_value(w2, b))
+        if best is None or key > best:
+            best, pick = key, (a, b)
+    return (
+        np.asarray(pick[0][:n1], dtype=np.int64).copy(),
+        np.asarray(pick[1][:n2], dtype=np.int64).copy(),
+    )
