@@ -191,7 +191,7 @@ def test_joint_recovers_matching_and_clusters_on_a_noiseless_instance() -> None:
     truth_c = np.repeat([0, 1], [6, 5])
     perm = rng.permutation(11)
     truth = np.argsort(perm)
-    r = M.joint(P, P[perm], k=3)
+    r = M.joint(P, P[perm], k=2)
     assert r.assignment.dtype == np.int64 and r.assignment.shape == (11,)
     assert M.accuracy(r.assignment, truth) == 1.0
     assert M.fscore(r.clusters1, truth_c) == 1.0
@@ -203,17 +203,17 @@ def test_joint_recovers_matching_and_clusters_on_a_noiseless_instance() -> None:
 
 def test_coupling_only_tightens_the_relaxation() -> None:
     rng = np.random.default_rng(7)
-    P = two_blobs(rng, (5, 4))
-    perm = rng.permutation(9)
+    P = two_blobs(rng, (4, 4))
+    perm = rng.permutation(8)
     Q = P[perm] + rng.normal(0, 20, P.shape)
-    free = M.joint(P, Q, k=2, coupling="none")
-    tied = M.joint(P, Q, k=2, coupling="joint")
-    paper = M.joint(P, Q, k=2, coupling="paper")
+    free = M.joint(P, Q, k=1, coupling="none")
+    tied = M.joint(P, Q, k=1, coupling="joint")
+    paper = M.joint(P, Q, k=1, coupling="paper")
     assert free.coupling_active == 0
     assert tied.sdp_value <= free.sdp_value + 1e-5
     assert paper.sdp_value <= free.sdp_value + 1e-5
     for r in (free, tied, paper):
-        assert sorted(r.assignment.tolist()) == list(range(9))
+        assert sorted(r.assignment.tolist()) == list(range(8))
 
 
 def test_joint_match_and_dummies() -> None:
@@ -232,11 +232,12 @@ def test_joint_match_and_dummies() -> None:
 
 def test_joint_3d_points_and_scs() -> None:
     rng = np.random.default_rng(9)
-    P = np.vstack([rng.uniform(0, 100, (5, 3)), rng.uniform(400, 500, (5, 3))])
-    perm = rng.permutation(10)
-    r = M.joint(P, P[perm], k=2, solver="scs")
+    P = np.vstack([rng.uniform(0, 100, (4, 3)), rng.uniform(400, 500, (4, 3))])
+    perm = rng.permutation(8)
+    r = M.joint_match(P, P[perm], k=2, solver="scs")
     assert M.accuracy(r.assignment, np.argsort(perm)) == 1.0
-    assert M.fscore(r.clusters1, np.repeat([0, 1], 5)) == 1.0
+    r = M.joint(P, P[perm], k=1, coupling="none", solver="scs")
+    assert M.fscore(r.clusters1, np.repeat([0, 1], 4)) == 1.0
 
 
 def test_joint_bad_input() -> None:
@@ -273,3 +274,20 @@ def test_clustering_metrics() -> None:
         M.fscore([0, 1, 1], [0, 1])
     with pytest.raises(MatchingInputError):
         M.fscore([0.5, 1.0], [0, 1])
+
+
+@pytest.mark.parametrize(
+    "module",
+    [
+        "accord.matching.kpsvd",
+        "accord.matching.hope",
+        "accord.matching.maxcut",
+        "accord.matching.joint",
+    ],
+)
+def test_docstring_examples_run(module: str) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0

@@ -179,15 +179,18 @@ def synthetic_sweep(
     methods = _methods(k)
     out: dict[str, Any] = {"nodes": nodes + outliers, "sigmas": sigmas, "k": k, "methods": {}}
     for name in methods:
-        out["methods"][name] = {"m": [], "c": [], "mc": [], "seconds": [], "active": []}
+        out["methods"][name] = {"m": [], "c": [], "mc": [], "seconds": [], "cpu": [], "active": []}
     for sigma in sigmas:
         acc: dict[str, dict[str, list[float]]] = {
-            name: {"m": [], "c": [], "mc": [], "seconds": [], "active": []} for name in methods
+            name: {"m": [], "c": [], "mc": [], "seconds": [], "cpu": [], "active": []}
+            for name in methods
         }
         for seed in range(seeds):
             inst = synthetic_instance(nodes, sigma, seed, outliers)
             for name, fn in methods.items():
+                c0 = time.process_time()
                 r = fn(inst, seed)
+                cpu = time.process_time() - c0
                 m = M.accuracy(r["assignment"], inst["truth"])
                 f1, f2 = M.fscore(r["c1"], inst["c1"]), M.fscore(r["c2"], inst["c2"])
                 a = acc[name]
@@ -195,6 +198,7 @@ def synthetic_sweep(
                 a["c"].append(float(np.sqrt(f1 * f2)))
                 a["mc"].append(float(np.cbrt(m * f1 * f2)))
                 a["seconds"].append(r["seconds"])
+                a["cpu"].append(cpu)
                 a["active"].append(float(r.get("active", 0)))
         for name in methods:
             for key, vals in acc[name].items():
@@ -208,14 +212,23 @@ def cmu_rows(
 ) -> dict[str, Any]:
     """:func:`accord.matching.joint_match` on the first ``pairs`` pairs of every gap."""
     rng = np.random.default_rng(seed)
-    res: dict[str, Any] = {"gaps": gaps, "pairs": pairs, "acc": [], "refined": [], "seconds": []}
+    res: dict[str, Any] = {
+        "gaps": gaps,
+        "pairs": pairs,
+        "acc": [],
+        "refined": [],
+        "seconds": [],
+        "cpu": [],
+    }
     for gap in gaps:
-        acc, ref, secs = [], [], []
+        acc, ref, secs, cpus = [], [], [], []
         for i in range(min(pairs, len(frames) - gap)):
             perm = rng.permutation(frames.shape[1])
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
+            c0 = time.process_time()
             r = M.joint_match(frames[i], frames[i + gap][perm], K=K, **kw)
+            cpus.append(time.process_time() - c0)
             acc.append(M.accuracy(r.assignment, truth))
             # the IPFP polish of the same rounded matching (refine=True), without re-solving
             from accord.matching.joint import ipfp_refine
@@ -225,6 +238,7 @@ def cmu_rows(
         res["acc"].append(float(np.mean(acc)))
         res["refined"].append(float(np.mean(ref)))
         res["seconds"].append(float(np.median(secs)))
+        res["cpu"].append(float(np.median(cpus)))
         print(f"  CMU gap {gap}: m-acc {res['acc'][-1]:.3f}", file=sys.stderr, flush=True)
     return res
 
@@ -295,13 +309,17 @@ def _plot(res: dict[str, Any], path: Path, title: str) -> bool:
 def _sweep_table(res: dict[str, Any]) -> str:
     sig = res["sigmas"]
     lines = [
-        "| method | metric | " + " | ".join(f"sigma={v:g}" for v in sig) + " | median s |",
-        "|---|---" + "|---" * len(sig) + "|---|",
+        "| method | metric | "
+        + " | ".join(f"sigma={v:g}" for v in sig)
+        + " | median wall s | median CPU s |",
+        "|---|---" + "|---" * len(sig) + "|---|---|",
     ]
     for name, d in res["methods"].items():
         for key, label in (("m", "m-acc"), ("c", "c-acc"), ("mc", "m&c-acc")):
             cells = " | ".join(f"{v:.3f}" for v in d[key])
-            sec = f"{np.median(d['seconds']):.2f}" if key == "m" else ""
+            sec = (
+                f"{np.median(d['seconds']):.2f} | {np.median(d['cpu']):.2f}" if key == "m" else " |"
+            )
             lines.append(f"| {name} | {label} | {cells} | {sec} |")
     return "\n".join(lines)
 
@@ -313,12 +331,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="few seeds, noise levels and pairs")
     p.add_argument("--seeds", type=int, default=None)
     p.add_argument("--pairs", type=int, default=None, help="CMU pairs per gap (3DV: 10)")
+    p.add_argument("--sigmas", default=None, help="comma-separated noise levels")
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
     seeds = args.seeds or (1 if quick else 3)
     pairs = args.pairs or (1 if quick else 10)
     sigmas = [0.0, 4.0, 8.0] if quick else [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+    if args.sigmas:
+        sigmas = [float(v) for v in args.sigmas.split(",")]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     try:
@@ -331,7 +352,8 @@ def main(argv: list[str] | None = None) -> int:
         "",
         f"Command: `python -m accord.bench.joint{' --quick' if quick else ''}"
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"
-        f"{f' --pairs {args.pairs}' if args.pairs else ''}`; "
+        f"{f' --pairs {args.pairs}' if args.pairs else ''}"
+        f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
         "per pair unless marked CPU.",
@@ -347,6 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     parts += [f"| {a} | {b} | {c:.2f} | {d:.2f} | {e:.3f} |" for a, b, c, d, e in rows]
     parts.append("")
+    args.out.write_text("\n".join(parts) + "\n")
 
     sweeps = [
         ("fig6-11", 11, 0, 6, "Fig. 6 (left): 11 nodes, Gaussian noise"),
@@ -372,6 +395,7 @@ def main(argv: list[str] | None = None) -> int:
         ]
         if plotted:
             parts += [f"![{title}]({png.name})", ""]
+        args.out.write_text("\n".join(parts) + "\n")  # partial results survive a stop
 
     if frames is not None:
         gaps = list(range(0, 91, 10))
@@ -390,7 +414,8 @@ def main(argv: list[str] | None = None) -> int:
             + " |",
             "| joint SDP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["acc"]) + " |",
             "| + IPFP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["refined"]) + " |",
-            "| median s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["seconds"]) + " |",
+            "| median wall s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["seconds"]) + " |",
+            "| median CPU s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["cpu"]) + " |",
             "",
         ]
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")

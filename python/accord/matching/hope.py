@@ -65,7 +65,7 @@ def hope_rank(singular_values: npt.ArrayLike, threshold: float) -> int:
     Example
     -------
     >>> from accord.matching.hope import hope_rank
-    >>> hope_rank([4.0, 3.0, 2.0, 1.0], 0.7)
+    >>> hope_rank([4.0, 3.0, 2.0, 1.0], 0.75)
     3
     """
     s = np.asarray(singular_values, dtype=np.float64)

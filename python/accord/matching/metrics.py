@@ -108,7 +108,7 @@ def cluster_accuracy(
     -------
     >>> import accord.matching as M
     >>> M.cluster_accuracy([0, 0, 1, 1], [0, 0, 1, 1], [0, 0, 0, 1], [0, 0, 1, 1])
-    0.7071067811865476
+    0.6324555320336759
     """
     return float(np.sqrt(fscore(labels1, truth1) * fscore(labels2, truth2)))
 
