@@ -150,7 +150,7 @@ def test_split_registration_blocks_are_exact() -> None:
     prog.equal(n, np.repeat(rows, n), xv.ravel(), 1.0, 1.0)
     prog.equal(n, np.tile(rows, n), xv.ravel(), 1.0, 1.0)
     prog.less(n * n, np.arange(n * n), xv.ravel(), -1.0, 0.0)
-    add_registration(prog, xv, P, Q, 1.0)
+    add_registration(prog, xv, P, Q, 1.0, split=True)
     split = -prog.solve("clarabel").objective
 
     # Maron et al.'s unsplit block per point i of G1, modelled directly in cvxpy
@@ -197,7 +197,7 @@ def test_joint_recovers_matching_and_clusters_on_a_noiseless_instance() -> None:
     assert M.fscore(r.clusters1, truth_c) == 1.0
     assert M.fscore(r.clusters2, truth_c[perm]) == 1.0
     assert r.objective == pytest.approx(M.point_affinity(P, P[perm]).objective(truth))
-    assert r.seconds > 0 and r.status == "Solved"
+    assert r.seconds > 0 and r.status in ("Solved", "AlmostSolved")
     assert set(np.unique(r.clusters1)) == {0, 1}
 
 

@@ -43,7 +43,8 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   twice.
 * ``R`` is a full orthogonal matrix as in Eq. 10 (the published code declares it symmetric
   and banded); ``band`` restores the banding as an option.
-* Each Maron block is split exactly into small blocks (see :mod:`~accord.matching.pmsdp`),
+* Each Maron block is split exactly into small blocks for larger graphs (see
+  :mod:`~accord.matching.pmsdp`),
   and the program is assembled in vectorised form and passed to Clarabel/SCS directly
   (cvxpy's per-constraint compilation took longer than the solve); ``solver="mosek"``
   goes through cvxpy.
@@ -535,8 +536,8 @@ def joint(
     band : int, optional
         Keep only entries ``|row - col| <= band`` of each ``R`` (the published code's Rtol).
     split : bool, optional
-        Split each Maron block into per-pair blocks (exact; default: when it gives the
-        solver fewer dense entries, see :func:`~accord.matching.pmsdp.split_pays`).
+        Split each Maron block into per-pair blocks (exact; default: where measured faster,
+        see :func:`~accord.matching.pmsdp.split_pays`).
     coupling : {"joint", "paper", "none"}, default "joint"
         See the module docs.
     cluster_weight : float, default 1.0

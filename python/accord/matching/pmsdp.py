@@ -20,7 +20,8 @@ inequality is, again exactly, ``[[X_ij, Y_ijᵀ], [Y_ij, T_ij]] ⪰ 0`` and ``B 
 So each big block becomes ``n`` blocks of side ``1 + d²`` and one of side ``d²``: for CMU
 House (``n = 30``, ``d = 2``) a solver's dense cone blocks shrink from
 ``30 · 630²`` to ``900 · 15² + 30 · 10²`` scalars per embedding, with the same optimum
-(checked against the unsplit block in ``tests/test_joint.py``). ``[[1, rᵀ], [r, B]] ⪰ 0``
+(checked against the unsplit block in ``tests/test_joint.py``); it pays for large ``n``
+only (:func:`split_pays`). ``[[1, rᵀ], [r, B]] ⪰ 0``
 follows (Cauchy-Schwarz) and is not added.
 
 ``band`` keeps only the entries of ``R`` with ``|row - col| <= band`` (the published code's
@@ -114,17 +115,14 @@ def add_registration(
 
 
 def split_pays(n: int, m: int) -> bool:
-    """Whether ``n²`` blocks of side ``1 + m`` hold fewer dense entries than ``n`` of ``1 + n + m``.
+    """Whether the split blocks are the faster form for ``n`` nodes and ``m`` lifted entries.
 
-    An interior-point solver's KKT system holds a dense ``s(s+1)/2``-square block per PSD
-    cone of side ``s``: the split wins when ``n`` is large against ``m = d²`` (CMU, ``d = 2``),
-    the unsplit block when ``n`` is small (11 nodes, ``d = 3``).
+    Counting dense cone entries favours the split at every size, but the ``T_ij`` that tie
+    each point's ``n`` small blocks to its ``B`` block cost fill-in. Measured with Clarabel
+    (``bench-results/joint.md``, CPU time): 11 nodes, ``m = 4``: unsplit 1.1 s, split 2.3 s;
+    30 nodes, ``m = 4``: split 2.5 s, unsplit 4.1 s. The rule splits past ``n > 4 (1 + m)``.
     """
-
-    def tri(s: int) -> int:
-        return s * (s + 1) // 2
-
-    return n * n * tri(1 + m) ** 2 + n * tri(m) ** 2 < n * tri(1 + n + m) ** 2
+    return n > 4 * (1 + m)
 
 
 def _split_blocks(
