@@ -282,6 +282,50 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
     return rows
 
 
+def _choices_section(frames: np.ndarray | None, quick: bool) -> list[str]:
+    print("formulation choices", file=sys.stderr, flush=True)
+    rows = choices(frames, quick)
+    out = [
+        "### Formulation choices (one instance each; CPU = user + sys of the process)",
+        "",
+        "| instance | choice | CPU s | wall s | m-acc |",
+        "|---|---|---|---|---|",
+    ]
+    out += [f"| {a} | {b} | {c:.2f} | {d:.2f} | {e:.3f} |" for a, b, c, d, e in rows]
+    return [*out, ""]
+
+
+def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
+    """Does the coupling bind? The three couplings on the non-uniform 33-node instances."""
+    print("coupling", file=sys.stderr, flush=True)
+    out = [
+        "### Does the coupling bind? (33 nodes, non-uniform clusters, k = 3)",
+        "",
+        "SDP optimum (normalised units: matching term + both cuts, each in [0, 1]), coupling "
+        "rows with a dual > 1e-6, m-acc and c-acc, per coupling variant. 'joint' is Eq. 6 "
+        "relaxed through one Gram matrix over both graphs (the default), 'paper' is Eqs. "
+        "12-14 as printed (separate L̄ with diag(L̄) = z, X_ij ≤ L̄[i, n+j]), 'none' drops it.",
+        "",
+        "| sigma | seed | coupling | SDP value | active rows | m-acc | c-acc | CPU s |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for sigma in sigmas[:: max(1, len(sigmas) // 3)]:
+        for seed in range(min(seeds, 2)):
+            inst = synthetic_instance(28, sigma, seed, 5)
+            for coupling in ("joint", "paper", "none"):
+                c0 = time.process_time()
+                r = M.joint(inst["P1"], inst["P2"], k=3, coupling=coupling)
+                cpu = time.process_time() - c0
+                assert r.clusters1 is not None and r.clusters2 is not None
+                m = M.accuracy(r.assignment, inst["truth"])
+                c = M.cluster_accuracy(r.clusters1, inst["c1"], r.clusters2, inst["c2"])
+                out.append(
+                    f"| {sigma:g} | {seed} | {coupling} | {r.sdp_value:.4f} | "
+                    f"{r.coupling_active} | {m:.3f} | {c:.3f} | {cpu:.1f} |"
+                )
+    return [*out, ""]
+
+
 def _plot(res: dict[str, Any], path: Path, title: str) -> bool:
     try:
         import matplotlib
@@ -332,6 +376,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=None)
     p.add_argument("--pairs", type=int, default=None, help="CMU pairs per gap (3DV: 10)")
     p.add_argument("--sigmas", default=None, help="comma-separated noise levels")
+    p.add_argument(
+        "--sections",
+        default="choices,coupling,fig6-11,fig6-28,fig7-33,cmu",
+        help="comma-separated sections to run",
+    )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
@@ -353,23 +402,20 @@ def main(argv: list[str] | None = None) -> int:
         f"Command: `python -m accord.bench.joint{' --quick' if quick else ''}"
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"
         f"{f' --pairs {args.pairs}' if args.pairs else ''}"
-        f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}`; "
+        f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}"
+        f" --sections {args.sections}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
         "per pair unless marked CPU.",
         "",
     ]
-    print("formulation choices", file=sys.stderr, flush=True)
-    rows = choices(frames, quick)
-    parts += [
-        "### Formulation choices (one instance each; CPU = user + sys of the process)",
-        "",
-        "| instance | choice | CPU s | wall s | m-acc |",
-        "|---|---|---|---|---|",
-    ]
-    parts += [f"| {a} | {b} | {c:.2f} | {d:.2f} | {e:.3f} |" for a, b, c, d, e in rows]
-    parts.append("")
-    args.out.write_text("\n".join(parts) + "\n")
+    todo = set(args.sections.split(","))
+    if "choices" in todo:
+        parts += _choices_section(frames, quick)
+        args.out.write_text("\n".join(parts) + "\n")
+    if "coupling" in todo:
+        parts += _coupling_section(sigmas, seeds)
+        args.out.write_text("\n".join(parts) + "\n")
 
     sweeps = [
         ("fig6-11", 11, 0, 6, "Fig. 6 (left): 11 nodes, Gaussian noise"),
@@ -377,6 +423,8 @@ def main(argv: list[str] | None = None) -> int:
         ("fig7-33", 28, 5, 3, "Fig. 7: 28 nodes + 5 clustered outliers (non-uniform clusters)"),
     ]
     for tag, nodes, outl, k, title in sweeps:
+        if tag not in todo:
+            continue
         print(title, file=sys.stderr, flush=True)
         res = synthetic_sweep(nodes, sigmas, seeds, k, outl)
         png = args.out.parent / f"joint-{tag}.png"
@@ -397,7 +445,7 @@ def main(argv: list[str] | None = None) -> int:
             parts += [f"![{title}]({png.name})", ""]
         args.out.write_text("\n".join(parts) + "\n")  # partial results survive a stop
 
-    if frames is not None:
+    if frames is not None and "cmu" in todo:
         gaps = list(range(0, 91, 10))
         print("CMU House", file=sys.stderr, flush=True)
         cmu = cmu_rows(frames, gaps, pairs, k=7, eps=1e-5)
