@@ -71,7 +71,7 @@ import numpy.typing as npt
 from ..errors import MatchingInputError, SolverSettingError
 from ._conic import ConicProgram, ConicSolution
 from .affinity import Affinity, affinity, delaunay_affinity
-from .hope import Embedding, hope
+from .hope import hope
 from .kpsvd import KronTerms, kpsvd
 from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
 from .pmsdp import Registration, add_registration, polar
@@ -261,13 +261,9 @@ def _embeddings(
                 d = min(d, s.max_dim)
             e1, e2 = hope(terms.B[c], dim=d), hope(terms.A[c], dim=d)
         out.append((e1.left, e2.left))
-        if not (_sym(e1) and _sym(e2)):
+        if not (e1.symmetric and e2.symmetric):
             out.append((e1.right, e2.right))
     return out
-
-
-def _sym(e: Embedding) -> bool:
-    return e.symmetric
 
 
 def _interleave(
