@@ -15,11 +15,14 @@
 * **Fig. 5, CMU House, joint rows.** The 3DV protocol: frames ``(i, i + gap)`` for the first
   pairs of every gap 0…90, second frame permuted; m-acc and time per pair of
   :func:`accord.matching.joint_match`.
+* **Does the coupling bind?**: the three coupling variants of :func:`accord.matching.joint`
+  on the non-uniform instances: SDP optimum, coupling rows with non-zero duals, accuracy.
 * **Formulation choices**: solver time (CPU seconds, user + sys of this process, Clarabel runs
   two threads) of the split vs. unsplit blocks, Clarabel vs. SCS, and the number of
   Kronecker terms, on one instance of each size.
 
-Run ``python -m accord.bench.joint [--quick] [--out bench-results/joint.md]``.
+Run ``python -m accord.bench.joint [--quick] [--sections choices,coupling,fig6-11,fig6-28,
+fig7-33,cmu] [--out bench-results/joint.md]``.
 """
 
 from __future__ import annotations
