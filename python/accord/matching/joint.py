@@ -647,8 +647,10 @@ def joint(
     if separate:
         xs = []
         for sub in separate:
-            # the cuts alone: SCS is 100x faster than Clarabel on MAX-CUT at n = 100
-            ssol = sub.solve("scs" if s.solver == "clarabel" else s.solver)
+            # the cuts alone: SCS is 100x faster than Clarabel on MAX-CUT at n = 100, but
+            # less accurate; Clarabel takes 0.2 s at n = 30
+            cut_solver = "scs" if s.solver == "clarabel" and n > 50 else s.solver
+            ssol = sub.solve(cut_solver)
             sdp_seconds += ssol.seconds
             value -= ssol.objective
             xs.append(ssol.x)
