@@ -18,6 +18,7 @@ __all__ = ["PARTS", "assemble", "main"]
 #: (file in bench-results/, the command that regenerates it)
 PARTS = [
     ("maxclique.md", "python -m accord.bench maxclique --out bench-results/maxclique.md"),
+    ("dense.md", "cargo run --release --example solve (commands in the section)"),
     ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
     (
         "registration_sweep.md",
@@ -26,6 +27,7 @@ PARTS = [
     ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
     ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
     ("joint.md", "python -m accord.bench.joint (see the section for its arguments)"),
+    ("joint-coupling.md", "python -m accord.bench.joint --sections coupling"),
 ]
 
 
