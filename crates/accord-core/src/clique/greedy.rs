@@ -60,6 +60,7 @@ pub fn greedy_clique(g: &Graph, cores: &Cores, control: &Control) -> Vec<u32> {
     // Decreasing core number = reverse degeneracy order (the order is non-decreasing in core).
     let order: Vec<u32> = cores.order.iter().rev().copied().collect();
     let rank = &cores.position; // larger position = earlier in `order`
+    let by_position = &cores.order; // the vertex at each degeneracy position
     let mut best: Vec<u32> = vec![order[0]];
     // u64 epochs never wrap in practice, so stamps are never cleared.
     let mut stamp = vec![0u64; n];
@@ -74,20 +75,23 @@ pub fn greedy_clique(g: &Graph, cores: &Cores, control: &Control) -> Vec<u32> {
         if i % 1024 == 1023 && control.should_stop() {
             break;
         }
+        // Candidates as degeneracy positions: decreasing position is decreasing core number
+        // with ties later-in-the-order first (the order is sorted by core number), so one
+        // plain u32 sort orders them, without looking anything up per comparison.
         candidates.clear();
         candidates.extend(
             g.neighbors(v)
                 .iter()
-                .copied()
-                .filter(|&w| core[w as usize] >= c_max),
+                .filter(|&&w| core[w as usize] >= c_max)
+                .map(|&w| rank[w as usize]),
         );
         if candidates.len() < c_max as usize {
             continue; // cannot beat the incumbent
         }
-        // Decreasing core number, ties later-in-degeneracy-order first (one u64 key).
-        candidates.sort_unstable_by_key(|&w| {
-            !((core[w as usize] as u64) << 32 | rank[w as usize] as u64)
-        });
+        candidates.sort_unstable_by(|a, b| b.cmp(a));
+        for p in candidates.iter_mut() {
+            *p = by_position[*p as usize];
+        }
         current.clear();
         current.push(v);
         // `live` marks the candidates adjacent to every member of `current` so far.
