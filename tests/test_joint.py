@@ -22,7 +22,7 @@ from accord.matching._conic import ConicProgram
 from accord.matching.hope import hope, hope_rank
 from accord.matching.kpsvd import kpsvd
 from accord.matching.maxcut import maxcut
-from accord.matching.pmsdp import add_registration
+from accord.matching.pmsdp import add_registration, reduced_costs
 
 J = sys.modules["accord.matching.joint"]
 
@@ -185,6 +185,42 @@ def test_split_registration_blocks_are_exact() -> None:
 
 
 # -- joint --------------------------------------------------------------------------------
+def test_column_generation_certifies_the_full_optimum() -> None:
+    rng = np.random.default_rng(11)
+    P = two_blobs(rng, (5, 5))
+    perm = rng.permutation(10)
+    Q = P[perm] + rng.normal(0, 15, P.shape)
+    full = M.joint_match(P, Q, k=2)
+    grown = M.joint_match(P, Q, k=2, support=2)
+    assert full.pairs == 100 and full.rounds == 1
+    assert grown.sdp_value == pytest.approx(full.sdp_value, rel=1e-5, abs=1e-6)
+    assert grown.rounds >= 1 and grown.pairs <= 100
+    tied = M.joint(P, Q, k=2, coupling="joint")
+    tied_grown = M.joint(P, Q, k=2, coupling="joint", support=2)
+    assert tied_grown.sdp_value == pytest.approx(tied.sdp_value, rel=1e-5, abs=1e-6)
+
+    # the certificate is not vacuous: at the full optimum every reduced cost is >= 0, and a
+    # support that misses the optimum shows a negative one
+    K = M.point_affinity(P, Q)
+    s = J._settings(2, 0.93, 2, None, None, True, "clarabel", None, "none", 1.0, 1, 0, None)
+    emb = J._embeddings(kpsvd(K, k=2), s)
+
+    def rho(support: np.ndarray | None) -> tuple[float, np.ndarray]:
+        prog = ConicProgram()
+        mat = J._build_matching(prog, 10, emb, None, True, support)
+        sol = prog.solve("clarabel")
+        z = sol.cone_duals
+        base = z[mat.row_sums][:, None] + z[mat.col_sums][None, :]
+        return -sol.objective, reduced_costs(prog, sol, mat.regs, base)
+
+    best, r_full = rho(None)
+    assert r_full.min() > -1e-7
+    tiny = np.eye(10, dtype=bool)[np.argsort(rng.permutation(10))]  # one random permutation
+    value, r_tiny = rho(tiny)
+    assert value < best - 1e-6
+    assert (r_tiny[~tiny] < -1e-7).any()
+
+
 def test_joint_recovers_matching_and_clusters_on_a_noiseless_instance() -> None:
     rng = np.random.default_rng(6)
     P = two_blobs(rng, (6, 5))

@@ -49,6 +49,10 @@ class ConicSolution:
     seconds: float
     iterations: int
     solver: str
+    cone_duals: FloatArray | None = None
+    """Every dual in the solver's standard form (``None`` through cvxpy): zero rows,
+    non-negative rows, then each PSD block's scaled triangle
+    (:meth:`ConicProgram.psd_duals` unpacks them)."""
 
 
 def _arr(v: Any, dtype: Any) -> Any:
@@ -150,19 +154,50 @@ class ConicProgram:
             b[idx] = val
         return sp.coo_matrix((cf, (r, v)), shape=(m, self.n_vars)), b
 
-    def _psd_rows(self, layout: str) -> tuple[sp.coo_matrix, FloatArray]:
+    def _psd_offsets(self) -> tuple[IntArray, IntArray]:
         sizes = np.asarray(self.psd_sizes, dtype=np.int64)
         tri = sizes * (sizes + 1) // 2
-        offs = np.concatenate([[0], np.cumsum(tri)])
-        total = int(offs[-1])
+        return sizes, np.concatenate([[0], np.cumsum(tri)]).astype(np.int64)
+
+    def _psd_position(self, layout: str, b: IntArray, p: IntArray, q: IntArray) -> IntArray:
+        """Row (within the PSD part) of entry ``(p, q)``, ``p >= q``, of blocks ``b``."""
+        sizes, offs = self._psd_offsets()
+        s = sizes[b]
+        if layout == "upper-col":  # Clarabel: (q, p) in the upper triangle, by columns
+            local = p * (p + 1) // 2 + q
+        else:  # SCS: (p, q) in the lower triangle, by columns
+            local = q * s - q * (q - 1) // 2 + (p - q)
+        return np.asarray(offs[b] + local, dtype=np.int64)
+
+    def psd_duals(self, sol: ConicSolution, blocks: Any) -> FloatArray:
+        """The dual matrices of PSD blocks of one size, ``(len(blocks), s, s)``.
+
+        Raises
+        ------
+        SolverSettingError
+            When the solution carries no cone duals (solved through cvxpy).
+        """
+        if sol.cone_duals is None:
+            raise SolverSettingError(f"{sol.solver} through cvxpy returns no PSD duals")
+        blocks = _arr(blocks, np.int64)
+        sizes = {self.psd_sizes[int(b)] for b in blocks}
+        if len(sizes) > 1:
+            raise ValueError(f"blocks of different sizes {sorted(sizes)}")
+        s = sizes.pop() if sizes else 0
+        p, q = np.tril_indices(s)
+        layout = "upper-col" if sol.solver == "clarabel" else "lower-col"
+        pos = self._psd_position(layout, blocks[:, None], p[None, :], q[None, :])
+        vals = sol.cone_duals[self.n_rows + pos] / np.where(p == q, 1.0, np.sqrt(2.0))
+        out = np.zeros((len(blocks), s, s))
+        out[:, p, q] = vals
+        out[:, q, p] = vals
+        return out
+
+    def _psd_rows(self, layout: str) -> tuple[sp.coo_matrix, FloatArray]:
+        total = int(self._psd_offsets()[1][-1])
 
         def position(b: IntArray, p: IntArray, q: IntArray) -> IntArray:
-            s = sizes[b]
-            if layout == "upper-col":  # Clarabel: (q, p) in the upper triangle, by columns
-                local = p * (p + 1) // 2 + q
-            else:  # SCS: (p, q) in the lower triangle, by columns
-                local = q * s - q * (q - 1) // 2 + (p - q)
-            return np.asarray(offs[b] + local, dtype=np.int64)
+            return self._psd_position(layout, b, p, q)
 
         def scale(p: IntArray, q: IntArray) -> FloatArray:
             return np.where(p == q, 1.0, np.sqrt(2.0))
@@ -251,6 +286,7 @@ class ConicProgram:
             seconds=seconds,
             iterations=int(sol.iterations),
             solver="clarabel",
+            cone_duals=np.asarray(sol.z),
         )
 
     def _scs(
@@ -280,6 +316,7 @@ class ConicProgram:
             seconds=seconds,
             iterations=int(info["iter"]),
             solver="scs",
+            cone_duals=np.asarray(out["y"]),
         )
 
     def to_cvxpy(self) -> tuple[Any, Any, list[Any]]:

@@ -62,6 +62,7 @@ from __future__ import annotations
 
 import numbers
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -74,7 +75,7 @@ from .affinity import Affinity, affinity, delaunay_affinity
 from .hope import hope
 from .kpsvd import KronTerms, kpsvd
 from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
-from .pmsdp import Registration, add_registration, polar
+from .pmsdp import Registration, add_registration, polar, reduced_costs
 from .solve import linear_assignment
 
 __all__ = ["COUPLINGS", "JointResult", "ipfp_refine", "joint", "joint_match", "point_affinity"]
@@ -112,6 +113,9 @@ class JointResult:
         The relaxed ``X`` (with dummy rows/columns when ``n1 ≠ n2``).
     stages : dict
         Seconds per stage.
+    pairs, rounds : int
+        Size of the final support and number of SDP solves (see ``support`` in
+        :func:`joint`).
     """
 
     assignment: npt.NDArray[np.int64]
@@ -126,6 +130,10 @@ class JointResult:
     coupling_active: int
     X: npt.NDArray[np.float64]
     stages: dict[str, float] = field(default_factory=dict)
+    pairs: int = 0
+    """Pairs ``(i, j)`` in the SDP's final support (``n²`` without column generation)."""
+    rounds: int = 1
+    """SDP solves of the column generation (1 without it)."""
 
 
 def _points(P: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
@@ -201,6 +209,7 @@ class _Settings:
     cluster_weight: float
     tries: int
     seed: int
+    support: int | None
 
 
 def _check(
@@ -288,21 +297,72 @@ def _interleave(
     return perm
 
 
+@dataclass(frozen=True, eq=False)
+class _Matching:
+    """The matching part of a program: ``X`` (``-1`` off the support) and its rows."""
+
+    xv: npt.NDArray[np.int64]
+    regs: list[Registration]
+    row_sums: npt.NDArray[np.int64]
+    col_sums: npt.NDArray[np.int64]
+
+    @property
+    def pairs(self) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+        ii, jj = np.nonzero(self.xv >= 0)
+        return ii.astype(np.int64), jj.astype(np.int64)
+
+    def relaxed(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        out: npt.NDArray[np.float64] = np.where(self.xv >= 0, x[np.maximum(self.xv, 0)], 0.0)
+        return out
+
+
 def _build_matching(
     prog: ConicProgram,
     n: int,
     emb: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
     band: int | None,
     split: bool | None,
-) -> tuple[npt.NDArray[np.int64], list[Registration]]:
-    xv = prog.variables(n * n).reshape(n, n)
-    rows = np.arange(n)
-    prog.equal(n, np.repeat(rows, n), xv.ravel(), 1.0, 1.0)  # rows sum to 1
-    prog.equal(n, np.tile(rows, n), xv.ravel(), 1.0, 1.0)  # columns sum to 1
-    prog.less(n * n, np.arange(n * n), xv.ravel(), -1.0, 0.0)  # X >= 0
+    support: npt.NDArray[np.bool_] | None = None,
+) -> _Matching:
+    xv = np.full((n, n), -1, dtype=np.int64)
+    keep = np.ones((n, n), bool) if support is None else support
+    ii, jj = np.nonzero(keep)
+    xv[ii, jj] = prog.variables(len(ii))
+    x = xv[ii, jj]
+    row_sums = prog.equal(n, ii, x, 1.0, 1.0)  # rows sum to 1
+    col_sums = prog.equal(n, jj, x, 1.0, 1.0)  # columns sum to 1
+    prog.less(len(ii), np.arange(len(ii)), x, -1.0, 0.0)  # X >= 0
     scale = sum(float(np.linalg.norm(P) * np.linalg.norm(Q)) for P, Q in emb) or 1.0
     regs = [add_registration(prog, xv, P, Q, 1.0 / scale, band, split) for P, Q in emb]
-    return xv, regs
+    return _Matching(xv, regs, row_sums, col_sums)
+
+
+def _initial_support(K: Affinity, n: int, per_node: int) -> npt.NDArray[np.bool_]:
+    """The ``per_node`` best partners of every node by spectral matching, plus its assignment.
+
+    Scores are the leading eigenvector of ``K`` (Leordeanu & Hebert 2005); the assignment
+    keeps the support's doubly stochastic polytope non-empty.
+    """
+    v = np.ones(n * n) / n
+    for _ in range(100):
+        w = K.matvec(v)
+        norm = float(np.linalg.norm(w))
+        if norm == 0.0:
+            return np.ones((n, n), bool)
+        w /= norm
+        if np.linalg.norm(w - v) < 1e-9:
+            v = w
+            break
+        v = w
+    S = v.reshape(n, n, order="F")
+    keep = np.zeros((n, n), bool)
+    t = min(per_node, n)
+    rows = np.argsort(-S, axis=1)[:, :t]
+    keep[np.arange(n)[:, None], rows] = True
+    cols = np.argsort(-S, axis=0)[:t, :]
+    keep[cols, np.arange(n)[None, :]] = True
+    keep[np.arange(n), linear_assignment(S, maximize=True)] = True
+    return keep
 
 
 def ipfp_refine(
@@ -390,8 +450,13 @@ def _settings(
     cluster_weight: float,
     tries: int,
     seed: int,
+    support: int | None = None,
 ) -> _Settings:
     _check(k, threshold, max_dim, band, solver, coupling, cluster_weight, tries)
+    if support is not None and (
+        isinstance(support, bool) or not isinstance(support, numbers.Integral) or support < 1
+    ):
+        raise SolverSettingError(f"support must be an integer >= 1 or None, got {support!r}")
     if dims is not None:
         dims = tuple(int(d) for d in dims)
         if not dims or min(dims) < 1:
@@ -409,7 +474,61 @@ def _settings(
         float(cluster_weight),
         int(tries),
         int(seed),
+        None if support is None else int(support),
     )
+
+
+_CERTIFY_TOL = 1e-7
+"""Reduced costs above ``-_CERTIFY_TOL`` (objective normalised to [0, 1]) count as >= 0."""
+
+
+@dataclass(frozen=True, eq=False)
+class _Run:
+    prog: ConicProgram
+    sol: ConicSolution
+    mat: _Matching
+    extra: Any
+    seconds: float
+    rounds: int
+
+
+def _column_generation(
+    build: Callable[[ConicProgram, npt.NDArray[np.bool_] | None], tuple[_Matching, Any]],
+    Kp: Affinity,
+    n: int,
+    s: _Settings,
+) -> _Run:
+    """Solve the SDP on a small support of ``X`` and grow it until its optimum is certified.
+
+    The support starts from :func:`_initial_support`; after each solve the reduced cost of
+    every left-out pair (:func:`~accord.matching.pmsdp.reduced_costs`) is checked, the
+    pairs with a negative one join the support, and the SDP is solved again. When none is
+    left, the dual of the restricted program is feasible for the full one, so both have the
+    same optimum: the result is the full relaxation's, at the cost of the support's.
+    Solvers reached through cvxpy return no PSD duals; they solve the full program.
+    """
+    support = None
+    if s.support is not None and s.support < n and not s.solver.startswith("cvxpy:"):
+        if s.solver != "mosek":
+            support = _initial_support(Kp, n, s.support)
+    seconds = 0.0
+    rounds = 0
+    while True:
+        prog = ConicProgram()
+        mat, extra = build(prog, support)
+        sol = _solve(prog, s)
+        seconds += sol.seconds
+        rounds += 1
+        if support is None or bool(support.all()) or sol.cone_duals is None:
+            break
+        z = sol.cone_duals
+        base = z[mat.row_sums][:, None] + z[mat.col_sums][None, :]
+        rho = reduced_costs(prog, sol, mat.regs, base)
+        grow = ~support & (rho < -_CERTIFY_TOL)
+        if not grow.any():
+            break
+        support = support | grow
+    return _Run(prog, sol, mat, extra, seconds, rounds)
 
 
 def _assignment(perm: npt.NDArray[np.int64], n1: int, n2: int) -> npt.NDArray[np.int64]:
@@ -434,6 +553,7 @@ def joint_match(
     solver: str = "clarabel",
     eps: float | None = None,
     refine: bool = False,
+    support: int | None = None,
 ) -> JointResult:
     """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
 
@@ -449,7 +569,7 @@ def joint_match(
     1.0
     """
     t0 = time.perf_counter()
-    s = _settings(k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0)
+    s = _settings(k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0, support)
     a, b, K, n = _prepare(P1, P2, K, sigma)
     Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
     stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
@@ -458,14 +578,16 @@ def joint_match(
     emb = _embeddings(terms, s)
     stages["kpsvd+hope"] = time.perf_counter() - t
     t = time.perf_counter()
-    prog = ConicProgram()
-    xv, regs = _build_matching(prog, n, emb, s.band, s.split)
-    stages["build"] = time.perf_counter() - t
-    sol = _solve(prog, s)
-    stages["sdp"] = sol.seconds
+
+    def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
+        return _build_matching(prog, n, emb, s.band, s.split, sup), None
+
+    run = _column_generation(build, Kp, n, s)
+    stages["sdp"] = run.seconds
+    stages["build"] = time.perf_counter() - t - run.seconds
     t = time.perf_counter()
-    Xr = sol.x[xv]
-    perm = _round_matching(Kp, n, Xr, sol.x, regs, emb)
+    Xr = run.mat.relaxed(run.sol.x)
+    perm = _round_matching(Kp, n, Xr, run.sol.x, run.mat.regs, emb)
     if refine:
         perm = ipfp_refine(Kp, perm)
     stages["rounding"] = time.perf_counter() - t
@@ -476,13 +598,15 @@ def joint_match(
         clusters2=None,
         objective=K.objective(assignment),
         seconds=time.perf_counter() - t0,
-        sdp_seconds=sol.seconds,
-        sdp_value=-sol.objective,
-        status=sol.status,
+        sdp_seconds=run.seconds,
+        sdp_value=-run.sol.objective,
+        status=run.sol.status,
         dims=tuple(P.shape[0] for P, _ in emb),
         coupling_active=0,
         X=Xr,
         stages=stages,
+        pairs=int(np.count_nonzero(run.mat.xv >= 0)),
+        rounds=run.rounds,
     )
 
 
@@ -507,6 +631,7 @@ def joint(
     refine: bool = False,
     tries: int = 200,
     seed: int = 0,
+    support: int | None = None,
 ) -> JointResult:
     """Match two point sets' Delaunay graphs and split each in two clusters, jointly.
 
@@ -549,6 +674,14 @@ def joint(
         Random hyperplanes for the cluster rounding.
     seed : int, default 0
         Seed of the hyperplanes.
+    support : int, optional
+        Solve by column generation: start from the ``support`` best partners of every node
+        by spectral matching, and add left-out pairs whose reduced cost is negative until
+        none is (:func:`~accord.matching.pmsdp.reduced_costs`). The optimum is the full
+        relaxation's (certified by the dual), reached through smaller programs when the
+        relaxed ``X`` is sparse. Default ``None``: every pair from the start. On CMU House
+        (``k = 7``, ``d = 2``) the dual is degenerate, the support grows to ~835 of 900
+        pairs and the solve takes longer (``bench-results/joint.md``), hence the default.
 
     Returns
     -------
@@ -587,6 +720,7 @@ def joint(
         cluster_weight,
         tries,
         seed,
+        support,
     )
     a, b, K, n = _prepare(P1, P2, K, sigma)
     n1, n2 = len(a), len(b)
@@ -600,49 +734,54 @@ def joint(
     stages["kpsvd+hope"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    prog = ConicProgram()
-    xv, regs = _build_matching(prog, n, emb, s.band, s.split)
     w = s.cluster_weight
     norm1, norm2 = max(w1.sum() / 2.0, 1e-300), max(w2.sum() / 2.0, 1e-300)
-    coupling_rows = np.zeros(0, dtype=np.int64)
+
+    def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
+        mat = _build_matching(prog, n, emb, s.band, s.split, sup)
+        ii, jj = mat.pairs
+        x = mat.xv[ii, jj]
+        rows = np.arange(len(ii))
+        if s.coupling == "joint":
+            _, G = add_gram(prog, 2 * n)
+            const = cut_objective(prog, G[:n, :n], w1, w / norm1)
+            const += cut_objective(prog, G[n:, n:], w2, w / norm2)
+            # X_ij - G[i, n + j] / 2 <= 1/2 (a left-out pair has X_ij = 0: always true)
+            crows = prog.less(
+                len(ii),
+                np.concatenate([rows, rows]),
+                np.concatenate([x, G[ii, n + jj]]),
+                np.concatenate([np.ones(len(ii)), -0.5 * np.ones(len(ii))]),
+                0.5,
+            )
+            return mat, (const, crows, [G[:n, :n], G[n:, n:]], [G])
+        if s.coupling == "paper":
+            y1, G1 = add_gram(prog, n)
+            y2, G2 = add_gram(prog, n)
+            const = cut_objective(prog, G1, w1, w / norm1)
+            const += cut_objective(prog, G2, w2, w / norm2)
+            crows = _paper_coupling(prog, mat.xv, np.concatenate([y1, y2]), n)
+            return mat, (const, crows, [G1, G2], [G1, G2])
+        return mat, (0.0, np.zeros(0, dtype=np.int64), [], [])
+
     grams: list[npt.NDArray[np.int64]] = []
     separate: list[ConicProgram] = []
-    if s.coupling == "joint":
-        _, G = add_gram(prog, 2 * n)
-        const = cut_objective(prog, G[:n, :n], w1, w / norm1)
-        const += cut_objective(prog, G[n:, n:], w2, w / norm2)
-        # X_ij - G[i, n + j] / 2 <= 1/2
-        rows = np.arange(n * n)
-        coupling_rows = prog.less(
-            n * n,
-            np.concatenate([rows, rows]),
-            np.concatenate([xv.ravel(), G[:n, n:].ravel()]),
-            np.concatenate([np.ones(n * n), -0.5 * np.ones(n * n)]),
-            0.5,
-        )
-        grams = [G[:n, :n], G[n:, n:]]
-        G_all = [G]
-    elif s.coupling == "paper":
-        y1, G1 = add_gram(prog, n)
-        y2, G2 = add_gram(prog, n)
-        const = cut_objective(prog, G1, w1, w / norm1) + cut_objective(prog, G2, w2, w / norm2)
-        coupling_rows = _paper_coupling(prog, xv, np.concatenate([y1, y2]), n)
-        grams = [G1, G2]
-        G_all = [G1, G2]
-    else:
-        const = 0.0
+    sep_const = 0.0
+    if s.coupling == "none":
         for W_, norm in ((w1, norm1), (w2, norm2)):
             sub = ConicProgram()
             _, Gs = add_gram(sub, n)
-            const += cut_objective(sub, Gs, W_, w / norm)
+            sep_const += cut_objective(sub, Gs, W_, w / norm)
             separate.append(sub)
             grams.append(Gs)
-        G_all = []
-    stages["build"] = time.perf_counter() - t
 
-    sol = _solve(prog, s)
-    sdp_seconds = sol.seconds
-    value = const - sol.objective
+    run = _column_generation(build, Kp, n, s)
+    sol = run.sol
+    const, coupling_rows, run_grams, G_all = run.extra
+    grams = grams or run_grams
+    stages["build"] = time.perf_counter() - t - run.seconds
+    sdp_seconds = run.seconds
+    value = const + sep_const - sol.objective
     xs = [sol.x, sol.x]
     if separate:
         xs = []
@@ -657,8 +796,8 @@ def joint(
     stages["sdp"] = sdp_seconds
 
     t = time.perf_counter()
-    Xr = sol.x[xv]
-    perm = _round_matching(Kp, n, Xr, sol.x, regs, emb)
+    Xr = run.mat.relaxed(sol.x)
+    perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb)
     if refine:
         perm = ipfp_refine(Kp, perm)
     rng = np.random.default_rng(s.seed)
@@ -691,6 +830,8 @@ def joint(
         coupling_active=active,
         X=Xr,
         stages=stages,
+        pairs=int(np.count_nonzero(run.mat.xv >= 0)),
+        rounds=run.rounds,
     )
 
 
@@ -720,12 +861,13 @@ def _paper_coupling(
         prog.psd_const(blk, idx + 1, col, 0.5)
         prog.psd_entry(blk, idx + 1, col, y, 0.5)
     prog.psd_entry(blk, p + 1, q + 1, lv)
-    rows = np.arange(n * n)
+    ii, jj = np.nonzero(xv >= 0)
+    rows = np.arange(len(ii))
     return prog.less(
-        n * n,
+        len(ii),
         np.concatenate([rows, rows]),
-        np.concatenate([xv.ravel(), L[n:, :n].T.ravel()]),
-        np.concatenate([np.ones(n * n), -np.ones(n * n)]),
+        np.concatenate([xv[ii, jj], L[n + jj, ii]]),
+        np.concatenate([np.ones(len(ii)), -np.ones(len(ii))]),
         0.0,
     )
 

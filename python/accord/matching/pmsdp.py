@@ -35,9 +35,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._conic import ConicProgram
+from ._conic import ConicProgram, ConicSolution
 
-__all__ = ["Registration", "add_registration", "kept_entries", "polar", "split_pays"]
+__all__ = [
+    "Registration",
+    "add_registration",
+    "kept_entries",
+    "polar",
+    "reduced_costs",
+    "split_pays",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +56,13 @@ class Registration:
     kept: npt.NDArray[np.int64]
     """Positions (column-major) in ``vec(R)`` of those entries."""
     d: int
+    C: npt.NDArray[np.float64]
+    """``(n, n, m)`` objective coefficients of ``Y_ij`` (maximised, before ``weight``)."""
+    weight: float
+    sum_rows: npt.NDArray[np.int64] | None = None
+    """``(n, m)`` ids of the equations ``Σ_j Y_ij = r`` (split form only)."""
+    big: npt.NDArray[np.int64] | None = None
+    """The ``n`` blocks ``B - Σ_j T_ij ⪰ 0`` (split form only)."""
 
 
 def kept_entries(d: int, band: int | None) -> npt.NDArray[np.int64]:
@@ -75,8 +89,10 @@ def add_registration(
     """Add one embedding's lifted registration term (maximised with ``weight``).
 
     ``xv`` is the ``n x n`` array of the indices of ``X`` (rows: G1, columns: G2), already
-    constrained to be doubly stochastic by the caller. ``split`` chooses the split blocks
-    (default: whichever gives the solver fewer dense cone entries, :func:`split_pays`).
+    constrained to be doubly stochastic by the caller; ``-1`` marks a pair left out of the
+    support (``X_ij = 0``, no lifted variables: see :func:`reduced_costs`). ``split``
+    chooses the split blocks (default: whichever gives the solver fewer dense cone
+    entries, :func:`split_pays`); a restricted support always uses them.
     """
     n = xv.shape[0]
     d = P.shape[0]
@@ -84,15 +100,19 @@ def add_registration(
     m = len(kept)
     lp, lq = _tril(m)
     t = len(lp)
+    ii, jj = np.nonzero(xv >= 0)  # the supported pairs, row-major
+    full = len(ii) == n * n
     r = prog.variables(m)
     Bv = prog.variables(t)  # lower triangle of B, in (lp, lq) order
-    Y = prog.variables(n * n * m).reshape(n, n, m)
-    if split is None:
-        split = split_pays(n, m)
+    Y = prog.variables(len(ii) * m).reshape(len(ii), m)
+    if split is None or not full:
+        split = split_pays(n, m) or not full
+    sum_rows = big = None
     if split:
-        _split_blocks(prog, xv, Y, Bv, n, m, lp, lq)
+        big = _split_blocks(prog, xv[ii, jj], ii, Y, Bv, n, m, lp, lq)
     else:
         # Maron's block per point i: [[1, x_iᵀ, rᵀ], [x_i, Diag(x_i), Y_i], [r, Y_iᵀ, B]]
+        Yf = Y.reshape(n, n, m)
         blk = prog.psd(np.full(n, 1 + n + m))
         j = np.arange(n)
         prog.psd_const(blk, 0, 0, 1.0)
@@ -100,18 +120,20 @@ def add_registration(
         prog.psd_entry(blk[:, None], 1 + j, 1 + j, xv)
         for a in range(m):
             prog.psd_entry(blk, 1 + n + a, 0, r[a])
-            prog.psd_entry(blk[:, None], 1 + n + a, 1 + j, Y[:, :, a])
+            prog.psd_entry(blk[:, None], 1 + n + a, 1 + j, Yf[:, :, a])
         for e in range(t):
             prog.psd_entry(blk, 1 + n + lp[e], 1 + n + lq[e], Bv[e])
 
     # Σ_j Y_ij = r, i.e. 1ᵀ Y_i = rᵀ
-    _sum_rows(prog, Y, r, n, m)
+    rows = _sum_rows(prog, Y, ii, r, n, m)
+    if split:
+        sum_rows = rows
     _orthogonality(prog, Bv, kept, d, lp, lq)
 
     # maximise Σ_ij ⟨vec(q_j p_iᵀ), Y_ij⟩ (restricted to the kept entries)
     C = np.einsum("aj,bi->ijba", Q, P).reshape(n, n, d * d)[:, :, kept]  # at a + b d
-    prog.minimise(Y.ravel(), -weight * C.ravel())
-    return Registration(r=r, kept=kept, d=d)
+    prog.minimise(Y.ravel(), -weight * C[ii, jj].ravel())
+    return Registration(r=r, kept=kept, d=d, C=C, weight=weight, sum_rows=sum_rows, big=big)
 
 
 def split_pays(n: int, m: int) -> bool:
@@ -127,42 +149,86 @@ def split_pays(n: int, m: int) -> bool:
 
 def _split_blocks(
     prog: ConicProgram,
-    xv: npt.NDArray[np.int64],
+    x: npt.NDArray[np.int64],
+    ii: npt.NDArray[np.int64],
     Y: npt.NDArray[np.int64],
     Bv: npt.NDArray[np.int64],
     n: int,
     m: int,
     lp: npt.NDArray[np.int64],
     lq: npt.NDArray[np.int64],
-) -> None:
+) -> npt.NDArray[np.int64]:
     t = len(lp)
-    T = prog.variables(n * n * t).reshape(n, n, t)
-    # [[X_ij, Y_ijᵀ], [Y_ij, T_ij]] ⪰ 0, one block per pair (i, j)
-    small = prog.psd(np.full(n * n, m + 1)).reshape(n, n)
-    prog.psd_entry(small, 0, 0, xv)
+    T = prog.variables(len(ii) * t).reshape(len(ii), t)
+    # [[X_ij, Y_ijᵀ], [Y_ij, T_ij]] ⪰ 0, one block per supported pair (i, j)
+    small = prog.psd(np.full(len(ii), m + 1))
+    prog.psd_entry(small, 0, 0, x)
     for a in range(m):
-        prog.psd_entry(small, a + 1, 0, Y[:, :, a])
+        prog.psd_entry(small, a + 1, 0, Y[:, a])
     for e in range(t):
-        prog.psd_entry(small, lp[e] + 1, lq[e] + 1, T[:, :, e])
+        prog.psd_entry(small, lp[e] + 1, lq[e] + 1, T[:, e])
 
     # B - Σ_j T_ij ⪰ 0, one block per point i of G1
     big = prog.psd(np.full(n, m))
     for e in range(t):
         prog.psd_entry(big, lp[e], lq[e], Bv[e])
-        prog.psd_entry(big[:, None], lp[e], lq[e], T[:, :, e], -1.0)
+        prog.psd_entry(big[ii], lp[e], lq[e], T[:, e], -1.0)
+    return big
 
 
 def _sum_rows(
-    prog: ConicProgram, Y: npt.NDArray[np.int64], r: npt.NDArray[np.int64], n: int, m: int
-) -> None:
+    prog: ConicProgram,
+    Y: npt.NDArray[np.int64],
+    ii: npt.NDArray[np.int64],
+    r: npt.NDArray[np.int64],
+    n: int,
+    m: int,
+) -> npt.NDArray[np.int64]:
     rows = np.arange(n * m).reshape(n, m)
-    prog.equal(
+    ids = prog.equal(
         n * m,
-        np.concatenate([np.repeat(rows[:, None, :], n, axis=1).ravel(), rows.ravel()]),
+        np.concatenate([rows[ii].ravel(), rows.ravel()]),
         np.concatenate([Y.ravel(), np.tile(r, n)]),
-        np.concatenate([np.ones(n * n * m), -np.ones(n * m)]),
+        np.concatenate([np.ones(Y.size), -np.ones(n * m)]),
         0.0,
     )
+    return ids.reshape(n, m)
+
+
+def reduced_costs(
+    prog: ConicProgram,
+    sol: ConicSolution,
+    regs: list[Registration],
+    base: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """Reduced cost ``rho_ij`` of every pair for a solution on a restricted support.
+
+    Adding a left-out pair ``(i, j)`` (its ``X_ij``, ``Y_ij``, ``T_ij`` at zero, its small
+    blocks and ``X_ij >= 0``) keeps the dual feasible exactly when PSD duals of its small
+    blocks exist: their ``Y``/``T`` parts are fixed by the kept duals (``(μ_i - w C_ij) / 2``
+    with ``μ_i`` the dual of ``Σ_j Y_ij = r`` and, by the Schur complement, the dual
+    ``Z_i`` of ``B - Σ_j T_ij ⪰ 0``), and their corners must add up to at most
+    ``base[i, j]`` (what the kept rows price ``X_ij`` at: the row and column sums' duals).
+    So ``rho_ij = base_ij - Σ_c ¼ gᵀ Z_{c,i}⁺ g ≥ 0`` for every left-out pair certifies that
+    the restricted optimum is the optimum of the full program. Split form only.
+    """
+    rho = np.array(base, dtype=np.float64, copy=True)
+    assert sol.cone_duals is not None
+    z = sol.cone_duals
+    for reg in regs:
+        assert reg.sum_rows is not None and reg.big is not None
+        mu = z[reg.sum_rows]  # (n, m)
+        Z = prog.psd_duals(sol, reg.big)  # (n, m, m)
+        w, U = np.linalg.eigh(Z)
+        scale = max(float(np.abs(w).max()), 1e-300)
+        inv = np.where(w > 1e-12 * scale, 1.0 / np.maximum(w, 1e-300), 0.0)
+        g = (mu[:, None, :] - reg.weight * reg.C) / 2.0  # (n, n, m)
+        proj = np.einsum("ijm,imk->ijk", g, U)  # coordinates in Z_i's eigenbasis
+        rho -= np.einsum("ijk,ik->ij", proj**2, inv)
+        # a component of g outside the range of Z_i cannot be matched by any PSD block
+        outside = np.einsum("ijk,ik->ij", proj**2, (inv == 0).astype(float))
+        rho[outside > 1e-12] = -np.inf
+    return rho
 
 
 def _orthogonality(
