@@ -17,12 +17,18 @@
   :func:`accord.matching.joint_match`.
 * **Does the coupling bind?**: the three coupling variants of :func:`accord.matching.joint`
   on the non-uniform instances: SDP optimum, coupling rows with non-zero duals, accuracy.
+* **Why d = 2 misses (CMU House)**: for the embedding problem of Eq. 10 itself (no
+  relaxation), its value at the ground truth against a local optimum (interleaved
+  Procrustes / assignment, as the rounding does) started at the ground truth and the best
+  of 30 random starts, per embedding dimension ``d``; then the SDP at ``d = 2`` and the same
+  local search at larger ``d`` started from its rounding. Also the column generation
+  (``support=``) against the full program.
 * **Formulation choices**: solver time (CPU seconds, user + sys of this process, Clarabel runs
   two threads) of the split vs. unsplit blocks, Clarabel vs. SCS, and the number of
   Kronecker terms, on one instance of each size.
 
-Run ``python -m accord.bench.joint [--quick] [--sections choices,coupling,fig6-11,fig6-28,
-fig7-33,cmu] [--out bench-results/joint.md]``.
+Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,fig6-11,
+fig6-28,fig7-33,cmu] [--out bench-results/joint.md]``.
 """
 
 from __future__ import annotations
@@ -298,6 +304,84 @@ def _choices_section(frames: np.ndarray | None, quick: bool) -> list[str]:
     return [*out, ""]
 
 
+def _embedding_value(emb: list[tuple[np.ndarray, np.ndarray]], perm: np.ndarray) -> float:
+    """Eq. 10's objective at ``perm`` with each ``R_c`` optimal: Σ_c ‖Q_c Π P_cᵀ‖_*."""
+    return float(sum(np.linalg.svd(Q[:, perm] @ P.T, compute_uv=False).sum() for P, Q in emb))
+
+
+def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
+    """Why d = 2 misses: the embedding problem against d, and column generation."""
+    from accord.matching.kpsvd import kpsvd
+
+    joint_mod = sys.modules["accord.matching.joint"]
+    print("dims", file=sys.stderr, flush=True)
+    rng = np.random.default_rng(0)
+    k = 7
+    dims = [2, 3, 4, 6, 10]
+    out = [
+        "### Why d = 2 misses: Eq. 10 against the embedding dimension (CMU House, k = 7)",
+        "",
+        "Frames (0, gap), second one permuted. f = Σ_c ‖Q_c Xᵀ P_cᵀ‖_* is Eq. 10's objective "
+        "with every R_c optimal (larger is better). 'local from gt' is the fixed point of the "
+        "interleaved Procrustes / assignment started at the ground truth; 'best of 30' the "
+        "best fixed point from 30 random permutations. The ground truth is a fixed point "
+        "(acc 1.00) only from d = 6 on: at the d = 2 the SDP can afford, Eq. 10 itself prefers a "
+        "wrong matching, and local search cannot find the right one at larger d.",
+        "",
+        "| gap | d | f(gt) | f(local from gt) | its m-acc | f(best of 30) | its m-acc |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    gaps = [50, 90] if quick else [20, 50, 90]
+    pairs = []
+    for gap in gaps:
+        perm = rng.permutation(frames.shape[1])
+        truth = np.argsort(perm)
+        a, b = frames[0], frames[gap][perm]
+        K = M.delaunay_affinity(a, b)
+        terms = kpsvd(K, k=k)
+        pairs.append((gap, a, b, K, terms, truth))
+        for d in dims:
+            s = joint_mod._settings(
+                k, 0.93, None, (d,), None, None, "clarabel", None, "none", 1.0, 1, 0
+            )
+            emb = joint_mod._embeddings(terms, s)
+            loc = joint_mod._interleave(emb, truth, None)
+            starts = [joint_mod._interleave(emb, rng.permutation(30), None) for _ in range(30)]
+            best = max(starts, key=lambda q: _embedding_value(emb, q))
+            out.append(
+                f"| {gap} | {d} | {_embedding_value(emb, truth):.3f} | "
+                f"{_embedding_value(emb, loc):.3f} | {np.mean(loc == truth):.2f} | "
+                f"{_embedding_value(emb, best):.3f} | {np.mean(best == truth):.2f} |"
+            )
+    out += [
+        "",
+        "The SDP at d = 2 (k = 7, eps 1e-5), then the same local search at larger d started "
+        "from its rounding, and the column generation (`support=6`: start from 6 spectral "
+        "candidates per node, grow by negative reduced costs until certified):",
+        "",
+        "| gap | SDP m-acc | then d=4 | d=6 | d=10 | full: pairs, SDP s | support=6: pairs, "
+        "solves, SDP s | same optimum |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for gap, a, b, K, terms, truth in pairs[-2:]:
+        full = M.joint_match(a, b, K=K, k=k, eps=1e-5)
+        cells = [f"{M.accuracy(full.assignment, truth):.3f}"]
+        for d in (4, 6, 10):
+            s = joint_mod._settings(
+                k, 0.93, None, (d,), None, None, "clarabel", None, "none", 1.0, 1, 0
+            )
+            emb = joint_mod._embeddings(terms, s)
+            q = joint_mod._interleave(emb, np.asarray(full.assignment), None)
+            cells.append(f"{np.mean(q == truth):.3f}")
+        cg = M.joint_match(a, b, K=K, k=k, eps=1e-5, support=6)
+        same = abs(cg.sdp_value - full.sdp_value) <= 1e-4 * max(1.0, abs(full.sdp_value))
+        out.append(
+            f"| {gap} | " + " | ".join(cells) + f" | {full.pairs}, {full.sdp_seconds:.1f} | "
+            f"{cg.pairs}, {cg.rounds}, {cg.sdp_seconds:.1f} | {'yes' if same else 'NO'} |"
+        )
+    return [*out, ""]
+
+
 def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
     """Does the coupling bind? The three couplings on the non-uniform 33-node instances."""
     print("coupling", file=sys.stderr, flush=True)
@@ -381,7 +465,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sigmas", default=None, help="comma-separated noise levels")
     p.add_argument(
         "--sections",
-        default="choices,coupling,fig6-11,fig6-28,fig7-33,cmu",
+        default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu",
         help="comma-separated sections to run",
     )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
@@ -415,6 +499,9 @@ def main(argv: list[str] | None = None) -> int:
     todo = set(args.sections.split(","))
     if "choices" in todo:
         parts += _choices_section(frames, quick)
+        args.out.write_text("\n".join(parts) + "\n")
+    if "dims" in todo and frames is not None:
+        parts += _dims_section(frames, quick)
         args.out.write_text("\n".join(parts) + "\n")
     if "coupling" in todo:
         parts += _coupling_section(sigmas, seeds)
