@@ -430,6 +430,20 @@ def _prepare(
     return a, b, K, max(len(a), len(b))
 
 
+def _embed(
+    K: Affinity, n: int, s: _Settings, t0: float
+) -> tuple[
+    Affinity, list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]], dict[str, float]
+]:
+    """``K`` padded to ``n x n``, its embeddings (KPSVD + HOPE) and the first stage times."""
+    Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
+    stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
+    t = time.perf_counter()
+    emb = _embeddings(kpsvd(Kp, k=s.k), s)
+    stages["kpsvd+hope"] = time.perf_counter() - t
+    return Kp, emb, stages
+
+
 def _solve(prog: ConicProgram, s: _Settings) -> ConicSolution:
     sol = prog.solve(s.solver, eps=s.eps)
     if not np.all(np.isfinite(sol.x)):
@@ -571,12 +585,7 @@ def joint_match(
     t0 = time.perf_counter()
     s = _settings(k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0, support)
     a, b, K, n = _prepare(P1, P2, K, sigma)
-    Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
-    stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
-    t = time.perf_counter()
-    terms = kpsvd(Kp, k=s.k)
-    emb = _embeddings(terms, s)
-    stages["kpsvd+hope"] = time.perf_counter() - t
+    Kp, emb, stages = _embed(K, n, s, t0)
     t = time.perf_counter()
 
     def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
@@ -726,12 +735,7 @@ def joint(
     n1, n2 = len(a), len(b)
     w1 = _distances(a, n) if W1 is None else _pad(weights(W1, "W1"), n1, n, "W1")
     w2 = _distances(b, n) if W2 is None else _pad(weights(W2, "W2"), n2, n, "W2")
-    Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
-    stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
-    t = time.perf_counter()
-    terms = kpsvd(Kp, k=s.k)
-    emb = _embeddings(terms, s)
-    stages["kpsvd+hope"] = time.perf_counter() - t
+    Kp, emb, stages = _embed(K, n, s, t0)
 
     t = time.perf_counter()
     w = s.cluster_weight
