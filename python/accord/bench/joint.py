@@ -28,7 +28,7 @@
   Kronecker terms, on one instance of each size.
 
 Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,fig6-11,
-fig6-28,fig7-33,cmu] [--out bench-results/joint.md]``.
+fig6-28,fig7-33,cmu,hotel] [--out bench-results/joint.md]``.
 """
 
 from __future__ import annotations
@@ -382,6 +382,55 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
     return [*out, ""]
 
 
+def _hotel_section(data: str, pairs: int) -> list[str]:
+    """The joint rows on CMU Hotel at gaps 80-100, against RRWM and FGM-D on the same pairs."""
+    from accord.matching.joint import ipfp_refine
+
+    frames = M.load_cmu("hotel", data)
+    print("CMU Hotel", file=sys.stderr, flush=True)
+    rng = np.random.default_rng(0)
+    gaps = [80, 90, 100]
+    rows: dict[str, list[float]] = {
+        k: [] for k in ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint+IPFP", "obj rrwm", "s")
+    }
+    for gap in gaps:
+        acc: dict[str, list[float]] = {k: [] for k in rows}
+        for i in range(min(pairs, len(frames) - gap)):
+            perm = rng.permutation(frames.shape[1])
+            truth = np.argsort(perm)
+            K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
+            best = K.objective(truth)
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5)
+            ref = ipfp_refine(K, np.asarray(r.assignment))
+            rr = M.solve(K, 30, 30, method="rrwm")
+            Kf = M.delaunay_affinity(frames[i], frames[i + gap][perm], factorized=True)
+            fd = M.solve(Kf, 30, 30, method="fgm-d")
+            acc["joint"].append(M.accuracy(r.assignment, truth))
+            acc["+ IPFP"].append(M.accuracy(ref, truth))
+            acc["rrwm"].append(M.accuracy(rr.assignment, truth))
+            acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
+            acc["obj joint+IPFP"].append(K.objective(ref) / best)
+            acc["obj rrwm"].append(K.objective(rr.assignment) / best)
+            acc["s"].append(r.seconds)
+        for key, vals in acc.items():
+            rows[key].append(float(np.median(vals) if key == "s" else np.mean(vals)))
+        print(f"  Hotel gap {gap}: joint {rows['joint'][-1]:.3f}", file=sys.stderr, flush=True)
+    out = [
+        f"### CMU Hotel, gaps 80-100 (first {pairs} pairs per gap; gap 100 has one pair)",
+        "",
+        "`joint_match(k=7, max_dim=2, eps=1e-5)`, the same rounded matching polished by IPFP, "
+        "and RRWM / FGM-D on the same permuted pairs. 'obj' rows: Lawler objective over the "
+        "ground truth's (mean).",
+        "",
+        "| | " + " | ".join(str(g) for g in gaps) + " |",
+        "|---" * (len(gaps) + 1) + "|",
+    ]
+    for key, vals in rows.items():
+        label = "median s/pair (joint)" if key == "s" else key
+        out.append(f"| {label} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
+    return [*out, ""]
+
+
 def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
     """Does the coupling bind? The three couplings on the non-uniform 33-node instances."""
     print("coupling", file=sys.stderr, flush=True)
@@ -465,7 +514,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sigmas", default=None, help="comma-separated noise levels")
     p.add_argument(
         "--sections",
-        default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu",
+        default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu,hotel",
         help="comma-separated sections to run",
     )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
@@ -556,6 +605,8 @@ def main(argv: list[str] | None = None) -> int:
             "| median CPU s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["cpu"]) + " |",
             "",
         ]
+    if "hotel" in todo:
+        parts += _hotel_section(args.data, pairs)
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
     text = "\n".join(parts) + "\n"
     args.out.write_text(text)
