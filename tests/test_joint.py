@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -274,6 +277,32 @@ def test_joint_3d_points_and_scs() -> None:
     assert M.accuracy(r.assignment, np.argsort(perm)) == 1.0
     r = M.joint(P, P[perm], k=1, coupling="none", solver="scs")
     assert M.fscore(r.clusters1, np.repeat([0, 1], 4)) == 1.0
+
+
+def test_cli_joint(tmp_path: Path) -> None:
+    rng = np.random.default_rng(12)
+    P = np.vstack([rng.uniform(0, 100, (5, 3)), rng.uniform(400, 500, (5, 3))])  # 3-D
+    perm = rng.permutation(10)
+    np.savetxt(tmp_path / "a.txt", P)
+    np.save(tmp_path / "b.npy", P[perm])
+
+    def run(*extra: str) -> subprocess.CompletedProcess[str]:
+        cmd = [sys.executable, "-m", "accord", "match", str(tmp_path / "a.txt")]
+        cmd += [str(tmp_path / "b.npy"), *extra]
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+
+    p = run("--method", "joint", "--set", "k=2", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["method"] == "joint" and out["n1"] == 10
+    assert out["assignment"] == np.argsort(perm).tolist()
+    assert M.fscore(np.array(out["clusters1"]), np.repeat([0, 1], 5)) == 1.0
+    p = run("--method", "joint-match", "--set", "k=2")
+    assert p.returncode == 0, p.stderr
+    assert "joint-match: objective" in p.stdout and "clusters" not in p.stdout
+    for bad, words in (("k=1.5", "is an integer"), ("colour=1", "not a setting"), ("k=0", "k")):
+        p = run("--method", "joint", "--set", bad)
+        assert p.returncode == 2 and words in p.stderr and p.stdout == "", (bad, p.stderr)
 
 
 def test_joint_bad_input() -> None:

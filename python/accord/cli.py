@@ -114,10 +114,21 @@ def _parser() -> argparse.ArgumentParser:
     so.add_argument("--json", action="store_true", help="print one JSON object")
     so.set_defaults(run=_solvers)
 
-    ma = sub.add_parser("match", help="match two 2-D point sets (Delaunay graphs)")
+    ma = sub.add_parser(
+        "match",
+        help="match two 2-D point sets (Delaunay graphs)",
+        description="Match the Delaunay graphs of two point sets. --method joint runs the "
+        "joint matching + two-way clustering SDP of 002 (2-D or 3-D points; settings k, "
+        "max_dim, threshold, band, cluster_weight, tries, seed, support, eps by --set), "
+        "joint-match the same SDP without the clustering.",
+    )
     ma.add_argument("points1", metavar="POINTS1", help="(n1, 2) points: .npy or text rows 'x y'")
     ma.add_argument("points2", metavar="POINTS2", help="(n2, 2) points: .npy or text rows 'x y'")
-    ma.add_argument("--method", default="rrwm", help="method (see accord.matching.methods())")
+    ma.add_argument(
+        "--method",
+        default="rrwm",
+        help="method (see accord.matching.methods()), or joint / joint-match",
+    )
     ma.add_argument(
         "--sigma", type=float, default=2500.0, help="edge affinity scale sigma^2 (default 2500)"
     )
@@ -231,6 +242,8 @@ def _match(args: argparse.Namespace) -> int:
         if isinstance(value, bool):
             raise _BadArgument(f"--set {item!r}: matching settings are numbers")
         settings[key] = value
+    if args.method in ("joint", "joint-match"):
+        return _match_joint(args, settings)
     p1 = accord.matching.load_points(args.points1)
     p2 = accord.matching.load_points(args.points2)
     # FGM needs the graphs' factors, every other method runs on the CSR form
@@ -247,6 +260,44 @@ def _match(args: argparse.Namespace) -> int:
         )
         print("assignment (node of POINTS2 for each node of POINTS1, -1 = none):")
         print(" ".join(map(str, r.assignment.tolist())))
+    return EXIT_OK
+
+
+_JOINT_INT = ("k", "max_dim", "band", "tries", "seed", "support")
+_JOINT_FLOAT = ("threshold", "cluster_weight", "eps")
+
+
+def _match_joint(args: argparse.Namespace, settings: dict[str, float]) -> int:
+    kw: dict[str, Any] = {}
+    for key, value in settings.items():
+        if key in _JOINT_INT:
+            if int(value) != value:
+                raise _BadArgument(f"--set {key}={value}: {key} is an integer")
+            kw[key] = int(value)
+        elif key in _JOINT_FLOAT:
+            kw[key] = float(value)
+        else:
+            known = ", ".join(_JOINT_INT + _JOINT_FLOAT)
+            raise _BadArgument(f"--set {key}: not a setting of {args.method} (known: {known})")
+    p1 = accord.matching.load_points(args.points1, dims=(2, 3))
+    p2 = accord.matching.load_points(args.points2, dims=(2, 3))
+    if args.method == "joint":
+        r = accord.matching.joint(p1, p2, sigma=args.sigma, **kw)
+    else:
+        r = accord.matching.joint_match(p1, p2, sigma=args.sigma, **kw)
+    if args.json:
+        _print_json({"n1": len(p1), "n2": len(p2), **r.to_dict()})
+        return EXIT_OK
+    print(f"G1: {len(p1)} points, G2: {len(p2)} points, embedding dims {list(r.dims)}")
+    print(
+        f"{args.method}: objective {r.objective:.6g} in {r.seconds:.2f} s "
+        f"(SDP {r.sdp_seconds:.2f} s, {r.status})"
+    )
+    print("assignment (node of POINTS2 for each node of POINTS1, -1 = none):")
+    print(" ".join(map(str, r.assignment.tolist())))
+    if r.clusters1 is not None and r.clusters2 is not None:
+        print("clusters of POINTS1:", " ".join(map(str, r.clusters1.tolist())))
+        print("clusters of POINTS2:", " ".join(map(str, r.clusters2.tolist())))
     return EXIT_OK
 
 

@@ -56,15 +56,19 @@ def load_cmu(name: str, data_dir: str | os.PathLike[str] | None = None) -> npt.N
     return P
 
 
-def load_points(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
-    """An ``(n, 2)`` point set from a ``.npy`` file or a text file of ``x y`` rows.
+def load_points(
+    path: str | os.PathLike[str], dims: tuple[int, ...] = (2,)
+) -> npt.NDArray[np.float64]:
+    """A point set from a ``.npy`` file or a text file of ``x y`` rows.
+
+    ``dims`` lists the accepted numbers of columns (default: 2-D points only).
 
     Raises
     ------
     OSError
         When the file cannot be read.
     MatchingInputError
-        When it does not hold an ``(n, 2)`` array of numbers.
+        When it does not hold an ``(n, d)`` array of numbers.
     """
     p = Path(path)
     try:
@@ -74,6 +78,7 @@ def load_points(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
             a = np.loadtxt(p, dtype=np.float64, ndmin=2)
     except ValueError as e:
         raise MatchingInputError(f"{p}: not a table of numbers: {e}") from None
-    if a.ndim != 2 or a.shape[1] != 2 or not np.issubdtype(a.dtype, np.number):
-        raise MatchingInputError(f"{p}: expected an (n, 2) array of points, got {a.shape}")
+    if a.ndim != 2 or a.shape[1] not in dims or not np.issubdtype(a.dtype, np.number):
+        shapes = " or ".join(f"(n, {d})" for d in dims)
+        raise MatchingInputError(f"{p}: expected an {shapes} array of points, got {a.shape}")
     return np.asarray(a, dtype=np.float64)

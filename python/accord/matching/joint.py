@@ -135,6 +135,25 @@ class JointResult:
     rounds: int = 1
     """SDP solves of the column generation (1 without it)."""
 
+    def to_dict(self) -> dict[str, Any]:
+        """The result as JSON-ready values (without ``X``)."""
+        return {
+            "method": "joint" if self.clusters1 is not None else "joint-match",
+            "assignment": self.assignment.tolist(),
+            "clusters1": None if self.clusters1 is None else self.clusters1.tolist(),
+            "clusters2": None if self.clusters2 is None else self.clusters2.tolist(),
+            "objective": self.objective,
+            "seconds": self.seconds,
+            "sdp_seconds": self.sdp_seconds,
+            "sdp_value": self.sdp_value,
+            "status": self.status,
+            "dims": list(self.dims),
+            "coupling_active": self.coupling_active,
+            "pairs": self.pairs,
+            "rounds": self.rounds,
+            "stages": dict(self.stages),
+        }
+
 
 def _points(P: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
     a = np.asarray(P, dtype=np.float64) if not isinstance(P, np.ndarray) else P
