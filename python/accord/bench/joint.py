@@ -219,35 +219,36 @@ def synthetic_sweep(
 def cmu_rows(
     frames: np.ndarray, gaps: list[int], pairs: int, seed: int = 0, **kw: Any
 ) -> dict[str, Any]:
-    """:func:`accord.matching.joint_match` on the first ``pairs`` pairs of every gap."""
+    """:func:`accord.matching.joint_match` on the first ``pairs`` pairs of every gap.
+
+    Per gap: mean m-acc and mean objective ratio (over the ground truth's) of the SDP's
+    matching and of the same matching polished by IPFP, median wall and CPU seconds.
+    """
+    from accord.matching.joint import ipfp_refine
+
     rng = np.random.default_rng(seed)
-    res: dict[str, Any] = {
-        "gaps": gaps,
-        "pairs": pairs,
-        "acc": [],
-        "refined": [],
-        "seconds": [],
-        "cpu": [],
-    }
+    keys = ("acc", "refined", "ratio", "refined_ratio", "seconds", "cpu")
+    res: dict[str, Any] = {"gaps": gaps, "pairs": pairs, **{k: [] for k in keys}}
     for gap in gaps:
-        acc, ref, secs, cpus = [], [], [], []
+        vals: dict[str, list[float]] = {k: [] for k in keys}
         for i in range(min(pairs, len(frames) - gap)):
             perm = rng.permutation(frames.shape[1])
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
+            best = K.objective(truth)
             c0 = time.process_time()
             r = M.joint_match(frames[i], frames[i + gap][perm], K=K, **kw)
-            cpus.append(time.process_time() - c0)
-            acc.append(M.accuracy(r.assignment, truth))
+            vals["cpu"].append(time.process_time() - c0)
+            vals["seconds"].append(r.seconds)
             # the IPFP polish of the same rounded matching (refine=True), without re-solving
-            from accord.matching.joint import ipfp_refine
-
-            ref.append(M.accuracy(ipfp_refine(K, np.asarray(r.assignment)), truth))
-            secs.append(r.seconds)
-        res["acc"].append(float(np.mean(acc)))
-        res["refined"].append(float(np.mean(ref)))
-        res["seconds"].append(float(np.median(secs)))
-        res["cpu"].append(float(np.median(cpus)))
+            ref = ipfp_refine(K, np.asarray(r.assignment))
+            vals["acc"].append(M.accuracy(r.assignment, truth))
+            vals["refined"].append(M.accuracy(ref, truth))
+            vals["ratio"].append(r.objective / best)
+            vals["refined_ratio"].append(K.objective(ref) / best)
+        for k in keys:
+            f = np.median if k in ("seconds", "cpu") else np.mean
+            res[k].append(float(f(vals[k])))
         print(f"  CMU gap {gap}: m-acc {res['acc'][-1]:.3f}", file=sys.stderr, flush=True)
     return res
 
@@ -601,6 +602,10 @@ def main(argv: list[str] | None = None) -> int:
             + " |",
             "| joint SDP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["acc"]) + " |",
             "| + IPFP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["refined"]) + " |",
+            "| joint SDP objective ratio | " + " | ".join(f"{v:.3f}" for v in cmu["ratio"]) + " |",
+            "| + IPFP objective ratio | "
+            + " | ".join(f"{v:.3f}" for v in cmu["refined_ratio"])
+            + " |",
             "| median wall s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["seconds"]) + " |",
             "| median CPU s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["cpu"]) + " |",
             "",
