@@ -279,6 +279,14 @@ def test_joint_3d_points_and_scs() -> None:
     assert M.fscore(r.clusters1, np.repeat([0, 1], 4)) == 1.0
 
 
+def test_verbose_shows_the_solver_log(capfd: pytest.CaptureFixture[str]) -> None:
+    P = np.random.default_rng(13).uniform(0, 100, (6, 2))
+    M.joint_match(P, P[::-1], k=1)
+    assert "Clarabel" not in capfd.readouterr().out
+    M.joint_match(P, P[::-1], k=1, verbose=True)
+    assert "Clarabel" in capfd.readouterr().out
+
+
 def test_cli_joint(tmp_path: Path) -> None:
     rng = np.random.default_rng(12)
     P = np.vstack([rng.uniform(0, 100, (5, 3)), rng.uniform(400, 500, (5, 3))])  # 3-D

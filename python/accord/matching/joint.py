@@ -229,6 +229,7 @@ class _Settings:
     tries: int
     seed: int
     support: int | None
+    verbose: bool = False
 
 
 def _check(
@@ -464,7 +465,7 @@ def _embed(
 
 
 def _solve(prog: ConicProgram, s: _Settings) -> ConicSolution:
-    sol = prog.solve(s.solver, eps=s.eps)
+    sol = prog.solve(s.solver, eps=s.eps, verbose=s.verbose)
     if not np.all(np.isfinite(sol.x)):
         raise SolverSettingError(f"{s.solver} returned no solution (status {sol.status})")
     return sol
@@ -484,6 +485,7 @@ def _settings(
     tries: int,
     seed: int,
     support: int | None = None,
+    verbose: bool = False,
 ) -> _Settings:
     _check(k, threshold, max_dim, band, solver, coupling, cluster_weight, tries)
     if support is not None and (
@@ -508,6 +510,7 @@ def _settings(
         int(tries),
         int(seed),
         None if support is None else int(support),
+        bool(verbose),
     )
 
 
@@ -587,6 +590,7 @@ def joint_match(
     eps: float | None = None,
     refine: bool = False,
     support: int | None = None,
+    verbose: bool = False,
 ) -> JointResult:
     """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
 
@@ -602,7 +606,9 @@ def joint_match(
     1.0
     """
     t0 = time.perf_counter()
-    s = _settings(k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0, support)
+    s = _settings(
+        k, threshold, max_dim, dims, band, split, solver, eps, "none", 1.0, 1, 0, support, verbose
+    )
     a, b, K, n = _prepare(P1, P2, K, sigma)
     Kp, emb, stages = _embed(K, n, s, t0)
     t = time.perf_counter()
@@ -660,6 +666,7 @@ def joint(
     tries: int = 200,
     seed: int = 0,
     support: int | None = None,
+    verbose: bool = False,
 ) -> JointResult:
     """Match two point sets' Delaunay graphs and split each in two clusters, jointly.
 
@@ -710,6 +717,8 @@ def joint(
         relaxed ``X`` is sparse. Default ``None``: every pair from the start. On CMU House
         (``k = 7``, ``d = 2``) the dual is degenerate, the support grows to ~835 of 900
         pairs and the solve takes longer (``bench-results/joint.md``), hence the default.
+    verbose : bool, default False
+        Let the SDP solver print its iterations (on stdout), for long solves.
 
     Returns
     -------
@@ -749,6 +758,7 @@ def joint(
         tries,
         seed,
         support,
+        verbose,
     )
     a, b, K, n = _prepare(P1, P2, K, sigma)
     n1, n2 = len(a), len(b)
@@ -812,7 +822,7 @@ def joint(
             # the cuts alone: SCS is 100x faster than Clarabel on MAX-CUT at n = 100, but
             # less accurate; Clarabel takes 0.2 s at n = 30
             cut_solver = "scs" if s.solver == "clarabel" and n > 50 else s.solver
-            ssol = sub.solve(cut_solver)
+            ssol = sub.solve(cut_solver, verbose=s.verbose)
             sdp_seconds += ssol.seconds
             value -= ssol.objective
             xs.append(ssol.x)
