@@ -28,6 +28,9 @@ PARTS = [
     ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
     ("joint.md", "python -m accord.bench.joint (see the section for its arguments)"),
     ("joint-coupling.md", "python -m accord.bench.joint --sections coupling"),
+    ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
+    ("joint-cmu.md", "python -m accord.bench.joint --sections cmu --pairs 10"),
+    ("joint-hotel.md", "python -m accord.bench.joint --sections hotel --pairs 10"),
 ]
 
 
@@ -43,7 +46,7 @@ def assemble(results: Path) -> str:
             continue
         text = path.read_text(encoding="utf-8").strip() + "\n"
         first = next((ln for ln in text.splitlines() if ln.startswith("#")), name)
-        index.append(f"- {first.lstrip('#').strip()} — `{command}`")
+        index.append(f"- {first.lstrip('#').strip()} (`{name}`) — `{command}`")
         chunks.append(text)
     if missing:
         index += ["", "Not in this file:", *missing]
