@@ -10,6 +10,7 @@ use accord_core::consistency::{
     Weighting,
 };
 use accord_core::graph::Graph;
+use common::{apply, random_rotation};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -17,34 +18,6 @@ type P = [f64; 3];
 
 fn norm(a: P, b: P) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
-
-/// A rotation matrix from a random unit quaternion.
-fn random_rotation(rng: &mut ChaCha8Rng) -> [[f64; 3]; 3] {
-    let q: Vec<f64> = (0..4).map(|_| rng.gen_range(-1.0..1.0)).collect();
-    let l = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let (w, x, y, z) = (q[0] / l, q[1] / l, q[2] / l, q[3] / l);
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
-fn apply(r: &[[f64; 3]; 3], t: P, p: P) -> P {
-    [0, 1, 2].map(|a| r[a][0] * p[0] + r[a][1] * p[1] + r[a][2] * p[2] + t[a])
 }
 
 /// `n` associations, a fraction `inliers` of them under a random rigid motion with noise.
@@ -396,17 +369,6 @@ fn bad_input_is_rejected() {
     ));
 }
 
-fn read_corr(path: &std::path::Path) -> (Vec<P>, Vec<P>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let (mut src, mut dst) = (vec![], vec![]);
-    for l in text.lines().filter(|l| !l.trim().is_empty()) {
-        let v: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
-        src.push([v[0], v[1], v[2]]);
-        dst.push([v[3], v[4], v[5]]);
-    }
-    (src, dst)
-}
-
 /// The MAC 3DMatch correspondences: m for ε = 2τ (the same counts as an independent numpy
 /// evaluation of the test; the fpfh_correspondences README quotes TEASER++'s graph, about
 /// 0.6 % smaller) and the clique numbers of data_exact.rs.
@@ -415,8 +377,9 @@ fn real_3dmatch_edge_counts_and_clique_numbers() {
     let Some(data) = common::data_dir() else {
         return;
     };
-    let (src, dst) =
-        read_corr(&data.join("registration/3dmatch_mac_correspondences/corr_data.txt"));
+    let (src, dst) = common::read_correspondences(
+        &data.join("registration/3dmatch_mac_correspondences/corr_data.txt"),
+    );
     assert_eq!(src.len(), 5678);
     for (tau, m, omega) in [
         (0.025, 809_605, 53),

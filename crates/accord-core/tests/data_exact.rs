@@ -85,28 +85,20 @@ fn snap_graphs_reach_known_optima() {
 /// Consistency graph of correspondences `xs ys zs xt yt zt`: edge iff the pairwise
 /// distances differ by at most 2τ.
 fn consistency_graph(path: &Path, tau: f64) -> Graph {
-    let text = std::fs::read_to_string(path).unwrap();
-    let rows: Vec<[f64; 6]> = text
-        .lines()
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
-            [v[0], v[1], v[2], v[3], v[4], v[5]]
-        })
-        .collect();
-    let dist = |a: &[f64], b: &[f64]| {
+    let (src, dst) = common::read_correspondences(path);
+    let dist = |a: &[f64; 3], b: &[f64; 3]| {
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
     };
     let mut edges = vec![];
-    for i in 0..rows.len() {
-        for j in i + 1..rows.len() {
-            let d = dist(&rows[i][..3], &rows[j][..3]) - dist(&rows[i][3..], &rows[j][3..]);
+    for i in 0..src.len() {
+        for j in i + 1..src.len() {
+            let d = dist(&src[i], &src[j]) - dist(&dst[i], &dst[j]);
             if d.abs() <= 2.0 * tau {
                 edges.push((i as u32, j as u32));
             }
         }
     }
-    Graph::from_edges(rows.len(), edges).unwrap()
+    Graph::from_edges(src.len(), edges).unwrap()
 }
 
 #[test]

@@ -1,9 +1,12 @@
 //! Normals, FPFH and descriptor matching.
 
+mod common;
+
 use accord_core::features::{
     estimate_normals, fpfh, match_descriptors, pair_features, FeatureError, FpfhSettings,
     MatchMethod, MatchSettings, Neighborhood, NormalSettings, Orientation, FPFH_BINS,
 };
+use common::{apply, random_rotation};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -12,33 +15,6 @@ type P = [f64; 3];
 
 fn dot(a: P, b: P) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn random_rotation(rng: &mut ChaCha8Rng) -> [[f64; 3]; 3] {
-    let q: Vec<f64> = (0..4).map(|_| rng.gen_range(-1.0..1.0)).collect();
-    let l = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let (w, x, y, z) = (q[0] / l, q[1] / l, q[2] / l, q[3] / l);
-    [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ]
-}
-
-fn apply(r: &[[f64; 3]; 3], t: P, p: P) -> P {
-    [0, 1, 2].map(|a| r[a][0] * p[0] + r[a][1] * p[1] + r[a][2] * p[2] + t[a])
 }
 
 #[test]

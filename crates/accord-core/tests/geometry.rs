@@ -537,20 +537,8 @@ fn gnc_on_the_real_3dmatch_correspondences_of_mac() {
         return;
     };
     let dir = data.join("registration/3dmatch_mac_correspondences");
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(dir.join("corr_data.txt"))
-        .unwrap()
-        .lines()
-        .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let src: Vec<[f64; 3]> = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
-    let dst: Vec<[f64; 3]> = rows.iter().map(|r| [r[3], r[4], r[5]]).collect();
-    let v: Vec<f64> = std::fs::read_to_string(dir.join("GTmat.txt"))
-        .unwrap()
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let truth =
-        Rigid::from_matrix(&[0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| v[4 * i + j]))).unwrap();
+    let (src, dst) = common::read_correspondences(&dir.join("corr_data.txt"));
+    let truth = common::read_rigid(&dir.join("GTmat.txt"));
     let inliers: Vec<usize> = (0..src.len())
         .filter(|&i| {
             let p = truth.apply(src[i]);
@@ -598,14 +586,8 @@ fn icp_on_the_real_lidar_pair_from_identity() {
             .cloud
     };
     let (source, target) = (read("source.ply"), read("target.ply"));
-    let text = std::fs::read_to_string(dir.join("T_target_source.txt")).unwrap();
-    let v: Vec<f64> = text
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let m = [0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| v[4 * i + j]));
     // The shipped matrix is orthonormal to ~1e-6 only.
-    let truth = Rigid::from_matrix(&m).unwrap();
+    let truth = common::read_rigid(&dir.join("T_target_source.txt"));
     let source = voxel_downsample(&PointCloud::new(source.points), 0.25).unwrap();
     let r = refine_icp(
         &source.points,

@@ -155,21 +155,8 @@ fn registers_a_real_bunny_pair_from_fpfh_correspondences() {
         return;
     };
     let dir = data.join("registration/fpfh_correspondences");
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(dir.join("bunny_bun045_to_bun000.txt"))
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let src: Vec<[f64; 3]> = rows.iter().map(|r| [r[0], r[1], r[2]]).collect();
-    let dst: Vec<[f64; 3]> = rows.iter().map(|r| [r[3], r[4], r[5]]).collect();
-    let v: Vec<f64> = std::fs::read_to_string(dir.join("bunny_bun045_to_bun000.T_gt.txt"))
-        .unwrap()
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    let truth =
-        Rigid::from_matrix(&[0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| v[4 * i + j]))).unwrap();
+    let (src, dst) = common::read_correspondences(&dir.join("bunny_bun045_to_bun000.txt"));
+    let truth = common::read_rigid(&dir.join("bunny_bun045_to_bun000.T_gt.txt"));
     let r = ransac(&src, &dst, &RansacSettings::new(0.006)).unwrap();
     let (re, te) = (
         rotation_error_deg(&r.transform, &truth),

@@ -1,9 +1,13 @@
-//! Helpers shared by the integration tests: where the benchmark data lives.
+//! Helpers shared by the integration tests: where the benchmark data lives, readers of its
+//! text files, and random rigid motions.
 //!
 //! Use from a test file with `mod common;`.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use accord_core::geometry::Rigid;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use std::path::{Path, PathBuf};
 
 /// The benchmark data directory (`shared/data`, see its README), or `None` when it is absent.
 ///
@@ -38,4 +42,68 @@ pub fn data_dir() -> Option<PathBuf> {
         dir.display()
     );
     None
+}
+
+/// The rows of a text file of whitespace-separated numbers; blank lines and `#` comments are
+/// skipped. Panics (naming the file) when it cannot be read or a token is not a number.
+pub fn read_rows(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            l.split_whitespace()
+                .map(|x| {
+                    x.parse()
+                        .unwrap_or_else(|e| panic!("{}: {x:?}: {e}", path.display()))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Correspondences from rows `xs ys zs xt yt zt ...` (further columns ignored): the source
+/// points and the target points.
+pub fn read_correspondences(path: &Path) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    read_rows(path)
+        .iter()
+        .map(|r| ([r[0], r[1], r[2]], [r[3], r[4], r[5]]))
+        .unzip()
+}
+
+/// A rigid transform from a file holding its 4x4 matrix, row-major.
+pub fn read_rigid(path: &Path) -> Rigid {
+    let v: Vec<f64> = read_rows(path).concat();
+    assert_eq!(v.len(), 16, "{}: expected a 4x4 matrix", path.display());
+    Rigid::from_matrix(&[0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| v[4 * i + j]))).unwrap()
+}
+
+/// A rotation matrix from a random unit quaternion.
+pub fn random_rotation(rng: &mut ChaCha8Rng) -> [[f64; 3]; 3] {
+    let q: Vec<f64> = (0..4).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    let l = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let (w, x, y, z) = (q[0] / l, q[1] / l, q[2] / l, q[3] / l);
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
+/// `r p + t`.
+pub fn apply(r: &[[f64; 3]; 3], t: [f64; 3], p: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|a| r[a][0] * p[0] + r[a][1] * p[1] + r[a][2] * p[2] + t[a])
 }
