@@ -6,6 +6,7 @@
 //! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
 //! `time_limit=SECONDS` among the settings replaces the default limit of 60 s.
 use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
+use accord_core::consistency::{build_graph, BuildSettings, DistanceSettings, PairwiseDistance};
 use accord_core::graph::Graph;
 use std::time::Instant;
 
@@ -14,28 +15,17 @@ fn load(spec: &str) -> Graph {
         let (tau, path) = rest.split_once(':').expect("corr:TAU:FILE");
         let tau: f64 = tau.parse().unwrap();
         let text = std::fs::read_to_string(path).unwrap();
-        let rows: Vec<[f64; 6]> = text
+        let (src, dst): (Vec<[f64; 3]>, Vec<[f64; 3]>) = text
             .lines()
             .filter(|l| !l.trim().is_empty())
             .map(|l| {
                 let v: Vec<f64> = l.split_whitespace().map(|t| t.parse().unwrap()).collect();
-                [v[0], v[1], v[2], v[3], v[4], v[5]]
+                ([v[0], v[1], v[2]], [v[3], v[4], v[5]])
             })
-            .collect();
-        let d = |a: &[f64], b: &[f64]| {
-            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-        };
-        let mut edges = vec![];
-        for i in 0..rows.len() {
-            for j in i + 1..rows.len() {
-                let ds = d(&rows[i][..3], &rows[j][..3]);
-                let dt = d(&rows[i][3..], &rows[j][3..]);
-                if (ds - dt).abs() <= 2.0 * tau {
-                    edges.push((i as u32, j as u32));
-                }
-            }
-        }
-        return Graph::from_edges(rows.len(), edges).unwrap();
+            .unzip();
+        // The library's builder: edge iff the pairwise distances differ by at most 2 TAU.
+        let inv = PairwiseDistance::new(&src, &dst, &DistanceSettings::binary(2.0 * tau)).unwrap();
+        return build_graph(&inv, &BuildSettings::default()).unwrap().graph;
     }
     let text = std::fs::read_to_string(spec).unwrap();
     let mut n = 0usize;
