@@ -1,4 +1,5 @@
 //! Binding of `accord_core::consistency`: the consistency-graph builders and candidates.
+use crate::args::{index_pairs, matrix, points3};
 use crate::errors::raise;
 use crate::graph::PyGraph;
 use accord_core::consistency::{
@@ -6,8 +7,7 @@ use accord_core::consistency::{
     DistanceSettings, Distinct, Invariant, PairwiseDistance, PointNormal, PointNormalSettings,
     Weighting,
 };
-use numpy::ndarray::Array2;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 /// `ConsistencyError` -> `accord.ConsistencyError`, or `InternalError` for a thread failure.
@@ -17,65 +17,6 @@ pub fn consistency_error(py: Python<'_>, e: ConsistencyError) -> PyErr {
         _ => "ConsistencyError",
     };
     raise(py, class, e.to_string())
-}
-
-/// An `(n, 3)` float64 array as rows; `class` names the exception for a wrong shape.
-pub fn points3(
-    py: Python<'_>,
-    a: &PyReadonlyArray2<'_, f64>,
-    what: &str,
-    class: &str,
-) -> PyResult<Vec<[f64; 3]>> {
-    let shape = a.shape();
-    if shape[1] != 3 {
-        return Err(raise(
-            py,
-            class,
-            format!(
-                "{what} must have shape (n, 3), got ({}, {})",
-                shape[0], shape[1]
-            ),
-        ));
-    }
-    Ok(a.as_array()
-        .outer_iter()
-        .map(|r| [r[0], r[1], r[2]])
-        .collect())
-}
-
-/// An `(m, 2)` int64 array as `u32` pairs (non-negative, `< 2^32 - 1`).
-fn index_pairs(
-    py: Python<'_>,
-    a: &PyReadonlyArray2<'_, i64>,
-    what: &str,
-) -> PyResult<Vec<(u32, u32)>> {
-    let shape = a.shape();
-    if shape[1] != 2 {
-        return Err(raise(
-            py,
-            "ConsistencyError",
-            format!(
-                "{what} must have shape (n, 2), got ({}, {})",
-                shape[0], shape[1]
-            ),
-        ));
-    }
-    let mut out = Vec::with_capacity(shape[0]);
-    for (row, r) in a.as_array().outer_iter().enumerate() {
-        let ok = |x: i64| (0..u32::MAX as i64).contains(&x);
-        if !ok(r[0]) || !ok(r[1]) {
-            return Err(raise(
-                py,
-                "ConsistencyError",
-                format!(
-                    "{what} row {row} ({}, {}) is not a pair of valid indices",
-                    r[0], r[1]
-                ),
-            ));
-        }
-        out.push((r[0] as u32, r[1] as u32));
-    }
-    Ok(out)
 }
 
 type RawGraph<'py> = (PyGraph, Option<Bound<'py, PyArray1<f64>>>, f64, f64);
@@ -127,7 +68,7 @@ pub fn distance_graph<'py>(
     let p = points3(py, &src, "src_pts", "ConsistencyError")?;
     let q = points3(py, &dst, "dst_pts", "ConsistencyError")?;
     let endpoints = endpoints
-        .map(|e| index_pairs(py, &e, "endpoints"))
+        .map(|e| index_pairs(py, &e, "endpoints", "ConsistencyError"))
         .transpose()?;
     let settings = DistanceSettings {
         epsilon,
@@ -161,7 +102,7 @@ pub fn point_normal_graph<'py>(
     let q = points3(py, &dst, "dst_pts", "ConsistencyError")?;
     let m = points3(py, &dst_normals, "dst_normals", "ConsistencyError")?;
     let endpoints = endpoints
-        .map(|e| index_pairs(py, &e, "endpoints"))
+        .map(|e| index_pairs(py, &e, "endpoints", "ConsistencyError"))
         .transpose()?;
     let settings = PointNormalSettings {
         epsilon,
@@ -186,9 +127,7 @@ pub fn all_to_all<'py>(
         .iter()
         .flat_map(|&(s, t)| [s as i64, t as i64])
         .collect();
-    let arr = Array2::from_shape_vec((pairs.len(), 2), flat)
-        .map_err(|e| raise(py, "InternalError", format!("pair array: {e}")))?;
-    Ok(PyArray2::from_owned_array(py, arr))
+    matrix(py, pairs.len(), 2, flat, "pair array")
 }
 
 /// Adds this module's functions to `_core`.

@@ -1,5 +1,5 @@
 //! Binding of `accord_core::features`: normals, FPFH, descriptor matching.
-use crate::consistency::points3;
+use crate::args::points3;
 use crate::errors::raise;
 use accord_core::features::{
     self, FeatureError, FpfhSettings, FpfhWeight, MatchMethod, MatchSettings, Neighborhood,

@@ -1,5 +1,6 @@
 //! Binding of `accord_core::geometry`: rigid estimation, GNC-TLS and ICP refinement,
 //! evaluation against ground truth.
+use crate::args::{matrix, points3};
 use crate::errors::raise;
 use accord_core::geometry::{
     self, GeometryError, GncSettings, IcpMethod, IcpSettings, RansacSettings, Rigid,
@@ -18,35 +19,25 @@ pub fn geometry_error(py: Python<'_>, e: GeometryError) -> PyErr {
     raise(py, class, e.to_string())
 }
 
-/// An `(n, 3)` float64 array as points.
+/// An `(n, 3)` float64 array as points (`GeometryError` for a wrong shape).
 pub fn points_in(
     py: Python<'_>,
     a: &PyReadonlyArray2<'_, f64>,
     what: &str,
 ) -> PyResult<Vec<[f64; 3]>> {
-    let shape = a.shape();
-    if shape[1] != 3 {
-        return Err(raise(
-            py,
-            "GeometryError",
-            format!(
-                "{what} must have shape (n, 3), got ({}, {})",
-                shape[0], shape[1]
-            ),
-        ));
-    }
-    Ok(a.as_array()
-        .outer_iter()
-        .map(|r| [r[0], r[1], r[2]])
-        .collect())
+    points3(py, a, what, "GeometryError")
 }
 
 /// Points as an `(n, 3)` float64 array.
 pub fn points_out(py: Python<'_>, points: Vec<[f64; 3]>) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let n = points.len();
-    let flat: Vec<f64> = points.into_iter().flatten().collect();
-    let a = Array2::from_shape_vec((n, 3), flat).expect("n x 3 values");
-    Ok(PyArray2::from_owned_array(py, a))
+    matrix(
+        py,
+        n,
+        3,
+        points.into_iter().flatten().collect(),
+        "point array",
+    )
 }
 
 fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Rigid> {

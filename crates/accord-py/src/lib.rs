@@ -5,6 +5,7 @@
 //! Python API is in `python/accord/`, which wraps this private `accord._core` module.
 use pyo3::prelude::*;
 
+mod args;
 mod clique;
 mod consistency;
 mod convert;

@@ -1,10 +1,10 @@
 //! Binding of `accord_core::matching`: the `Affinity` class, `match_solve` and helpers.
+use crate::args;
 use crate::errors::raise;
 use accord_core::matching::{
     self, sinkhorn::sinkhorn, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity,
     KoopmansBeckmann, MatchingError, Method, MethodConfig, SparseAffinity,
 };
-use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -39,29 +39,76 @@ fn count(py: Python<'_>, n: i64, what: &str) -> PyResult<usize> {
     usize::try_from(n).map_err(|_| input_error(py, format!("{what} must be >= 0, got {n}")))
 }
 
+/// Each entry of an int64 array as a `T`; `bad(v)` is the message for the first that is not.
+fn ints<T: TryFrom<i64>>(
+    py: Python<'_>,
+    a: &PyReadonlyArray1<'_, i64>,
+    bad: impl Fn(i64) -> String,
+) -> PyResult<Vec<T>> {
+    a.as_array()
+        .iter()
+        .map(|&v| T::try_from(v).map_err(|_| input_error(py, bad(v))))
+        .collect()
+}
+
 fn edge_pairs(e: &PyReadonlyArray2<'_, i64>) -> Vec<[i64; 2]> {
     e.as_array().outer_iter().map(|r| [r[0], r[1]]).collect()
 }
 
-/// The `(m1, m2)` edge affinity as a row-major vector, shape-checked.
-fn edge_matrix(
-    py: Python<'_>,
-    a: Option<&PyReadonlyArray2<'_, f64>>,
-    m1: usize,
-    m2: usize,
-) -> PyResult<Option<Vec<f64>>> {
-    let Some(a) = a else { return Ok(None) };
-    let shape = a.shape();
-    if shape[0] != m1 || shape[1] != m2 {
-        return Err(input_error(
-            py,
-            format!(
-                "edge_aff must have shape (m1, m2) = ({m1}, {m2}), got ({}, {})",
-                shape[0], shape[1]
-            ),
-        ));
+/// The converted arguments of a Lawler matrix from two edge lists (`from_edges`,
+/// `factorized`).
+struct EdgeArgs {
+    n1: usize,
+    n2: usize,
+    e1: Vec<[i64; 2]>,
+    e2: Vec<[i64; 2]>,
+    /// The `(n1, n2)` node affinity, row-major.
+    node: Option<Vec<f64>>,
+    /// The `(m1, m2)` edge affinity, row-major.
+    edge: Option<Vec<f64>>,
+}
+
+impl EdgeArgs {
+    /// Checks the counts and the shape of `edge_aff` (`MatchingInputError`).
+    fn new(
+        py: Python<'_>,
+        n1: i64,
+        edges1: &PyReadonlyArray2<'_, i64>,
+        n2: i64,
+        edges2: &PyReadonlyArray2<'_, i64>,
+        node_aff: Option<PyReadonlyArray2<'_, f64>>,
+        edge_aff: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<Self> {
+        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
+        let (e1, e2) = (edge_pairs(edges1), edge_pairs(edges2));
+        let (m1, m2) = (e1.len(), e2.len());
+        let edge = match &edge_aff {
+            Some(a) if a.shape() != [m1, m2] => {
+                let shape = a.shape();
+                return Err(input_error(
+                    py,
+                    format!(
+                        "edge_aff must have shape (m1, m2) = ({m1}, {m2}), got ({}, {})",
+                        shape[0], shape[1]
+                    ),
+                ));
+            }
+            a => a.as_ref().map(flat),
+        };
+        Ok(EdgeArgs {
+            n1,
+            n2,
+            e1,
+            e2,
+            node: node_aff.as_ref().map(flat),
+            edge,
+        })
     }
-    Ok(Some(flat(a)))
+
+    /// The affinity of edge `e` of G1 and edge `f` of G2 (1 without `edge_aff`).
+    fn edge_affinity(&self, e: usize, f: usize) -> f64 {
+        self.edge.as_ref().map_or(1.0, |w| w[e * self.e2.len() + f])
+    }
 }
 
 fn points(p: &PyReadonlyArray2<'_, f64>) -> Vec<[f64; 2]> {
@@ -74,9 +121,14 @@ fn matrix<'py>(
     cols: usize,
     v: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let a = Array2::from_shape_vec((rows, cols), v)
-        .map_err(|e| raise(py, "InternalError", format!("array shape: {e}")))?;
-    Ok(PyArray2::from_owned_array(py, a))
+    args::matrix(py, rows, cols, v, "array shape")
+}
+
+/// `inner` as an `Affinity`, or its error as the Python exception.
+fn wrap(py: Python<'_>, inner: Result<Affinity, MatchingError>) -> PyResult<PyAffinity> {
+    inner
+        .map(|inner| PyAffinity { inner })
+        .map_err(|e| matching_error(py, e))
 }
 
 /// A Lawler affinity matrix held in Rust (dense, CSR or Koopmans–Beckmann factors).
@@ -104,12 +156,8 @@ impl PyAffinity {
             ));
         }
         let values = flat(&k);
-        let d = py
-            .detach(|| DenseAffinity::new(n1, n2, values))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::Dense(d),
-        })
+        let d = py.detach(|| DenseAffinity::new(n1, n2, values));
+        wrap(py, d.map(Affinity::Dense))
     }
 
     /// From CSR arrays (sorted, distinct column indices) of a symmetric matrix.
@@ -123,29 +171,13 @@ impl PyAffinity {
         data: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<Self> {
         let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
-        let ip: Vec<usize> = indptr
-            .as_array()
-            .iter()
-            .map(|&v| {
-                usize::try_from(v)
-                    .map_err(|_| input_error(py, format!("negative indptr entry {v}")))
-            })
-            .collect::<PyResult<_>>()?;
-        let ix: Vec<u32> = indices
-            .as_array()
-            .iter()
-            .map(|&v| {
-                u32::try_from(v)
-                    .map_err(|_| input_error(py, format!("column index {v} is out of range")))
-            })
-            .collect::<PyResult<_>>()?;
+        let ip: Vec<usize> = ints(py, &indptr, |v| format!("negative indptr entry {v}"))?;
+        let ix: Vec<u32> = ints(py, &indices, |v| {
+            format!("column index {v} is out of range")
+        })?;
         let vals: Vec<f64> = data.as_array().to_vec();
-        let s = py
-            .detach(|| SparseAffinity::from_csr(n1, n2, ip, ix, vals))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::Sparse(s),
-        })
+        let s = py.detach(|| SparseAffinity::from_csr(n1, n2, ip, ix, vals));
+        wrap(py, s.map(Affinity::Sparse))
     }
 
     /// The Lawler matrix of two graphs from node `(n1, n2)` and edge `(m1, m2)` affinities.
@@ -163,30 +195,18 @@ impl PyAffinity {
         directed: bool,
         sparse: bool,
     ) -> PyResult<Self> {
-        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
-        let (e1, e2) = (edge_pairs(&edges1), edge_pairs(&edges2));
-        let node = node_aff.as_ref().map(flat);
-        let m2 = e2.len();
-        let edge = edge_matrix(py, edge_aff.as_ref(), e1.len(), m2)?;
-        let inner = py
-            .detach(|| -> Result<Affinity, MatchingError> {
-                let k = SparseAffinity::from_edges(
-                    n1,
-                    &e1,
-                    n2,
-                    &e2,
-                    node.as_deref(),
-                    |e, f| edge.as_ref().map_or(1.0, |w| w[e * m2 + f]),
-                    directed,
-                )?;
-                Ok(if sparse {
-                    Affinity::Sparse(k)
-                } else {
-                    Affinity::Dense(DenseAffinity::new(n1, n2, k.to_dense()?)?)
-                })
+        let a = EdgeArgs::new(py, n1, &edges1, n2, &edges2, node_aff, edge_aff)?;
+        let (n1, n2, node) = (a.n1, a.n2, a.node.as_deref());
+        let w = |e: usize, f: usize| a.edge_affinity(e, f);
+        let inner = py.detach(|| -> Result<Affinity, MatchingError> {
+            let k = SparseAffinity::from_edges(n1, &a.e1, n2, &a.e2, node, w, directed)?;
+            Ok(if sparse {
+                Affinity::Sparse(k)
+            } else {
+                Affinity::Dense(DenseAffinity::new(n1, n2, k.to_dense()?)?)
             })
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity { inner })
+        });
+        wrap(py, inner)
     }
 
     /// FGM's factorised form of the same `K` as `from_edges` (graphs, `Kp`, dense `Kq`).
@@ -203,27 +223,12 @@ impl PyAffinity {
         edge_aff: Option<PyReadonlyArray2<'_, f64>>,
         directed: bool,
     ) -> PyResult<Self> {
-        let (n1, n2) = (count(py, n1, "n1")?, count(py, n2, "n2")?);
-        let (e1, e2) = (edge_pairs(&edges1), edge_pairs(&edges2));
-        let node = node_aff.as_ref().map(flat);
-        let m2 = e2.len();
-        let edge = edge_matrix(py, edge_aff.as_ref(), e1.len(), m2)?;
-        let f = py
-            .detach(|| {
-                FactorizedAffinity::from_edges(
-                    n1,
-                    &e1,
-                    n2,
-                    &e2,
-                    node.as_deref(),
-                    |e, f| edge.as_ref().map_or(1.0, |w| w[e * m2 + f]),
-                    directed,
-                )
-            })
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::Factorized(f),
-        })
+        let a = EdgeArgs::new(py, n1, &edges1, n2, &edges2, node_aff, edge_aff)?;
+        let (n1, n2, node) = (a.n1, a.n2, a.node.as_deref());
+        let w = |e: usize, f: usize| a.edge_affinity(e, f);
+        let f =
+            py.detach(|| FactorizedAffinity::from_edges(n1, &a.e1, n2, &a.e2, node, w, directed));
+        wrap(py, f.map(Affinity::Factorized))
     }
 
     /// The CMU setting in FGM's factorised form (the Delaunay graphs and `Kq`).
@@ -235,12 +240,8 @@ impl PyAffinity {
         scale: f64,
     ) -> PyResult<Self> {
         let (a, b) = (points(&p1), points(&p2));
-        let f = py
-            .detach(|| matching::delaunay_factorized(&a, &b, scale))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::Factorized(f),
-        })
+        let f = py.detach(|| matching::delaunay_factorized(&a, &b, scale));
+        wrap(py, f.map(Affinity::Factorized))
     }
 
     /// The CMU setting: Delaunay graphs of `(n, 2)` point sets, `exp(-(d1 - d2)^2 / scale)`.
@@ -252,12 +253,8 @@ impl PyAffinity {
         scale: f64,
     ) -> PyResult<Self> {
         let (a, b) = (points(&p1), points(&p2));
-        let k = py
-            .detach(|| matching::delaunay_affinity(&a, &b, scale))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::Sparse(k),
-        })
+        let k = py.detach(|| matching::delaunay_affinity(&a, &b, scale));
+        wrap(py, k.map(Affinity::Sparse))
     }
 
     /// `K = A2 ⊗ A1 + diag(vec N)` from symmetric adjacency matrices.
@@ -282,12 +279,8 @@ impl PyAffinity {
         let (n1, n2) = (s1[0], s2[0]);
         let (v1, v2) = (flat(&a1), flat(&a2));
         let node = node_aff.as_ref().map(flat);
-        let k = py
-            .detach(|| KoopmansBeckmann::new(n1, v1, n2, v2, node.as_deref()))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity {
-            inner: Affinity::KoopmansBeckmann(k),
-        })
+        let k = py.detach(|| KoopmansBeckmann::new(n1, v1, n2, v2, node.as_deref()));
+        wrap(py, k.map(Affinity::KoopmansBeckmann))
     }
 
     /// Nodes of G1.
@@ -377,10 +370,7 @@ impl PyAffinity {
     /// The same matrix with dummy nodes up to `(p1, p2)`.
     fn padded(&self, py: Python<'_>, p1: i64, p2: i64) -> PyResult<PyAffinity> {
         let (p1, p2) = (count(py, p1, "p1")?, count(py, p2, "p2")?);
-        let inner = py
-            .detach(|| self.inner.padded(p1, p2))
-            .map_err(|e| matching_error(py, e))?;
-        Ok(PyAffinity { inner })
+        wrap(py, py.detach(|| self.inner.padded(p1, p2)))
     }
 
     fn __repr__(&self) -> String {
@@ -542,10 +532,7 @@ pub fn delaunay_edges<'py>(
         .detach(|| matching::delaunay_edges(&p))
         .map_err(|e| matching_error(py, e))?;
     let m = e.len();
-    let flat: Vec<i64> = e.into_iter().flatten().collect();
-    let a = Array2::from_shape_vec((m, 2), flat)
-        .map_err(|e| raise(py, "InternalError", format!("edge array: {e}")))?;
-    Ok(PyArray2::from_owned_array(py, a))
+    args::matrix(py, m, 2, e.into_iter().flatten().collect(), "edge array")
 }
 
 /// Adds the matching class and functions to the module.
