@@ -518,6 +518,7 @@ def main(argv: list[str] | None = None) -> int:
         default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu,hotel",
         help="comma-separated sections to run",
     )
+    p.add_argument("--k", type=int, default=7, help="Kronecker terms in the cmu section")
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
@@ -540,6 +541,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"
         f"{f' --pairs {args.pairs}' if args.pairs else ''}"
         f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}"
+        f"{f' --k {args.k}' if args.k != 7 else ''}"
         f" --sections {args.sections}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
@@ -588,12 +590,14 @@ def main(argv: list[str] | None = None) -> int:
     if frames is not None and "cmu" in todo:
         gaps = list(range(0, 91, 10))
         print("CMU House", file=sys.stderr, flush=True)
-        cmu = cmu_rows(frames, gaps, pairs, k=7, eps=1e-5)
+        cmu = cmu_rows(frames, gaps, pairs, k=args.k, eps=1e-5, refine=False)
         parts += [
-            f"### Fig. 5, CMU House, joint rows ({pairs} first pair(s) per gap; 3DV protocol)",
+            f"### Fig. 5, CMU House, joint rows ({pairs} first pair(s) per gap; 3DV protocol,"
+            f" k = {args.k})",
             "",
-            "`joint_match(k=7, max_dim=2, eps=1e-5)`; '+ IPFP' polishes the same rounded "
-            "matching by IPFP on K (`refine=True`).",
+            f"`joint_match(k={args.k}, max_dim=2, eps=1e-5, refine=False)` is the paper's "
+            "rounding; '+ IPFP' polishes the same rounded matching by IPFP on K (what "
+            "`refine=True` does; times are those of the SDP run, the polish adds ~1 ms).",
             "",
             "| | " + " | ".join(str(g) for g in gaps) + " |",
             "|---" * (len(gaps) + 1) + "|",
