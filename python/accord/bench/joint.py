@@ -174,8 +174,9 @@ def _joint(inst: dict[str, np.ndarray], coupling: str, k: int, **kw: Any) -> dic
 def _methods(k: int) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
     base = "fgm-d" if "fgm-d" in M.methods() else "rrwm"
     return {
-        "joint": lambda inst, s: _joint(inst, "joint", k),
-        "joint w/o coupling": lambda inst, s: _joint(inst, "none", k),
+        "joint": lambda inst, s: _joint(inst, "joint", k, refine=False),
+        "joint + IPFP": lambda inst, s: _joint(inst, "joint", k, refine=True),
+        "joint w/o coupling": lambda inst, s: _joint(inst, "none", k, refine=False),
         f"{base.upper()} + k-means": lambda inst, s: _matched_kmeans(inst, base, s),
         "SGM": _sgm,
     }
@@ -272,7 +273,7 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
         ("k=6, d<=2, auto, Clarabel, eps 1e-5", {"k": 6, "eps": 1e-5}),
     ]
     for label, kw in variants[: 3 if quick else None]:
-        cpu, wall, r = _cpu(partial(M.joint, inst["P1"], inst["P2"], **kw))
+        cpu, wall, r = _cpu(partial(M.joint, inst["P1"], inst["P2"], refine=False, **kw))
         rows.append(("11 nodes, joint", label, cpu, wall, M.accuracy(r.assignment, inst["truth"])))
     if frames is not None:
         perm = np.random.default_rng(0).permutation(30)
@@ -285,7 +286,9 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
         if not quick:
             cmu.append(("k=7, d=2, split, Clarabel, eps 1e-5", {"k": 7, "eps": 1e-5}))
         for label, kw in cmu:
-            cpu, wall, r = _cpu(partial(M.joint_match, frames[0], frames[50][perm], **kw))
+            cpu, wall, r = _cpu(
+                partial(M.joint_match, frames[0], frames[50][perm], refine=False, **kw)
+            )
             rows.append(
                 ("CMU House 0-50, match", label, cpu, wall, M.accuracy(r.assignment, truth))
             )
@@ -365,7 +368,7 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
         "|---|---|---|---|---|---|---|---|",
     ]
     for gap, a, b, K, terms, truth in pairs[-2:]:
-        full = M.joint_match(a, b, K=K, k=k, eps=1e-5)
+        full = M.joint_match(a, b, K=K, k=k, eps=1e-5, refine=False)
         cells = [f"{M.accuracy(full.assignment, truth):.3f}"]
         for d in (4, 6, 10):
             s = joint_mod._settings(
@@ -374,7 +377,7 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
             emb = joint_mod._embeddings(terms, s)
             q = joint_mod._interleave(emb, np.asarray(full.assignment), None)
             cells.append(f"{np.mean(q == truth):.3f}")
-        cg = M.joint_match(a, b, K=K, k=k, eps=1e-5, support=6)
+        cg = M.joint_match(a, b, K=K, k=k, eps=1e-5, support=6, refine=False)
         same = abs(cg.sdp_value - full.sdp_value) <= 1e-4 * max(1.0, abs(full.sdp_value))
         out.append(
             f"| {gap} | " + " | ".join(cells) + f" | {full.pairs}, {full.sdp_seconds:.1f} | "
@@ -401,7 +404,7 @@ def _hotel_section(data: str, pairs: int) -> list[str]:
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
             best = K.objective(truth)
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5)
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5, refine=False)
             ref = ipfp_refine(K, np.asarray(r.assignment))
             rr = M.solve(K, 30, 30, method="rrwm")
             Kf = M.delaunay_affinity(frames[i], frames[i + gap][perm], factorized=True)
@@ -451,7 +454,7 @@ def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
             inst = synthetic_instance(28, sigma, seed, 5)
             for coupling in ("joint", "paper", "none"):
                 c0 = time.process_time()
-                r = M.joint(inst["P1"], inst["P2"], k=3, coupling=coupling)
+                r = M.joint(inst["P1"], inst["P2"], k=3, coupling=coupling, refine=False)
                 cpu = time.process_time() - c0
                 assert r.clusters1 is not None and r.clusters2 is not None
                 m = M.accuracy(r.assignment, inst["truth"])
@@ -576,7 +579,9 @@ def main(argv: list[str] | None = None) -> int:
             f"### {title}",
             "",
             f"{seeds} seed(s) per sigma; joint SDP with k = {k} Kronecker terms, HOPE d ≤ 2, "
-            "Clarabel. Coupling inequalities active at the optimum (dual > 1e-6), mean per sigma: "
+            "Clarabel; 'joint' is the paper's rounding (`refine=False`), 'joint + IPFP' the same "
+            "with the IPFP polish (`refine=True`, the default). "
+            "Coupling inequalities active at the optimum (dual > 1e-6), mean per sigma: "
             + ", ".join(f"{a:.0f}" for a in active)
             + ".",
             "",

@@ -56,6 +56,10 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   (the problem being solved) rather than the lowest embedding residual. Clusters come from
   random hyperplanes through the Gram matrix (``sign(y)`` is 0 by symmetry), choosing
   the best cut among those that agree most with the rounded matching.
+* By default (``refine=True``) the rounded matching is then polished by IPFP on the Lawler
+  objective, a local ascent from the SDP's answer on the problem the SDP relaxes: at the
+  embedding dimension affordable here (``d = 2``) the embedding problem itself prefers wrong
+  matchings (``bench-results/joint-dims.md``), and the polish corrects them.
 """
 
 from __future__ import annotations
@@ -588,7 +592,7 @@ def joint_match(
     split: bool | None = None,
     solver: str = "clarabel",
     eps: float | None = None,
-    refine: bool = False,
+    refine: bool = True,
     support: int | None = None,
     verbose: bool = False,
 ) -> JointResult:
@@ -662,7 +666,7 @@ def joint(
     cluster_weight: float = 1.0,
     solver: str = "clarabel",
     eps: float | None = None,
-    refine: bool = False,
+    refine: bool = True,
     tries: int = 200,
     seed: int = 0,
     support: int | None = None,
@@ -702,9 +706,11 @@ def joint(
         ``"clarabel"``, ``"scs"`` (both called directly), ``"mosek"`` or ``"cvxpy:NAME"``.
     eps : float, optional
         Solver tolerance (default: the solver's).
-    refine : bool, default False
+    refine : bool, default True
         Polish the rounded matching by IPFP on the Lawler objective (:func:`ipfp_refine`;
-        not part of the paper's method, never lowers the objective).
+        never lowers the objective). Not part of the paper's method: ``False`` gives the
+        paper's rounding alone. On CMU House (first 10 pairs of every gap) the polish lifts
+        m-acc from ≈0.67 to 1.0 at the large gaps (``bench-results/joint-cmu.md``).
     tries : int, default 200
         Random hyperplanes for the cluster rounding.
     seed : int, default 0
