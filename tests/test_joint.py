@@ -279,6 +279,18 @@ def test_joint_3d_points_and_scs() -> None:
     assert M.fscore(r.clusters1, np.repeat([0, 1], 4)) == 1.0
 
 
+def test_the_default_polish_never_lowers_the_objective() -> None:
+    rng = np.random.default_rng(14)
+    for seed in range(3):
+        P = rng.uniform(0, 300, (9, 2))
+        perm = rng.permutation(9)
+        Q = P[perm] + rng.normal(0, 25, P.shape)
+        plain = M.joint_match(P, Q, k=2, refine=False)
+        polished = M.joint_match(P, Q, k=2)  # refine=True by default
+        assert polished.objective >= plain.objective - 1e-9, seed
+        assert polished.sdp_value == pytest.approx(plain.sdp_value, rel=1e-6)
+
+
 def test_verbose_shows_the_solver_log(capfd: pytest.CaptureFixture[str]) -> None:
     P = np.random.default_rng(13).uniform(0, 100, (6, 2))
     M.joint_match(P, P[::-1], k=1)
