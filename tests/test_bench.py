@@ -80,3 +80,18 @@ def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
     assert out.index("intro") < out.index("## Contents") < out.index("## Machine")
     assert out.index("## Machine") < out.index("## Graph matching")
     assert "- Graph matching" in out and "`registration.md`: not generated" in out
+
+
+def test_joint_synthetic_sweep_runs_every_method() -> None:
+    pytest = __import__("pytest")
+    pytest.importorskip("clarabel")
+    from accord.bench.joint import synthetic_sweep
+
+    res = synthetic_sweep(11, [0.0], 1, 2)
+    rows = res["methods"]
+    assert {"joint", "joint + IPFP", "joint w/o coupling", "SGM"} <= set(rows)
+    for name, d in rows.items():
+        assert len(d["m"]) == 1 and 0.0 <= d["m"][0] <= 1.0, name
+        assert 0.0 <= d["c"][0] <= 1.0, name
+    # on this noiseless instance the polished answer is the ground truth
+    assert rows["joint + IPFP"]["m"][0] == 1.0

@@ -111,7 +111,7 @@ def _kmeans(X: np.ndarray, seed: int) -> np.ndarray:
 
 
 def _matched_kmeans(inst: dict[str, np.ndarray], method: str, seed: int) -> dict[str, Any]:
-    K = M.point_affinity(inst["P1"], inst["P2"])
+    K = M.point_affinity(inst["P1"], inst["P2"], factorized=method.startswith("fgm"))
     r = M.solve(K, method=method)
     c1 = _kmeans(inst["P1"], seed)
     c2 = np.zeros(len(inst["P2"]), np.int64)
@@ -161,22 +161,26 @@ def _sgm(inst: dict[str, np.ndarray], seed: int) -> dict[str, Any]:
 
 
 def _joint(inst: dict[str, np.ndarray], coupling: str, k: int, **kw: Any) -> dict[str, Any]:
-    r = M.joint(inst["P1"], inst["P2"], k=k, coupling=coupling, **kw)
-    return {
-        "assignment": r.assignment,
+    """The paper's rounding; with ``polished``, also the default polished answer (same run)."""
+    polished = kw.pop("polished", None)
+    r = M.joint(inst["P1"], inst["P2"], k=k, coupling=coupling, refine=polished is not None, **kw)
+    out: dict[str, Any] = {
+        "assignment": r.rounded,
         "c1": r.clusters1,
         "c2": r.clusters2,
         "seconds": r.seconds,
         "active": r.coupling_active,
     }
+    if polished is not None:
+        out["extra"] = {polished: {**out, "assignment": r.assignment}}
+    return out
 
 
 def _methods(k: int) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
     base = "fgm-d" if "fgm-d" in M.methods() else "rrwm"
     return {
-        "joint": lambda inst, s: _joint(inst, "joint", k, refine=False),
-        "joint + IPFP": lambda inst, s: _joint(inst, "joint", k, refine=True),
-        "joint w/o coupling": lambda inst, s: _joint(inst, "none", k, refine=False),
+        "joint": lambda inst, s: _joint(inst, "joint", k, polished="joint + IPFP"),
+        "joint w/o coupling": lambda inst, s: _joint(inst, "none", k),
         f"{base.upper()} + k-means": lambda inst, s: _matched_kmeans(inst, base, s),
         "SGM": _sgm,
     }
@@ -187,30 +191,31 @@ def synthetic_sweep(
 ) -> dict[str, Any]:
     """Every method on ``seeds`` instances per noise level; mean metrics per s."""
     methods = _methods(k)
+    # rows derived from another method's run (the polished joint answer)
+    names = [n for m in methods for n in (m, "joint + IPFP" if m == "joint" else None) if n]
+    keys = ("m", "c", "mc", "seconds", "cpu", "active")
     out: dict[str, Any] = {"nodes": nodes + outliers, "sigmas": sigmas, "k": k, "methods": {}}
-    for name in methods:
-        out["methods"][name] = {"m": [], "c": [], "mc": [], "seconds": [], "cpu": [], "active": []}
+    for name in names:
+        out["methods"][name] = {key: [] for key in keys}
     for sigma in sigmas:
-        acc: dict[str, dict[str, list[float]]] = {
-            name: {"m": [], "c": [], "mc": [], "seconds": [], "cpu": [], "active": []}
-            for name in methods
-        }
+        acc: dict[str, dict[str, list[float]]] = {name: {key: [] for key in keys} for name in names}
         for seed in range(seeds):
             inst = synthetic_instance(nodes, sigma, seed, outliers)
             for name, fn in methods.items():
                 c0 = time.process_time()
                 r = fn(inst, seed)
                 cpu = time.process_time() - c0
-                m = M.accuracy(r["assignment"], inst["truth"])
-                f1, f2 = M.fscore(r["c1"], inst["c1"]), M.fscore(r["c2"], inst["c2"])
-                a = acc[name]
-                a["m"].append(m)
-                a["c"].append(float(np.sqrt(f1 * f2)))
-                a["mc"].append(float(np.cbrt(m * f1 * f2)))
-                a["seconds"].append(r["seconds"])
-                a["cpu"].append(cpu)
-                a["active"].append(float(r.get("active", 0)))
-        for name in methods:
+                for row, res in ((name, r), *r.get("extra", {}).items()):
+                    m = M.accuracy(res["assignment"], inst["truth"])
+                    f1, f2 = M.fscore(res["c1"], inst["c1"]), M.fscore(res["c2"], inst["c2"])
+                    a = acc[row]
+                    a["m"].append(m)
+                    a["c"].append(float(np.sqrt(f1 * f2)))
+                    a["mc"].append(float(np.cbrt(m * f1 * f2)))
+                    a["seconds"].append(res["seconds"])
+                    a["cpu"].append(cpu)
+                    a["active"].append(float(res.get("active", 0)))
+        for name in names:
             for key, vals in acc[name].items():
                 out["methods"][name][key].append(float(np.mean(vals)))
         print(f"  {nodes + outliers} nodes, sigma {sigma}: done", file=sys.stderr, flush=True)
@@ -222,11 +227,10 @@ def cmu_rows(
 ) -> dict[str, Any]:
     """:func:`accord.matching.joint_match` on the first ``pairs`` pairs of every gap.
 
-    Per gap: mean m-acc and mean objective ratio (over the ground truth's) of the SDP's
-    matching and of the same matching polished by IPFP, median wall and CPU seconds.
+    Per gap: mean m-acc and mean objective ratio (over the ground truth's) of the paper's
+    rounding (``rounded``) and of the polished answer (``assignment``, ``refine=True``),
+    median wall and CPU seconds.
     """
-    from accord.matching.joint import ipfp_refine
-
     rng = np.random.default_rng(seed)
     keys = ("acc", "refined", "ratio", "refined_ratio", "seconds", "cpu")
     res: dict[str, Any] = {"gaps": gaps, "pairs": pairs, **{k: [] for k in keys}}
@@ -238,15 +242,14 @@ def cmu_rows(
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
             best = K.objective(truth)
             c0 = time.process_time()
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, **kw)
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, refine=True, **kw)
             vals["cpu"].append(time.process_time() - c0)
             vals["seconds"].append(r.seconds)
-            # the IPFP polish of the same rounded matching (refine=True), without re-solving
-            ref = ipfp_refine(K, np.asarray(r.assignment))
-            vals["acc"].append(M.accuracy(r.assignment, truth))
-            vals["refined"].append(M.accuracy(ref, truth))
-            vals["ratio"].append(r.objective / best)
-            vals["refined_ratio"].append(K.objective(ref) / best)
+            assert r.rounded is not None
+            vals["acc"].append(M.accuracy(r.rounded, truth))
+            vals["refined"].append(M.accuracy(r.assignment, truth))
+            vals["ratio"].append(K.objective(r.rounded) / best)
+            vals["refined_ratio"].append(r.objective / best)
         for k in keys:
             f = np.median if k in ("seconds", "cpu") else np.mean
             res[k].append(float(f(vals[k])))
@@ -388,8 +391,6 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
 
 def _hotel_section(data: str, pairs: int) -> list[str]:
     """The joint rows on CMU Hotel at gaps 80-100, against RRWM and FGM-D on the same pairs."""
-    from accord.matching.joint import ipfp_refine
-
     frames = M.load_cmu("hotel", data)
     print("CMU Hotel", file=sys.stderr, flush=True)
     rng = np.random.default_rng(0)
@@ -404,12 +405,13 @@ def _hotel_section(data: str, pairs: int) -> list[str]:
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
             best = K.objective(truth)
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5, refine=False)
-            ref = ipfp_refine(K, np.asarray(r.assignment))
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5)
+            assert r.rounded is not None
+            ref = np.asarray(r.assignment)
             rr = M.solve(K, 30, 30, method="rrwm")
             Kf = M.delaunay_affinity(frames[i], frames[i + gap][perm], factorized=True)
             fd = M.solve(Kf, 30, 30, method="fgm-d")
-            acc["joint"].append(M.accuracy(r.assignment, truth))
+            acc["joint"].append(M.accuracy(r.rounded, truth))
             acc["+ IPFP"].append(M.accuracy(ref, truth))
             acc["rrwm"].append(M.accuracy(rr.assignment, truth))
             acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
@@ -422,7 +424,8 @@ def _hotel_section(data: str, pairs: int) -> list[str]:
     out = [
         f"### CMU Hotel, gaps 80-100 (first {pairs} pairs per gap; gap 100 has one pair)",
         "",
-        "`joint_match(k=7, max_dim=2, eps=1e-5)`, the same rounded matching polished by IPFP, "
+        "`joint_match(k=7, max_dim=2, eps=1e-5)`: the paper's rounding ('joint', `r.rounded`) "
+        "and the default polished answer ('+ IPFP', `r.assignment`) of the same solve, "
         "and RRWM / FGM-D on the same permuted pairs. 'obj' rows: Lawler objective over the "
         "ground truth's (mean).",
         "",
@@ -595,14 +598,15 @@ def main(argv: list[str] | None = None) -> int:
     if frames is not None and "cmu" in todo:
         gaps = list(range(0, 91, 10))
         print("CMU House", file=sys.stderr, flush=True)
-        cmu = cmu_rows(frames, gaps, pairs, k=args.k, eps=1e-5, refine=False)
+        cmu = cmu_rows(frames, gaps, pairs, k=args.k, eps=1e-5)
         parts += [
             f"### Fig. 5, CMU House, joint rows ({pairs} first pair(s) per gap; 3DV protocol,"
             f" k = {args.k})",
             "",
-            f"`joint_match(k={args.k}, max_dim=2, eps=1e-5, refine=False)` is the paper's "
-            "rounding; '+ IPFP' polishes the same rounded matching by IPFP on K (what "
-            "`refine=True` does; times are those of the SDP run, the polish adds ~1 ms).",
+            f"`joint_match(k={args.k}, max_dim=2, eps=1e-5)`: 'joint SDP' is the paper's "
+            "rounding (`r.rounded`), '+ IPFP' the answer with the default polish "
+            "(`r.assignment`, `refine=True`: each rounding polished by IPFP on K, best kept), "
+            "from the same solve.",
             "",
             "| | " + " | ".join(str(g) for g in gaps) + " |",
             "|---" * (len(gaps) + 1) + "|",

@@ -117,6 +117,8 @@ class JointResult:
         The relaxed ``X`` (with dummy rows/columns when ``n1 ≠ n2``).
     stages : dict
         Seconds per stage.
+    rounded : numpy.ndarray of int64
+        The paper's rounding alone, before the IPFP polish (``refine``).
     pairs, rounds : int
         Size of the final support and number of SDP solves (see ``support`` in
         :func:`joint`).
@@ -134,6 +136,9 @@ class JointResult:
     coupling_active: int
     X: npt.NDArray[np.float64]
     stages: dict[str, float] = field(default_factory=dict)
+    rounded: npt.NDArray[np.int64] | None = None
+    """The paper's rounding before the IPFP polish (equal to ``assignment`` when
+    ``refine=False``)."""
     pairs: int = 0
     """Pairs ``(i, j)`` in the SDP's final support (``n²`` without column generation)."""
     rounds: int = 1
@@ -144,6 +149,7 @@ class JointResult:
         return {
             "method": "joint" if self.clusters1 is not None else "joint-match",
             "assignment": self.assignment.tolist(),
+            "rounded": None if self.rounded is None else self.rounded.tolist(),
             "clusters1": None if self.clusters1 is None else self.clusters1.tolist(),
             "clusters2": None if self.clusters2 is None else self.clusters2.tolist(),
             "objective": self.objective,
@@ -185,12 +191,15 @@ def _delaunay3(P: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
     return out
 
 
-def point_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0) -> Affinity:
+def point_affinity(
+    P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0, *, factorized: bool = False
+) -> Affinity:
     """The Delaunay affinity of two 2-D or 3-D point sets (the CMU setting in 2-D).
 
     Edge weights are Euclidean lengths, edge affinity ``exp(-(l1 - l2)² / sigma)``, no node
     affinity. 2-D sets use :func:`~accord.matching.delaunay_affinity`; 3-D sets the edges of
-    scipy's Delaunay tetrahedralisation.
+    scipy's Delaunay tetrahedralisation. ``factorized=True`` keeps the graphs' factors
+    (what FGM needs, see :func:`~accord.matching.affinity`).
 
     Raises
     ------
@@ -201,14 +210,14 @@ def point_affinity(P1: npt.ArrayLike, P2: npt.ArrayLike, sigma: float = 2500.0) 
     if a.shape[1] != b.shape[1]:
         raise MatchingInputError(f"P1 is {a.shape[1]}-D and P2 {b.shape[1]}-D")
     if a.shape[1] == 2:
-        return delaunay_affinity(a, b, sigma=sigma)
+        return delaunay_affinity(a, b, sigma=sigma, factorized=factorized)
     if not (isinstance(sigma, numbers.Real) and np.isfinite(sigma) and sigma > 0):
         raise SolverSettingError(f"sigma must be positive and finite, got {sigma!r}")
     e1, e2 = _delaunay3(a), _delaunay3(b)
     l1 = np.linalg.norm(a[e1[:, 0]] - a[e1[:, 1]], axis=1)
     l2 = np.linalg.norm(b[e2[:, 0]] - b[e2[:, 1]], axis=1)
     aff = np.exp(-((l1[:, None] - l2[None, :]) ** 2) / float(sigma))
-    return affinity((len(a), e1), (len(b), e2), edge_aff=aff)
+    return affinity((len(a), e1), (len(b), e2), edge_aff=aff, factorized=factorized)
 
 
 def _distances(P: npt.NDArray[np.float64], n: int) -> npt.NDArray[np.float64]:
@@ -429,7 +438,15 @@ def _round_matching(
     x: npt.NDArray[np.float64],
     regs: list[Registration],
     emb: list[tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]],
-) -> npt.NDArray[np.int64]:
+    refine: bool,
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """The best, by the Lawler objective, of three roundings of the SDP's answer.
+
+    The candidates are the assignment of ``X`` and the interleavings started from it and
+    from the relaxed ``R``. Returns the best candidate and, with ``refine``, the best of the
+    candidates each polished by IPFP (the one that polishes best need not be the best
+    before: on CMU House the plain assignment often is); without, the best candidate again.
+    """
     plain = linear_assignment(Xr, maximize=True)
     Rs = []
     for reg in regs:
@@ -437,8 +454,11 @@ def _round_matching(
         r[reg.kept] = x[reg.r]
         Rs.append(polar(r.reshape(reg.d, reg.d, order="F")))
     cands = [plain, _interleave(emb, plain, None), _interleave(emb, None, Rs)]
-    objs = [K.objective(c) for c in cands]
-    return cands[int(np.argmax(objs))]
+    best = cands[int(np.argmax([K.objective(c) for c in cands]))]
+    if not refine:
+        return best, best
+    polished = [ipfp_refine(K, c) for c in cands]
+    return best, polished[int(np.argmax([K.objective(c) for c in polished]))]
 
 
 def _prepare(
@@ -625,9 +645,7 @@ def joint_match(
     stages["build"] = time.perf_counter() - t - run.seconds
     t = time.perf_counter()
     Xr = run.mat.relaxed(run.sol.x)
-    perm = _round_matching(Kp, n, Xr, run.sol.x, run.mat.regs, emb)
-    if refine:
-        perm = ipfp_refine(Kp, perm)
+    rounded, perm = _round_matching(Kp, n, Xr, run.sol.x, run.mat.regs, emb, refine)
     stages["rounding"] = time.perf_counter() - t
     assignment = _assignment(perm, len(a), len(b))
     return JointResult(
@@ -643,6 +661,7 @@ def joint_match(
         coupling_active=0,
         X=Xr,
         stages=stages,
+        rounded=_assignment(rounded, len(a), len(b)),
         pairs=int(np.count_nonzero(run.mat.xv >= 0)),
         rounds=run.rounds,
     )
@@ -707,8 +726,9 @@ def joint(
     eps : float, optional
         Solver tolerance (default: the solver's).
     refine : bool, default True
-        Polish the rounded matching by IPFP on the Lawler objective (:func:`ipfp_refine`;
-        never lowers the objective). Not part of the paper's method: ``False`` gives the
+        Polish each rounding of the SDP's answer by IPFP on the Lawler objective
+        (:func:`ipfp_refine`) and keep the best (never lower than the best unpolished
+        rounding). Not part of the paper's method: ``False`` gives the
         paper's rounding alone. On CMU House (first 10 pairs of every gap) the polish lifts
         m-acc from ≈0.67 to 1.0 at the large gaps (``bench-results/joint-cmu.md``).
     tries : int, default 200
@@ -836,9 +856,7 @@ def joint(
 
     t = time.perf_counter()
     Xr = run.mat.relaxed(sol.x)
-    perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb)
-    if refine:
-        perm = ipfp_refine(Kp, perm)
+    rounded, perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb, refine)
     rng = np.random.default_rng(s.seed)
     if G_all and s.coupling == "joint":
         labels = hyperplane_labels(gram(sol.x, G_all[0]), s.tries, rng)
@@ -869,6 +887,7 @@ def joint(
         coupling_active=active,
         X=Xr,
         stages=stages,
+        rounded=_assignment(rounded, n1, n2),
         pairs=int(np.count_nonzero(run.mat.xv >= 0)),
         rounds=run.rounds,
     )
