@@ -29,7 +29,8 @@ PARTS = [
     ("joint.md", "python -m accord.bench.joint (see the section for its arguments)"),
     ("joint-coupling.md", "python -m accord.bench.joint --sections coupling"),
     ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
-    ("joint-cmu.md", "python -m accord.bench.joint --sections cmu --pairs 10"),
+    ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),
+    ("joint-cmu-k7.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 7"),
     ("joint-hotel.md", "python -m accord.bench.joint --sections hotel --pairs 10"),
 ]
 

@@ -604,7 +604,7 @@ def joint_match(
     *,
     K: Affinity | None = None,
     sigma: float = 2500.0,
-    k: int = 7,
+    k: int = 4,
     threshold: float = 0.93,
     max_dim: int | None = 2,
     dims: tuple[int, ...] | None = None,
@@ -618,7 +618,10 @@ def joint_match(
 ) -> JointResult:
     """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
 
-    The parameters are those of :func:`joint` without the clustering ones.
+    The parameters are those of :func:`joint` without the clustering ones, except the
+    default ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the
+    polished answer is as accurate with 4 terms (m-acc 1.0 at every gap but 0.987 at 90)
+    in half the time (≈8 s per pair, ``bench-results/joint-cmu-k4.md``).
 
     Example
     -------
