@@ -26,8 +26,11 @@ PARTS = [
     ),
     ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
     ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
-    ("joint.md", "python -m accord.bench.joint (see the section for its arguments)"),
-    ("joint-coupling.md", "python -m accord.bench.joint --sections coupling"),
+    (
+        "joint.md",
+        "python -m accord.bench.joint --seeds 2 --sigmas 0,5,10,15,20 "
+        "--sections choices,coupling,fig6-11,fig6-28,fig7-33",
+    ),
     ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
     ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),
     ("joint-cmu-k7.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 7"),
