@@ -34,7 +34,7 @@ PARTS = [
     ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
     ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),
     ("joint-cmu-k7.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 7"),
-    ("joint-hotel.md", "python -m accord.bench.joint --sections hotel --pairs 10"),
+    ("joint-hotel.md", "python -m accord.bench.joint --sections hotel --pairs 10 --k 4"),
 ]
 
 

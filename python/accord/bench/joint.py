@@ -389,7 +389,7 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
     return [*out, ""]
 
 
-def _hotel_section(data: str, pairs: int) -> list[str]:
+def _hotel_section(data: str, pairs: int, k: int) -> list[str]:
     """The joint rows on CMU Hotel at gaps 80-100, against RRWM and FGM-D on the same pairs."""
     frames = M.load_cmu("hotel", data)
     print("CMU Hotel", file=sys.stderr, flush=True)
@@ -405,7 +405,7 @@ def _hotel_section(data: str, pairs: int) -> list[str]:
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
             best = K.objective(truth)
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=7, eps=1e-5)
+            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=k, eps=1e-5)
             assert r.rounded is not None
             ref = np.asarray(r.assignment)
             rr = M.solve(K, 30, 30, method="rrwm")
@@ -424,7 +424,7 @@ def _hotel_section(data: str, pairs: int) -> list[str]:
     out = [
         f"### CMU Hotel, gaps 80-100 (first {pairs} pairs per gap; gap 100 has one pair)",
         "",
-        "`joint_match(k=7, max_dim=2, eps=1e-5)`: the paper's rounding ('joint', `r.rounded`) "
+        f"`joint_match(k={k}, max_dim=2, eps=1e-5)`: the paper's rounding ('joint', `r.rounded`) "
         "and the default polished answer ('+ IPFP', `r.assignment`) of the same solve, "
         "and RRWM / FGM-D on the same permuted pairs. 'obj' rows: Lawler objective over the "
         "ground truth's (mean).",
@@ -524,7 +524,7 @@ def main(argv: list[str] | None = None) -> int:
         default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu,hotel",
         help="comma-separated sections to run",
     )
-    p.add_argument("--k", type=int, default=7, help="Kronecker terms in the cmu section")
+    p.add_argument("--k", type=int, default=7, help="Kronecker terms (cmu and hotel sections)")
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
@@ -624,7 +624,7 @@ def main(argv: list[str] | None = None) -> int:
             "",
         ]
     if "hotel" in todo:
-        parts += _hotel_section(args.data, pairs)
+        parts += _hotel_section(args.data, pairs, args.k)
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
     text = "\n".join(parts) + "\n"
     args.out.write_text(text)
