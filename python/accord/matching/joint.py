@@ -567,10 +567,10 @@ def _column_generation(
     same optimum: the result is the full relaxation's, at the cost of the support's.
     Solvers reached through cvxpy return no PSD duals; they solve the full program.
     """
+    direct = s.solver in ("clarabel", "scs")  # the solvers that return PSD duals
     support = None
-    if s.support is not None and s.support < n and not s.solver.startswith("cvxpy:"):
-        if s.solver != "mosek":
-            support = _initial_support(Kp, n, s.support)
+    if s.support is not None and s.support < n and direct:
+        support = _initial_support(Kp, n, s.support)
     seconds = 0.0
     rounds = 0
     while True:
@@ -579,8 +579,11 @@ def _column_generation(
         sol = _solve(prog, s)
         seconds += sol.seconds
         rounds += 1
-        if support is None or bool(support.all()) or sol.cone_duals is None:
+        if support is None or bool(support.all()):
             break
+        if sol.cone_duals is None:  # no certificate possible: solve the full program
+            support = None
+            continue
         z = sol.cone_duals
         base = z[mat.row_sums][:, None] + z[mat.col_sums][None, :]
         rho = reduced_costs(prog, sol, mat.regs, base)
