@@ -13,6 +13,8 @@ Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``
    (:mod:`~accord.matching.maxcut`, Eq. 11) and the coupling (Eqs. 6, 12-14).
 5. Rounding: ``X`` by linear assignment and interleaved Procrustes, the clusters by random
    hyperplanes.
+6. (Default, not in the paper) every rounding of ``X`` polished by IPFP on ``K``, the best
+   kept (``refine``).
 
 The coupling
 ------------
@@ -56,10 +58,11 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   (the problem being solved) rather than the lowest embedding residual. Clusters come from
   random hyperplanes through the Gram matrix (``sign(y)`` is 0 by symmetry), choosing
   the best cut among those that agree most with the rounded matching.
-* By default (``refine=True``) the rounded matching is then polished by IPFP on the Lawler
-  objective, a local ascent from the SDP's answer on the problem the SDP relaxes: at the
-  embedding dimension affordable here (``d = 2``) the embedding problem itself prefers wrong
-  matchings (``bench-results/joint-dims.md``), and the polish corrects them.
+* By default (``refine=True``) each rounded matching is then polished by IPFP on the Lawler
+  objective and the best kept, a local ascent from the SDP's answer on the problem the SDP
+  relaxes: at the embedding dimension affordable here (``d = 2``) the embedding problem
+  itself prefers wrong matchings (``bench-results/joint-dims.md``), and the polish corrects
+  them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-80, ``bench-results/joint-cmu-k4.md``).
 """
 
 from __future__ import annotations
