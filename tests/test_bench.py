@@ -95,3 +95,16 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
         assert 0.0 <= d["c"][0] <= 1.0, name
     # on this noiseless instance the polished answer is the ground truth
     assert rows["joint + IPFP"]["m"][0] == 1.0
+
+
+def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
+    pytest = __import__("pytest")
+    pytest.importorskip("clarabel")
+    import accord.matching as M
+    from accord.bench.joint import cmu_rows
+
+    res = cmu_rows(M.load_cmu("house", data_dir), [0, 50], 1, k=2, eps=1e-5)
+    assert res["gaps"] == [0, 50] and len(res["acc"]) == 2
+    assert res["acc"][0] == 1.0 and res["refined"][0] == 1.0  # frame against itself
+    assert res["refined_ratio"][1] >= res["ratio"][1]  # the polish never lowers K's objective
+    assert all(0.0 <= v <= 1.0 for v in res["acc"] + res["refined"])

@@ -39,6 +39,7 @@ import os
 import platform
 import sys
 import time
+from collections.abc import Iterator
 from functools import partial
 from pathlib import Path
 from typing import Any, Callable
@@ -222,6 +223,18 @@ def synthetic_sweep(
     return out
 
 
+def _first_pairs(
+    frames: np.ndarray, gaps: list[int], pairs: int, seed: int = 0
+) -> Iterator[tuple[int, np.ndarray, np.ndarray, Any, np.ndarray]]:
+    """``(gap, P1, P2, K, truth)`` for the first ``pairs`` pairs of every gap, P2 permuted."""
+    rng = np.random.default_rng(seed)
+    for gap in gaps:
+        for i in range(min(pairs, len(frames) - gap)):
+            perm = rng.permutation(frames.shape[1])
+            a, b = frames[i], frames[i + gap][perm]
+            yield gap, a, b, M.delaunay_affinity(a, b), np.argsort(perm)
+
+
 def cmu_rows(
     frames: np.ndarray, gaps: list[int], pairs: int, seed: int = 0, **kw: Any
 ) -> dict[str, Any]:
@@ -231,29 +244,26 @@ def cmu_rows(
     rounding (``rounded``) and of the polished answer (``assignment``, ``refine=True``),
     median wall and CPU seconds.
     """
-    rng = np.random.default_rng(seed)
     keys = ("acc", "refined", "ratio", "refined_ratio", "seconds", "cpu")
-    res: dict[str, Any] = {"gaps": gaps, "pairs": pairs, **{k: [] for k in keys}}
-    for gap in gaps:
-        vals: dict[str, list[float]] = {k: [] for k in keys}
-        for i in range(min(pairs, len(frames) - gap)):
-            perm = rng.permutation(frames.shape[1])
-            truth = np.argsort(perm)
-            K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
-            best = K.objective(truth)
-            c0 = time.process_time()
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, refine=True, **kw)
-            vals["cpu"].append(time.process_time() - c0)
-            vals["seconds"].append(r.seconds)
-            assert r.rounded is not None
-            vals["acc"].append(M.accuracy(r.rounded, truth))
-            vals["refined"].append(M.accuracy(r.assignment, truth))
-            vals["ratio"].append(K.objective(r.rounded) / best)
-            vals["refined_ratio"].append(r.objective / best)
-        for k in keys:
-            f = np.median if k in ("seconds", "cpu") else np.mean
-            res[k].append(float(f(vals[k])))
-        print(f"  CMU gap {gap}: m-acc {res['acc'][-1]:.3f}", file=sys.stderr, flush=True)
+    runs: dict[int, dict[str, list[float]]] = {g: {k: [] for k in keys} for g in gaps}
+    for gap, a, b, K, truth in _first_pairs(frames, gaps, pairs, seed):
+        best = K.objective(truth)
+        c0 = time.process_time()
+        r = M.joint_match(a, b, K=K, refine=True, **kw)
+        vals = runs[gap]
+        vals["cpu"].append(time.process_time() - c0)
+        vals["seconds"].append(r.seconds)
+        assert r.rounded is not None
+        vals["acc"].append(M.accuracy(r.rounded, truth))
+        vals["refined"].append(M.accuracy(r.assignment, truth))
+        vals["ratio"].append(K.objective(r.rounded) / best)
+        vals["refined_ratio"].append(r.objective / best)
+        if len(vals["acc"]) == min(pairs, len(frames) - gap):
+            print(f"  CMU gap {gap}: m-acc {np.mean(vals['acc']):.3f}", file=sys.stderr, flush=True)
+    res: dict[str, Any] = {"gaps": gaps, "pairs": pairs}
+    for k in keys:
+        f = np.median if k in ("seconds", "cpu") else np.mean
+        res[k] = [float(f(runs[g][k])) for g in gaps]
     return res
 
 
@@ -393,32 +403,27 @@ def _hotel_section(data: str, pairs: int, k: int) -> list[str]:
     """The joint rows on CMU Hotel at gaps 80-100, against RRWM and FGM-D on the same pairs."""
     frames = M.load_cmu("hotel", data)
     print("CMU Hotel", file=sys.stderr, flush=True)
-    rng = np.random.default_rng(0)
     gaps = [80, 90, 100]
     rows: dict[str, list[float]] = {
         k: [] for k in ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint+IPFP", "obj rrwm", "s")
     }
+    runs: dict[int, dict[str, list[float]]] = {g: {key: [] for key in rows} for g in gaps}
+    for gap, a, b, K, truth in _first_pairs(frames, gaps, pairs):
+        best = K.objective(truth)
+        r = M.joint_match(a, b, K=K, k=k, eps=1e-5)
+        assert r.rounded is not None
+        rr = M.solve(K, 30, 30, method="rrwm")
+        fd = M.solve(M.delaunay_affinity(a, b, factorized=True), 30, 30, method="fgm-d")
+        acc = runs[gap]
+        acc["joint"].append(M.accuracy(r.rounded, truth))
+        acc["+ IPFP"].append(M.accuracy(r.assignment, truth))
+        acc["rrwm"].append(M.accuracy(rr.assignment, truth))
+        acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
+        acc["obj joint+IPFP"].append(r.objective / best)
+        acc["obj rrwm"].append(K.objective(rr.assignment) / best)
+        acc["s"].append(r.seconds)
     for gap in gaps:
-        acc: dict[str, list[float]] = {k: [] for k in rows}
-        for i in range(min(pairs, len(frames) - gap)):
-            perm = rng.permutation(frames.shape[1])
-            truth = np.argsort(perm)
-            K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
-            best = K.objective(truth)
-            r = M.joint_match(frames[i], frames[i + gap][perm], K=K, k=k, eps=1e-5)
-            assert r.rounded is not None
-            ref = np.asarray(r.assignment)
-            rr = M.solve(K, 30, 30, method="rrwm")
-            Kf = M.delaunay_affinity(frames[i], frames[i + gap][perm], factorized=True)
-            fd = M.solve(Kf, 30, 30, method="fgm-d")
-            acc["joint"].append(M.accuracy(r.rounded, truth))
-            acc["+ IPFP"].append(M.accuracy(ref, truth))
-            acc["rrwm"].append(M.accuracy(rr.assignment, truth))
-            acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
-            acc["obj joint+IPFP"].append(K.objective(ref) / best)
-            acc["obj rrwm"].append(K.objective(rr.assignment) / best)
-            acc["s"].append(r.seconds)
-        for key, vals in acc.items():
+        for key, vals in runs[gap].items():
             rows[key].append(float(np.median(vals) if key == "s" else np.mean(vals)))
         print(f"  Hotel gap {gap}: joint {rows['joint'][-1]:.3f}", file=sys.stderr, flush=True)
     out = [
