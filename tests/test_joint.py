@@ -193,13 +193,13 @@ def test_column_generation_certifies_the_full_optimum() -> None:
     P = two_blobs(rng, (5, 5))
     perm = rng.permutation(10)
     Q = P[perm] + rng.normal(0, 15, P.shape)
-    full = M.joint_match(P, Q, k=2)
-    grown = M.joint_match(P, Q, k=2, support=2)
+    full = M.joint_match(P, Q, k=2, eps=None)
+    grown = M.joint_match(P, Q, k=2, support=2, eps=None)
     assert full.pairs == 100 and full.rounds == 1
     assert grown.sdp_value == pytest.approx(full.sdp_value, rel=1e-5, abs=1e-6)
     assert grown.rounds >= 1 and grown.pairs <= 100
-    tied = M.joint(P, Q, k=2, coupling="joint")
-    tied_grown = M.joint(P, Q, k=2, coupling="joint", support=2)
+    tied = M.joint(P, Q, k=2, coupling="joint", eps=None)
+    tied_grown = M.joint(P, Q, k=2, coupling="joint", support=2, eps=None)
     assert tied_grown.sdp_value == pytest.approx(tied.sdp_value, rel=1e-5, abs=1e-6)
 
     # the certificate is not vacuous: at the full optimum every reduced cost is >= 0, and a
@@ -245,9 +245,10 @@ def test_coupling_only_tightens_the_relaxation() -> None:
     P = two_blobs(rng, (4, 4))
     perm = rng.permutation(8)
     Q = P[perm] + rng.normal(0, 20, P.shape)
-    free = M.joint(P, Q, k=1, coupling="none")
-    tied = M.joint(P, Q, k=1, coupling="joint")
-    paper = M.joint(P, Q, k=1, coupling="paper")
+    # optima compared to 1e-5: the solver's own tight tolerance, not the default 1e-5
+    free = M.joint(P, Q, k=1, coupling="none", eps=None)
+    tied = M.joint(P, Q, k=1, coupling="joint", eps=None)
+    paper = M.joint(P, Q, k=1, coupling="paper", eps=None)
     assert free.coupling_active == 0
     assert tied.sdp_value <= free.sdp_value + 1e-5
     assert paper.sdp_value <= free.sdp_value + 1e-5

@@ -617,7 +617,7 @@ def joint_match(
     band: int | None = None,
     split: bool | None = None,
     solver: str = "clarabel",
-    eps: float | None = None,
+    eps: float | None = 1e-5,
     refine: bool = True,
     support: int | None = None,
     verbose: bool = False,
@@ -693,7 +693,7 @@ def joint(
     coupling: str = "joint",
     cluster_weight: float = 1.0,
     solver: str = "clarabel",
-    eps: float | None = None,
+    eps: float | None = 1e-5,
     refine: bool = True,
     tries: int = 200,
     seed: int = 0,
@@ -732,8 +732,10 @@ def joint(
         Weight of the (normalised) cuts against the (normalised) matching term.
     solver : str, default "clarabel"
         ``"clarabel"``, ``"scs"`` (both called directly), ``"mosek"`` or ``"cvxpy:NAME"``.
-    eps : float, optional
-        Solver tolerance (default: the solver's).
+    eps : float or None, default 1e-5
+        Solver tolerance (gap and feasibility); ``None``: the solver's own (1e-8 for
+        Clarabel). 1e-5 saves a fifth of the iterations on CMU House with the same
+        matchings (``bench-results/joint.md``, formulation choices).
     refine : bool, default True
         Polish each rounding of the SDP's answer by IPFP on the Lawler objective
         (:func:`ipfp_refine`) and keep the best (never lower than the best unpolished
