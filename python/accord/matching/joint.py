@@ -83,7 +83,7 @@ from .hope import hope
 from .kpsvd import KronTerms, kpsvd
 from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
 from .pmsdp import Registration, add_registration, polar, reduced_costs
-from .solve import linear_assignment
+from .solve import linear_assignment, solve
 
 __all__ = ["COUPLINGS", "JointResult", "ipfp_refine", "joint", "joint_match", "point_affinity"]
 
@@ -376,28 +376,19 @@ def _build_matching(
 def _initial_support(K: Affinity, n: int, per_node: int) -> npt.NDArray[np.bool_]:
     """The ``per_node`` best partners of every node by spectral matching, plus its assignment.
 
-    Scores are the leading eigenvector of ``K`` (Leordeanu & Hebert 2005); the assignment
-    keeps the support's doubly stochastic polytope non-empty.
+    Scores are the leading eigenvector of ``K`` (SM, Leordeanu & Hebert 2005, through
+    :func:`~accord.matching.solve`); its assignment keeps the support's doubly stochastic
+    polytope non-empty.
     """
-    v = np.ones(n * n) / n
-    for _ in range(100):
-        w = K.matvec(v)
-        norm = float(np.linalg.norm(w))
-        if norm == 0.0:
-            return np.ones((n, n), bool)
-        w /= norm
-        if np.linalg.norm(w - v) < 1e-9:
-            v = w
-            break
-        v = w
-    S = v.reshape(n, n, order="F")
+    sm = solve(K, n, n, method="sm")
+    S = np.asarray(sm.X)
     keep = np.zeros((n, n), bool)
     t = min(per_node, n)
     rows = np.argsort(-S, axis=1)[:, :t]
     keep[np.arange(n)[:, None], rows] = True
     cols = np.argsort(-S, axis=0)[:t, :]
     keep[cols, np.arange(n)[None, :]] = True
-    keep[np.arange(n), linear_assignment(S, maximize=True)] = True
+    keep[np.arange(n), sm.assignment] = True
     return keep
 
 
