@@ -256,6 +256,52 @@ def test_coupling_only_tightens_the_relaxation() -> None:
         assert sorted(r.assignment.tolist()) == list(range(8))
 
 
+def test_cross_block_couples_low_rank_cuts_to_a_matching() -> None:
+    y1 = np.repeat([1.0, -1.0], [3, 3])
+    perm = np.array([2, 0, 1, 4, 5, 3])  # stays inside the clusters
+    y2 = y1[np.argsort(perm)]  # node perm[i] of G2 is node i of G1
+    G1, G2 = np.outer(y1, y1), np.outer(y2, y2)
+    X = np.zeros((6, 6))
+    X[np.arange(6), perm] = 1.0
+    out = J._cross_block(G1, G2, X, 1e-6, "clarabel")
+    assert out is not None
+    C = out[0]
+    assert np.linalg.eigvalsh(np.block([[G1, C], [C.T, G2]])).min() > -1e-6
+    assert np.all(X <= (1.0 + C) / 2.0 + 1e-6)
+    X[0, perm[0]], X[0, 3] = 0.5, 0.5  # half of node 0 goes to the other cluster
+    assert J._cross_block(G1, G2, X, 1e-6, "clarabel") is None
+
+
+def test_decomposition_reaches_the_coupled_optimum() -> None:
+    rng = np.random.default_rng(15)
+    for seed in range(3):
+        P = two_blobs(rng, (5, 4))
+        perm = rng.permutation(9)
+        Q = P[perm] + rng.normal(0, 15 * seed, P.shape)
+        whole = M.joint(P, Q, k=2, decompose=False, eps=None)
+        parts = M.joint(P, Q, k=2, eps=None)
+        assert not whole.decomposed
+        assert parts.sdp_value == pytest.approx(whole.sdp_value, abs=1e-5), seed
+        assert M.accuracy(parts.assignment, whole.assignment) == 1.0
+
+
+def test_decomposition_falls_back_when_the_coupling_binds() -> None:
+    rng = np.random.default_rng(16)
+    P = two_blobs(rng, (4, 4))
+    perm = rng.permutation(8)
+    # G2's cut weights pull its clusters across the matching: {0, 1, 4, 5} against the rest
+    side = np.isin(np.argsort(perm), [0, 1, 4, 5])
+    W2 = np.where(side[:, None] != side[None, :], 500.0, 1.0)
+    np.fill_diagonal(W2, 0.0)
+    kw = {"k": 1, "W2": W2, "cluster_weight": 3.0, "eps": None}
+    free = M.joint(P, P[perm], coupling="none", **kw)
+    whole = M.joint(P, P[perm], decompose=False, **kw)
+    parts = M.joint(P, P[perm], **kw)
+    assert whole.sdp_value < free.sdp_value - 1e-4  # the coupling costs something
+    assert not parts.decomposed
+    assert parts.sdp_value == pytest.approx(whole.sdp_value, abs=1e-6)
+
+
 def test_joint_match_and_dummies() -> None:
     rng = np.random.default_rng(8)
     P = rng.uniform(0, 300, (8, 2))

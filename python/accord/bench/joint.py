@@ -24,8 +24,9 @@
   local search at larger ``d`` started from its rounding. Also the column generation
   (``support=``) against the full program.
 * **Formulation choices**: solver time (CPU seconds, user + sys of this process, Clarabel runs
-  two threads) of the split vs. unsplit blocks, Clarabel vs. SCS, and the number of
-  Kronecker terms, on one instance of each size.
+  two threads) of the split vs. unsplit blocks, Clarabel vs. SCS, the number of
+  Kronecker terms, the tolerance, the KKT's iterative refinement and the coupled program
+  solved whole vs. in parts (``decompose``), on one instance of each size.
 
 Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,fig6-11,
 fig6-28,fig7-33,cmu,hotel] [--out bench-results/joint.md]``.
@@ -40,6 +41,7 @@ import platform
 import sys
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager, nullcontext
 from functools import partial
 from pathlib import Path
 from typing import Any, Callable
@@ -47,6 +49,7 @@ from typing import Any, Callable
 import numpy as np
 
 import accord.matching as M
+import accord.matching._conic as C
 
 __all__ = ["cmu_rows", "main", "primitives", "synthetic_instance"]
 
@@ -273,35 +276,64 @@ def _cpu(fn: Callable[[], Any]) -> tuple[float, float, Any]:
     return time.process_time() - c0, time.perf_counter() - t0, out
 
 
+@contextmanager
+def _kkt_refinement() -> Iterator[None]:
+    """Clarabel's iterative refinement on at every tolerance (the default skips it at 1e-5)."""
+    old = C._LOOSE
+    C._LOOSE = float("inf")
+    try:
+        yield
+    finally:
+        C._LOOSE = old
+
+
 def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, float, float, float]]:
     """Formulation choices on one instance each: (instance, choice, cpu s, wall s, m-acc)."""
     rows: list[tuple[str, str, float, float, float]] = []
-    inst = synthetic_instance(11, 2.0, 0)
-    variants: list[tuple[str, dict[str, Any]]] = [
-        ("k=6, d<=2, split, Clarabel", {"k": 6, "split": True}),
-        ("k=6, d<=2, unsplit, Clarabel", {"k": 6, "split": False}),
-        ("k=6, d<=2, auto, SCS", {"k": 6, "solver": "scs"}),
-        ("k=2, d<=2, auto, Clarabel", {"k": 2}),
-        ("k=6, d<=3, auto, Clarabel", {"k": 6, "max_dim": 3}),
-        ("k=6, d<=2, auto, Clarabel, eps 1e-5", {"k": 6, "eps": 1e-5}),
+    refined = "eps 1e-5, KKT refinement on"
+    synthetic: list[tuple[int, str, dict[str, Any], bool]] = [
+        (11, "k=6, d<=2, split, Clarabel, eps 1e-8", {"k": 6, "split": True, "eps": None}, False),
+        (
+            11,
+            "k=6, d<=2, unsplit, Clarabel, eps 1e-8",
+            {"k": 6, "split": False, "eps": None},
+            False,
+        ),
+        (11, "k=6, d<=2, auto, SCS, eps 1e-8", {"k": 6, "solver": "scs", "eps": None}, False),
+        (11, "k=2, d<=2, auto, Clarabel, eps 1e-8", {"k": 2, "eps": None}, False),
+        (11, "k=6, d<=3, auto, Clarabel, eps 1e-8", {"k": 6, "max_dim": 3, "eps": None}, False),
+        (11, "k=3, d<=2, auto, Clarabel, eps 1e-5", {"k": 3}, False),
     ]
-    for label, kw in variants[: 3 if quick else None]:
-        cpu, wall, r = _cpu(partial(M.joint, inst["P1"], inst["P2"], refine=False, **kw))
-        rows.append(("11 nodes, joint", label, cpu, wall, M.accuracy(r.assignment, inst["truth"])))
+    for nodes, k in ((11, 6), (28, 3)):  # KKT refinement, decomposition, both defaults
+        base = f"k={k}, d<=2, auto, Clarabel"
+        synthetic += [
+            (nodes, f"{base}, {refined}, coupled whole", {"k": k, "decompose": False}, True),
+            (nodes, f"{base}, {refined}", {"k": k}, True),
+            (nodes, f"{base}, eps 1e-5 (default)", {"k": k}, False),
+        ]
+    for nodes, label, kw, refine_kkt in synthetic[: 3 if quick else None]:
+        inst = synthetic_instance(nodes, 2.0, 0)
+        with _kkt_refinement() if refine_kkt else nullcontext():
+            cpu, wall, r = _cpu(partial(M.joint, inst["P1"], inst["P2"], refine=False, **kw))
+        acc = M.accuracy(r.assignment, inst["truth"])
+        rows.append((f"{nodes} nodes, joint", label, cpu, wall, acc))
     if frames is not None:
         perm = np.random.default_rng(0).permutation(30)
         truth = np.argsort(perm)
-        cmu: list[tuple[str, dict[str, Any]]] = [
-            ("k=2, d=2, split, Clarabel", {"k": 2, "split": True}),
-            ("k=2, d=2, unsplit, Clarabel", {"k": 2, "split": False}),
-            ("k=2, d=2, split, Clarabel, eps 1e-5", {"k": 2, "split": True, "eps": 1e-5}),
+        cmu: list[tuple[str, dict[str, Any], bool]] = [
+            ("k=2, d=2, split, Clarabel, eps 1e-8", {"k": 2, "split": True, "eps": None}, False),
+            ("k=2, d=2, unsplit, Clarabel, eps 1e-8", {"k": 2, "split": False, "eps": None}, False),
+            (f"k=2, d=2, split, Clarabel, {refined}", {"k": 2, "split": True}, True),
         ]
         if not quick:
-            cmu.append(("k=7, d=2, split, Clarabel, eps 1e-5", {"k": 7, "eps": 1e-5}))
-        for label, kw in cmu:
-            cpu, wall, r = _cpu(
-                partial(M.joint_match, frames[0], frames[50][perm], refine=False, **kw)
-            )
+            cmu.append((f"k=7, d=2, split, Clarabel, {refined}", {"k": 7}, True))
+            cmu.append((f"k=4, d=2, split, Clarabel, {refined}", {"k": 4}, True))
+            cmu.append(("k=4, d=2, split, Clarabel, eps 1e-5 (default)", {"k": 4}, False))
+        for label, kw, refine_kkt in cmu:
+            with _kkt_refinement() if refine_kkt else nullcontext():
+                cpu, wall, r = _cpu(
+                    partial(M.joint_match, frames[0], frames[50][perm], refine=False, **kw)
+                )
             rows.append(
                 ("CMU House 0-50, match", label, cpu, wall, M.accuracy(r.assignment, truth))
             )

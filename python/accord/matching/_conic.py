@@ -33,6 +33,9 @@ __all__ = ["SOLVERS", "ConicProgram", "ConicSolution"]
 SOLVERS = ("clarabel", "scs", "mosek")
 """Solver names :func:`accord.matching.joint` accepts (``cvxpy:NAME`` routes any other)."""
 
+_LOOSE = 1e-6
+"""Clarabel tolerances from this one up skip the KKT's iterative refinement."""
+
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
 
@@ -270,13 +273,22 @@ class ConicProgram:
         cones.extend(clarabel.PSDTriangleConeT(int(s)) for s in self.psd_sizes)
         settings = clarabel.DefaultSettings()
         settings.verbose = verbose
+        # At a loose tolerance the KKT solves need no iterative refinement (to 1e-13): CMU
+        # House's matching SDP is 25% faster without it, with the same optimum to 7
+        # digits (bench-results/joint.md, formulation choices). A solve that fails
+        # without it is repeated with it.
+        loose = eps is not None and eps >= _LOOSE
         if eps is not None:
             settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = eps
         if max_iter is not None:
             settings.max_iter = max_iter
+        settings.iterative_refinement_enable = not loose
         t0 = time.perf_counter()
         P = sp.csc_matrix((self.n_vars, self.n_vars))
         sol = clarabel.DefaultSolver(P, c, A, b, cones, settings).solve()
+        if loose and str(sol.status) not in ("Solved", "AlmostSolved", "MaxIterations"):
+            settings.iterative_refinement_enable = True
+            sol = clarabel.DefaultSolver(P, c, A, b, cones, settings).solve()
         seconds = time.perf_counter() - t0
         return ConicSolution(
             x=np.asarray(sol.x),

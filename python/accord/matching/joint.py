@@ -50,6 +50,19 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   and the program is assembled in vectorised form and passed to Clarabel/SCS directly
   (cvxpy's per-constraint compilation took longer than the solve); ``solver="mosek"``
   goes through cvxpy.
+* ``coupling="joint"`` is solved in parts when that is exact (``decompose``, default):
+  the matching SDP and the two cuts alone bound the coupled optimum from above, and a
+  cross block ``C = V1 Q V2ᵀ`` (``V`` the cuts' Gram factors, ``‖Q‖₂ ≤ 1``, a small SDP)
+  that satisfies ``X_ij ≤ (1 + C_ij) / 2`` at the matching's ``X`` reaches that bound. If
+  none exists, the cuts are solved again coupled to that ``X`` with the whole Gram matrix
+  free; if that still falls short of the bound by more than ten times the solver
+  tolerance, the coupled program is solved whole. On the synthetic instances the coupling
+  never lowers the optimum (``bench-results/joint.md``, "Does the coupling bind?"), and the
+  28-node joint SDP takes ≈3.5 s instead of ≈9 s: the dense Gram block over both graphs
+  (side ``2n + 1``) no longer sits in the matching's interior-point solve. A decomposed
+  answer by the cross block reports ``coupling_active = 0`` (the separate programs'
+  duals, with zero multipliers on the coupling, are then dual optimal for the coupled
+  program); one by the re-solved cuts, that program's active rows.
 * The matching term is scaled by ``1 / Σ_c ‖P_c‖_F ‖Q_c‖_F`` and each cut by
   ``1 / Σ_{u<v} W_uv``, so that both lie in ``[0, 1]`` and ``cluster_weight`` (default 1,
   the published weight) means the same on every instance.
@@ -125,6 +138,9 @@ class JointResult:
     pairs, rounds : int
         Size of the final support and number of SDP solves (see ``support`` in
         :func:`joint`).
+    decomposed : bool
+        Whether the coupled optimum came from the matching and the cuts solved apart
+        (``decompose`` in :func:`joint`).
     """
 
     assignment: npt.NDArray[np.int64]
@@ -146,6 +162,8 @@ class JointResult:
     """Pairs ``(i, j)`` in the SDP's final support (``n²`` without column generation)."""
     rounds: int = 1
     """SDP solves of the column generation (1 without it)."""
+    decomposed: bool = False
+    """Whether the coupled optimum came from the parts (``decompose`` in :func:`joint`)."""
 
     def to_dict(self) -> dict[str, Any]:
         """The result as JSON-ready values (without ``X``)."""
@@ -164,6 +182,7 @@ class JointResult:
             "coupling_active": self.coupling_active,
             "pairs": self.pairs,
             "rounds": self.rounds,
+            "decomposed": self.decomposed,
             "stages": dict(self.stages),
         }
 
@@ -246,6 +265,7 @@ class _Settings:
     seed: int
     support: int | None
     verbose: bool = False
+    decompose: bool = True
 
 
 def _check(
@@ -504,6 +524,7 @@ def _settings(
     seed: int,
     support: int | None = None,
     verbose: bool = False,
+    decompose: bool = True,
 ) -> _Settings:
     _check(k, threshold, max_dim, band, solver, coupling, cluster_weight, tries)
     if support is not None and (
@@ -529,6 +550,7 @@ def _settings(
         int(seed),
         None if support is None else int(support),
         bool(verbose),
+        bool(decompose),
     )
 
 
@@ -689,6 +711,7 @@ def joint(
     tries: int = 200,
     seed: int = 0,
     support: int | None = None,
+    decompose: bool = True,
     verbose: bool = False,
 ) -> JointResult:
     """Match two point sets' Delaunay graphs and split each in two clusters, jointly.
@@ -745,6 +768,16 @@ def joint(
         relaxed ``X`` is sparse. Default ``None``: every pair from the start. On CMU House
         (``k = 7``, ``d = 2``) the dual is degenerate, the support grows to ~835 of 900
         pairs and the solve takes longer (``bench-results/joint.md``), hence the default.
+    decompose : bool, default True
+        Solve a coupled program (``coupling`` ``"joint"`` or ``"paper"``) in parts when that
+        is exact: the matching SDP and the two cuts alone bound its optimum; the cuts
+        coupled to that matching's ``X`` (``X`` fixed) reach the bound when the coupling
+        costs nothing at the optimum, and the parts together are then an optimum of the
+        coupled program (within the solver tolerance, ``JointResult.decomposed``).
+        Otherwise the coupled program is solved whole. The coupling's dense Gram block
+        over both graphs no longer meets the matching's blocks in one interior-point
+        solve (``bench-results/joint.md``, formulation choices). ``False``: always
+        solve the coupled program whole.
     verbose : bool, default False
         Let the SDP solver print its iterations (on stdout), for long solves.
 
@@ -787,6 +820,7 @@ def joint(
         seed,
         support,
         verbose,
+        decompose,
     )
     a, b, K, n = _prepare(P1, P2, K, sigma)
     n1, n2 = len(a), len(b)
@@ -798,81 +832,130 @@ def joint(
     w = s.cluster_weight
     norm1, norm2 = max(w1.sum() / 2.0, 1e-300), max(w2.sum() / 2.0, 1e-300)
 
-    def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
-        mat = _build_matching(prog, n, emb, s.band, s.split, sup)
-        ii, jj = mat.pairs
-        x = mat.xv[ii, jj]
-        rows = np.arange(len(ii))
+    def cuts(
+        prog: ConicProgram, xv: npt.NDArray[np.int64], xfix: npt.NDArray[np.float64] | None
+    ) -> tuple[float, npt.NDArray[np.int64], list[npt.NDArray[np.int64]]]:
+        """Both cuts and the coupling on ``X``'s variables ``xv``, or on a fixed ``xfix``.
+
+        Returns the objective's constant, the coupling rows and the Gram index arrays
+        (one over both graphs for ``"joint"``, one per graph for ``"paper"``).
+        """
         if s.coupling == "joint":
             _, G = add_gram(prog, 2 * n)
             const = cut_objective(prog, G[:n, :n], w1, w / norm1)
             const += cut_objective(prog, G[n:, n:], w2, w / norm2)
+            ii, jj = np.nonzero(xv >= 0)
+            rows = np.arange(len(ii))
             # X_ij - G[i, n + j] / 2 <= 1/2 (a left-out pair has X_ij = 0: always true)
+            if xfix is not None:
+                crows = prog.less(len(ii), rows, G[ii, n + jj], -0.5, 0.5 - xfix[ii, jj])
+                return const, crows, [G]
             crows = prog.less(
                 len(ii),
                 np.concatenate([rows, rows]),
-                np.concatenate([x, G[ii, n + jj]]),
+                np.concatenate([xv[ii, jj], G[ii, n + jj]]),
                 np.concatenate([np.ones(len(ii)), -0.5 * np.ones(len(ii))]),
                 0.5,
             )
-            return mat, (const, crows, [G[:n, :n], G[n:, n:]], [G])
-        if s.coupling == "paper":
-            y1, G1 = add_gram(prog, n)
-            y2, G2 = add_gram(prog, n)
-            const = cut_objective(prog, G1, w1, w / norm1)
-            const += cut_objective(prog, G2, w2, w / norm2)
-            crows = _paper_coupling(prog, mat.xv, np.concatenate([y1, y2]), n)
-            return mat, (const, crows, [G1, G2], [G1, G2])
-        return mat, (0.0, np.zeros(0, dtype=np.int64), [], [])
+            return const, crows, [G]
+        y1, G1 = add_gram(prog, n)
+        y2, G2 = add_gram(prog, n)
+        const = cut_objective(prog, G1, w1, w / norm1)
+        const += cut_objective(prog, G2, w2, w / norm2)
+        crows = _paper_coupling(prog, xv, np.concatenate([y1, y2]), n)
+        return const, crows, [G1, G2]
 
-    grams: list[npt.NDArray[np.int64]] = []
-    separate: list[ConicProgram] = []
-    sep_const = 0.0
-    if s.coupling == "none":
+    def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
+        mat = _build_matching(prog, n, emb, s.band, s.split, sup)
+        if coupled:
+            return mat, cuts(prog, mat.xv, None)
+        return mat, (0.0, np.zeros(0, dtype=np.int64), [])
+
+    def separate_cuts() -> tuple[float, float, list[npt.NDArray[np.float64]]]:
+        """The two cuts as their own SDPs: their value, seconds and Gram matrices."""
+        value = seconds = 0.0
+        out = []
         for W_, norm in ((w1, norm1), (w2, norm2)):
             sub = ConicProgram()
             _, Gs = add_gram(sub, n)
-            sep_const += cut_objective(sub, Gs, W_, w / norm)
-            separate.append(sub)
-            grams.append(Gs)
-
-    run = _column_generation(build, Kp, n, s)
-    sol = run.sol
-    const, coupling_rows, run_grams, G_all = run.extra
-    grams = grams or run_grams
-    stages["build"] = time.perf_counter() - t - run.seconds
-    sdp_seconds = run.seconds
-    value = const + sep_const - sol.objective
-    xs = [sol.x, sol.x]
-    if separate:
-        xs = []
-        for sub in separate:
-            # the cuts alone: SCS is 100x faster than Clarabel on MAX-CUT at n = 100, but
-            # less accurate; Clarabel takes 0.2 s at n = 30
+            value += cut_objective(sub, Gs, W_, w / norm)
+            # SCS is 100x faster than Clarabel on MAX-CUT at n = 100, but less accurate;
+            # Clarabel takes 0.2 s at n = 30
             cut_solver = "scs" if s.solver == "clarabel" and n > 50 else s.solver
             ssol = sub.solve(cut_solver, verbose=s.verbose)
-            sdp_seconds += ssol.seconds
+            seconds += ssol.seconds
             value -= ssol.objective
-            xs.append(ssol.x)
+            out.append(gram(ssol.x, Gs))
+        return value, seconds, out
+
+    tol = 10.0 * (s.eps if s.eps is not None else 1e-7)
+    coupled = s.coupling != "none"
+    decomposed = False
+    sdp_seconds = 0.0
+    active = 0
+    status = ""
+    grams: list[npt.NDArray[np.float64]] = []
+    if s.coupling == "joint" and s.decompose:
+        # The matching and the cuts alone bound the coupled optimum from above; it is
+        # reached when a cross block couples the cuts' Gram matrices to the matching's X.
+        coupled = False
+        run = _column_generation(build, Kp, n, s)
+        bound, cut_seconds, sep = separate_cuts()
+        sdp_seconds = run.seconds + cut_seconds
+        status = run.sol.status
+        Xs = run.mat.relaxed(run.sol.x)
+        cross = _cross_block(sep[0], sep[1], Xs, tol, s.solver)
+        if cross is not None:
+            C, seconds = cross
+            sdp_seconds += seconds
+            grams = [np.block([[sep[0], C], [C.T, sep[1]]])]
+            value = -run.sol.objective + bound
+            decomposed = True
+        else:
+            # the cuts coupled to this X, with every Gram entry free
+            prog_c = ConicProgram()
+            const_c, crows_c, gram_c = cuts(prog_c, run.mat.xv, Xs)
+            sol_c = _solve(prog_c, s)
+            sdp_seconds += sol_c.seconds
+            if bound - (const_c - sol_c.objective) <= tol * (1.0 + abs(bound)):
+                grams = [gram(sol_c.x, gram_c[0])]
+                value = -run.sol.objective + const_c - sol_c.objective
+                active = int(np.count_nonzero(np.abs(sol_c.duals[crows_c]) > 1e-6))
+                if sol_c.status != status:
+                    status = f"{status}; {sol_c.status}"
+                decomposed = True
+        coupled = not decomposed
+    if not decomposed:
+        run = _column_generation(build, Kp, n, s)
+        sdp_seconds += run.seconds
+        const, coupling_rows, gram_idx = run.extra
+        value = const - run.sol.objective
+        status = run.sol.status
+        grams = [gram(run.sol.x, G) for G in gram_idx]
+        if len(coupling_rows):
+            active = int(np.count_nonzero(np.abs(run.sol.duals[coupling_rows]) > 1e-6))
+        if s.coupling == "none":
+            cut_value_, cut_seconds, grams = separate_cuts()
+            value += cut_value_
+            sdp_seconds += cut_seconds
+    sol = run.sol
+    stages["build"] = time.perf_counter() - t - sdp_seconds
     stages["sdp"] = sdp_seconds
 
     t = time.perf_counter()
     Xr = run.mat.relaxed(sol.x)
     rounded, perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb, refine)
     rng = np.random.default_rng(s.seed)
-    if G_all and s.coupling == "joint":
-        labels = hyperplane_labels(gram(sol.x, G_all[0]), s.tries, rng)
+    if s.coupling == "joint":
+        labels = hyperplane_labels(grams[0], s.tries, rng)
         l1, l2 = labels[:, :n], labels[:, n:]
     else:
-        l1 = hyperplane_labels(gram(xs[0], grams[0]), s.tries, rng)
-        l2 = hyperplane_labels(gram(xs[1], grams[1]), s.tries, rng)
+        l1 = hyperplane_labels(grams[0], s.tries, rng)
+        l2 = hyperplane_labels(grams[1], s.tries, rng)
         if s.coupling == "none":
             l1, l2 = l1[[_best_cut(w1, l1)]], l2[[_best_cut(w2, l2)]]
     c1, c2 = _pick_clusters(w1, w2, l1, l2, perm, n1, n2)
     stages["rounding"] = time.perf_counter() - t
-    active = 0
-    if len(coupling_rows):
-        active = int(np.count_nonzero(np.abs(sol.duals[coupling_rows]) > 1e-6))
     assignment = _assignment(perm, n1, n2)
     c1.setflags(write=False)
     c2.setflags(write=False)
@@ -884,7 +967,7 @@ def joint(
         seconds=time.perf_counter() - t0,
         sdp_seconds=sdp_seconds,
         sdp_value=float(value),
-        status=sol.status,
+        status=status,
         dims=tuple(P.shape[0] for P, _ in emb),
         coupling_active=active,
         X=Xr,
@@ -892,7 +975,66 @@ def joint(
         rounded=_assignment(rounded, n1, n2),
         pairs=int(np.count_nonzero(run.mat.xv >= 0)),
         rounds=run.rounds,
+        decomposed=decomposed,
     )
+
+
+def _cross_block(
+    G1: npt.NDArray[np.float64],
+    G2: npt.NDArray[np.float64],
+    X: npt.NDArray[np.float64],
+    tol: float,
+    solver: str,
+) -> tuple[npt.NDArray[np.float64], float] | None:
+    """A cross block ``C`` that couples two cut Gram matrices to a relaxed matching, if any.
+
+    Wanted: ``[[G1, C], [Cᵀ, G2]] ⪰ 0`` and ``X_ij ≤ (1 + C_ij) / 2`` for every pair.
+    With ``G1 ⪰ V1 V1ᵀ`` and ``G2 ⪰ V2 V2ᵀ`` (their dominant eigenpairs, ``G - V Vᵀ ⪰ 0``),
+    every ``C = V1 Q V2ᵀ`` with ``‖Q‖₂ ≤ 1`` keeps the block PSD, so a small SDP over ``Q``
+    (side ``rank G1 + rank G2``) decides it: maximise the least slack ``t`` of the
+    coupling. Returns ``C`` and the solver's seconds when ``t ≥ -tol``, else ``None``
+    (either no ``C`` exists or one needs the dropped eigenvectors: the caller then
+    solves the coupled cuts in full).
+    """
+
+    def factor(G: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        w, U = np.linalg.eigh((G + G.T) / 2.0)
+        keep = w > 1e-6 * max(float(w[-1]), 1e-300)
+        out: npt.NDArray[np.float64] = U[:, keep] * np.sqrt(w[keep])
+        return out
+
+    V1, V2 = factor(G1), factor(G2)
+    r1, r2 = V1.shape[1], V2.shape[1]
+    ii, jj = np.nonzero(X > 0)
+    prog = ConicProgram()
+    q = prog.variables(r1 * r2)  # Q[a, b] at a * r2 + b
+    t = prog.variables(1)
+    blk = prog.psd([r1 + r2])[0]
+    prog.psd_const(blk, np.arange(r1 + r2), np.arange(r1 + r2), 1.0)
+    a, b = np.divmod(np.arange(r1 * r2), r2)
+    prog.psd_entry(blk, r1 + b, a, q)
+    # t - (V1 Q V2ᵀ)_ij <= 1 - 2 X_ij, and t <= 1 to keep the program bounded
+    coef = (V1[ii][:, a] * V2[jj][:, b]).ravel()
+    rows = np.repeat(np.arange(len(ii)), r1 * r2)
+    prog.less(
+        len(ii),
+        np.concatenate([rows, np.arange(len(ii))]),
+        np.concatenate([np.tile(q, len(ii)), np.repeat(t, len(ii))]),
+        np.concatenate([-coef, np.ones(len(ii))]),
+        1.0 - 2.0 * X[ii, jj],
+    )
+    prog.less(1, [0], t, 1.0, 1.0)
+    prog.minimise(t, -1.0)
+    sol = prog.solve(solver if solver in ("clarabel", "scs") else "clarabel")
+    if not np.all(np.isfinite(sol.x)):
+        return None
+    Q = sol.x[q].reshape(r1, r2)
+    # the solver's answer may sit just outside ‖Q‖₂ <= 1: scale it in, then recheck
+    Q = Q / max(1.0, float(np.linalg.norm(Q, 2)))
+    C = V1 @ Q @ V2.T
+    if np.any(X[ii, jj] > (1.0 + C[ii, jj]) / 2.0 + tol):
+        return None
+    return C, sol.seconds
 
 
 def _pad(W: npt.NDArray[np.float64], m: int, n: int, what: str) -> npt.NDArray[np.float64]:
