@@ -90,6 +90,7 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
     res = synthetic_sweep(11, [0.0], 1, 2)
     rows = res["methods"]
     assert {"joint", "joint + IPFP", "joint w/o coupling", "SGM"} <= set(rows)
+    assert "Schellewald + clustering" in rows  # the paper's 11-node baseline
     for name, d in rows.items():
         assert len(d["m"]) == 1 and 0.0 <= d["m"][0] <= 1.0, name
         assert 0.0 <= d["c"][0] <= 1.0, name

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import accord.matching as M
-from accord.errors import MatchingInputError, SolverSettingError
+from accord.errors import MatchingInputError, ProblemTooLargeError, SolverSettingError
 
 if os.environ.get("CI") != "true":  # CI installs the joint extra, so there these always run
     pytest.importorskip("cvxpy")
@@ -302,6 +302,30 @@ def test_decomposition_falls_back_when_the_coupling_binds() -> None:
     assert parts.sdp_value == pytest.approx(whole.sdp_value, abs=1e-6)
 
 
+def test_schellewald_relaxation_with_clustering() -> None:
+    rng = np.random.default_rng(17)
+    P = two_blobs(rng, (3, 3))
+    perm = rng.permutation(6)
+    truth = np.argsort(perm)
+    r = M.joint(P, P[perm], relaxation="schellewald", eps=None)
+    assert M.accuracy(r.assignment, truth) == 1.0 and r.dims == ()
+    assert M.fscore(r.clusters1, [0, 0, 0, 1, 1, 1]) == 1.0
+    assert M.fscore(r.clusters2, np.repeat([0, 1], 3)[perm]) == 1.0
+    # the lifted term alone is Schellewald's SDP, scaled by 1 / (n λ_max(K))
+    Q = P[perm] + rng.normal(0, 10, P.shape)
+    K = M.point_affinity(P, Q)
+    alone = M.joint(P, Q, relaxation="schellewald", coupling="none", cluster_weight=0.0, eps=None)
+    lam = np.linalg.eigvalsh(K.to_dense())[-1]
+    assert alone.sdp_value * 6 * lam == pytest.approx(M.schellewald(K).bound, rel=1e-5)
+    with pytest.raises(SolverSettingError, match="support"):
+        M.joint(P, Q, relaxation="schellewald", support=2)
+    with pytest.raises(SolverSettingError, match="relaxation"):
+        M.joint(P, Q, relaxation="lifted")
+    big = rng.uniform(0, 100, (31, 2))
+    with pytest.raises(ProblemTooLargeError, match="side"):
+        M.joint(big, big, relaxation="schellewald")
+
+
 def test_joint_match_and_dummies() -> None:
     rng = np.random.default_rng(8)
     P = rng.uniform(0, 300, (8, 2))
@@ -367,9 +391,23 @@ def test_cli_joint(tmp_path: Path) -> None:
     p = run("--method", "joint-match", "--set", "k=2")
     assert p.returncode == 0, p.stderr
     assert "joint-match: objective" in p.stdout and "clusters" not in p.stdout
-    for bad, words in (("k=1.5", "is an integer"), ("colour=1", "not a setting"), ("k=0", "k")):
+    p = run("--method", "joint", "--set", "coupling=none", "--set", "refine=false", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["rounded"] == json.loads(p.stdout)["assignment"]
+    bad_items = (
+        ("k=1.5", "is an integer"),
+        ("colour=1", "not a setting"),
+        ("k=0", "k"),
+        ("refine=1", "true or false"),
+        ("eps=true", "is a number"),
+        ("coupling=sometimes", "coupling"),
+        ("relaxation=lifted", "relaxation"),
+    )
+    for bad, words in bad_items:
         p = run("--method", "joint", "--set", bad)
         assert p.returncode == 2 and words in p.stderr and p.stdout == "", (bad, p.stderr)
+    p = run("--method", "joint-match", "--set", "coupling=none")
+    assert p.returncode == 2 and "not a setting of joint-match" in p.stderr
 
 
 def test_joint_bad_input() -> None:

@@ -118,9 +118,11 @@ def _parser() -> argparse.ArgumentParser:
         "match",
         help="match two 2-D point sets (Delaunay graphs)",
         description="Match the Delaunay graphs of two point sets. --method joint runs the "
-        "joint matching + two-way clustering SDP of 002 (2-D or 3-D points; settings k, "
-        "max_dim, threshold, band, cluster_weight, tries, seed, support, eps by --set), "
-        "joint-match the same SDP without the clustering.",
+        "joint matching + two-way clustering SDP of 002 (2-D or 3-D points; settings by "
+        "--set: numbers k, max_dim, threshold, band, cluster_weight, tries, seed, support, "
+        "eps; true/false refine, decompose, split; names solver (clarabel, scs, mosek), "
+        "coupling (joint, paper, none), relaxation (embedding, schellewald)), joint-match "
+        "the same SDP without the clustering.",
     )
     ma.add_argument("points1", metavar="POINTS1", help="(n1, 2) points: .npy or text rows 'x y'")
     ma.add_argument("points2", metavar="POINTS2", help="(n2, 2) points: .npy or text rows 'x y'")
@@ -137,7 +139,8 @@ def _parser() -> argparse.ArgumentParser:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="a method setting (repeatable); VALUE is a number",
+        help="a method setting (repeatable); VALUE is a number (joint / joint-match also "
+        "take true/false flags and names, see above)",
     )
     ma.add_argument("--json", action="store_true", help="print one JSON object")
     ma.set_defaults(run=_match)
@@ -236,14 +239,14 @@ def _maxclique(args: argparse.Namespace) -> int:
 
 
 def _match(args: argparse.Namespace) -> int:
+    if args.method in ("joint", "joint-match"):
+        return _match_joint(args)
     settings: dict[str, float] = {}
     for item in args.set:
         key, value = _parse_setting(item)
         if isinstance(value, bool):
             raise _BadArgument(f"--set {item!r}: matching settings are numbers")
         settings[key] = value
-    if args.method in ("joint", "joint-match"):
-        return _match_joint(args, settings)
     p1 = accord.matching.load_points(args.points1)
     p2 = accord.matching.load_points(args.points2)
     # FGM needs the graphs' factors, every other method runs on the CSR form
@@ -265,20 +268,45 @@ def _match(args: argparse.Namespace) -> int:
 
 _JOINT_INT = ("k", "max_dim", "band", "tries", "seed", "support")
 _JOINT_FLOAT = ("threshold", "cluster_weight", "eps")
+_JOINT_BOOL = ("refine", "decompose", "split")
+_JOINT_WORD = ("solver", "coupling", "relaxation")
+_JOINT_MATCH_ONLY = ("cluster_weight", "tries", "seed", "decompose", "coupling", "relaxation")
 
 
-def _match_joint(args: argparse.Namespace, settings: dict[str, float]) -> int:
+def _joint_settings(args: argparse.Namespace) -> dict[str, Any]:
+    """``--set`` items of joint / joint-match: numbers, true/false flags and names."""
     kw: dict[str, Any] = {}
-    for key, value in settings.items():
-        if key in _JOINT_INT:
+    keys: tuple[str, ...] = _JOINT_INT + _JOINT_FLOAT + _JOINT_BOOL + _JOINT_WORD
+    if args.method == "joint-match":
+        keys = tuple(k for k in keys if k not in _JOINT_MATCH_ONLY)
+    for item in args.set:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise _BadArgument(f"--set {item!r}: expected KEY=VALUE")
+        if key not in keys:
+            known = ", ".join(keys)
+            raise _BadArgument(f"--set {key}: not a setting of {args.method} (known: {known})")
+        if key in _JOINT_WORD:
+            kw[key] = text
+            continue
+        _, value = _parse_setting(item)
+        if key in _JOINT_BOOL:
+            if not isinstance(value, bool):
+                raise _BadArgument(f"--set {item!r}: {key} is true or false")
+            kw[key] = value
+        elif isinstance(value, bool):
+            raise _BadArgument(f"--set {item!r}: {key} is a number")
+        elif key in _JOINT_INT:
             if int(value) != value:
                 raise _BadArgument(f"--set {key}={value}: {key} is an integer")
             kw[key] = int(value)
-        elif key in _JOINT_FLOAT:
-            kw[key] = float(value)
         else:
-            known = ", ".join(_JOINT_INT + _JOINT_FLOAT)
-            raise _BadArgument(f"--set {key}: not a setting of {args.method} (known: {known})")
+            kw[key] = float(value)
+    return kw
+
+
+def _match_joint(args: argparse.Namespace) -> int:
+    kw = _joint_settings(args)
     p1 = accord.matching.load_points(args.points1, dims=(2, 3))
     p2 = accord.matching.load_points(args.points2, dims=(2, 3))
     if args.method == "joint":

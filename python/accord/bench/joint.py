@@ -174,30 +174,41 @@ def _joint(inst: dict[str, np.ndarray], coupling: str, k: int, **kw: Any) -> dic
         "c2": r.clusters2,
         "seconds": r.seconds,
         "active": r.coupling_active,
+        "decomposed": r.decomposed,
     }
     if polished is not None:
         out["extra"] = {polished: {**out, "assignment": r.assignment}}
     return out
 
 
-def _methods(k: int) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
+def _methods(
+    k: int, schellewald: bool = False
+) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
     base = "fgm-d" if "fgm-d" in M.methods() else "rrwm"
-    return {
+    out: dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]] = {
         "joint": lambda inst, s: _joint(inst, "joint", k, polished="joint + IPFP"),
         "joint w/o coupling": lambda inst, s: _joint(inst, "none", k),
-        f"{base.upper()} + k-means": lambda inst, s: _matched_kmeans(inst, base, s),
-        "SGM": _sgm,
     }
+    if schellewald:  # the paper runs it on 11 nodes only (its runtime)
+        out["Schellewald + clustering"] = lambda inst, s: _joint(
+            inst, "joint", k, relaxation="schellewald", solver="scs"
+        )
+    out[f"{base.upper()} + k-means"] = lambda inst, s: _matched_kmeans(inst, base, s)
+    out["SGM"] = _sgm
+    return out
 
 
 def synthetic_sweep(
     nodes: int, sigmas: list[float], seeds: int, k: int, outliers: int = 0
 ) -> dict[str, Any]:
-    """Every method on ``seeds`` instances per noise level; mean metrics per s."""
-    methods = _methods(k)
+    """Every method on ``seeds`` instances per noise level; mean metrics per s.
+
+    On 11 nodes (without outliers) the paper's Schellewald + clustering baseline runs too.
+    """
+    methods = _methods(k, schellewald=nodes == 11 and outliers == 0)
     # rows derived from another method's run (the polished joint answer)
     names = [n for m in methods for n in (m, "joint + IPFP" if m == "joint" else None) if n]
-    keys = ("m", "c", "mc", "seconds", "cpu", "active")
+    keys = ("m", "c", "mc", "seconds", "cpu", "active", "decomposed")
     out: dict[str, Any] = {"nodes": nodes + outliers, "sigmas": sigmas, "k": k, "methods": {}}
     for name in names:
         out["methods"][name] = {key: [] for key in keys}
@@ -219,6 +230,7 @@ def synthetic_sweep(
                     a["seconds"].append(res["seconds"])
                     a["cpu"].append(cpu)
                     a["active"].append(float(res.get("active", 0)))
+                    a["decomposed"].append(float(res.get("decomposed", False)))
         for name in names:
             for key, vals in acc[name].items():
                 out["methods"][name][key].append(float(np.mean(vals)))
@@ -615,15 +627,26 @@ def main(argv: list[str] | None = None) -> int:
         png = args.out.parent / f"joint-{tag}.png"
         plotted = _plot(res, png, title)
         active = res["methods"]["joint"]["active"]
+        parts_ = res["methods"]["joint"]["decomposed"]
+        sch = (
+            " 'Schellewald + clustering' is the paper's baseline: Schellewald & Schnörr's lift "
+            "(PSD side n² + 1) with the same cuts and coupling (`relaxation='schellewald'`, "
+            "SCS), its own rounding."
+            if "Schellewald + clustering" in res["methods"]
+            else ""
+        )
         parts += [
             f"### {title}",
             "",
             f"{seeds} seed(s) per sigma; joint SDP with k = {k} Kronecker terms, HOPE d ≤ 2, "
             "Clarabel; 'joint' is the paper's rounding (`refine=False`), 'joint + IPFP' the same "
-            "with the IPFP polish (`refine=True`, the default). "
-            "Coupling inequalities active at the optimum (dual > 1e-6), mean per sigma: "
-            + ", ".join(f"{a:.0f}" for a in active)
-            + ".",
+            "with the IPFP polish (`refine=True`, the default)."
+            + sch
+            + " Share of instances whose coupled optimum came from the parts (`decompose`), "
+            "per sigma: "
+            + ", ".join(f"{a:.2f}" for a in parts_)
+            + "; coupling inequalities active (dual > 1e-6) in the program that gave the "
+            "optimum, mean per sigma: " + ", ".join(f"{a:.0f}" for a in active) + ".",
             "",
             _sweep_table(res),
             "",

@@ -89,19 +89,31 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..errors import MatchingInputError, SolverSettingError
+from ..errors import MatchingInputError, ProblemTooLargeError, SolverSettingError
 from ._conic import ConicProgram, ConicSolution
 from .affinity import Affinity, affinity, delaunay_affinity
 from .hope import hope
 from .kpsvd import KronTerms, kpsvd
 from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
 from .pmsdp import Registration, add_registration, polar, reduced_costs
+from .schellewald import MAX_DIM, gangster_free, round_lifted
 from .solve import linear_assignment, solve
 
-__all__ = ["COUPLINGS", "JointResult", "ipfp_refine", "joint", "joint_match", "point_affinity"]
+__all__ = [
+    "COUPLINGS",
+    "RELAXATIONS",
+    "JointResult",
+    "ipfp_refine",
+    "joint",
+    "joint_match",
+    "point_affinity",
+]
 
 COUPLINGS = ("joint", "paper", "none")
 """Coupling variants of :func:`joint` (see the module docs)."""
+
+RELAXATIONS = ("embedding", "schellewald")
+"""Matching relaxations of :func:`joint`: the paper's embedding SDP, or Schellewald's lift."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -266,6 +278,7 @@ class _Settings:
     support: int | None
     verbose: bool = False
     decompose: bool = True
+    relaxation: str = "embedding"
 
 
 def _check(
@@ -361,6 +374,20 @@ class _Matching:
     regs: list[Registration]
     row_sums: npt.NDArray[np.int64]
     col_sums: npt.NDArray[np.int64]
+    lift: tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64]] | None = None
+    """Schellewald's lift: ``(p, q, var)``, ``Z[p, q]`` (``p > q``) at ``x[var]``."""
+
+    def lifted(self, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """``Y = [[1, xᵀ], [x, Z]]`` of Schellewald's lift (``x = vec(X)``, column-major)."""
+        assert self.lift is not None
+        p, q, z = self.lift
+        xf = self.relaxed(x).reshape(-1, order="F")
+        Y = np.zeros((len(xf) + 1, len(xf) + 1))
+        Y[0, 0] = 1.0
+        Y[0, 1:] = Y[1:, 0] = xf
+        Y[1 + np.arange(len(xf)), 1 + np.arange(len(xf))] = xf
+        Y[1 + p, 1 + q] = Y[1 + q, 1 + p] = x[z]
+        return Y
 
     @property
     def pairs(self) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
@@ -380,6 +407,16 @@ def _build_matching(
     split: bool | None,
     support: npt.NDArray[np.bool_] | None = None,
 ) -> _Matching:
+    xv, row_sums, col_sums = _doubly_stochastic(prog, n, support)
+    scale = sum(float(np.linalg.norm(P) * np.linalg.norm(Q)) for P, Q in emb) or 1.0
+    regs = [add_registration(prog, xv, P, Q, 1.0 / scale, band, split) for P, Q in emb]
+    return _Matching(xv, regs, row_sums, col_sums)
+
+
+def _doubly_stochastic(
+    prog: ConicProgram, n: int, support: npt.NDArray[np.bool_] | None
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """``X ≥ 0`` with unit row and column sums on ``support``: its indices and sum rows."""
     xv = np.full((n, n), -1, dtype=np.int64)
     keep = np.ones((n, n), bool) if support is None else support
     ii, jj = np.nonzero(keep)
@@ -388,9 +425,33 @@ def _build_matching(
     row_sums = prog.equal(n, ii, x, 1.0, 1.0)  # rows sum to 1
     col_sums = prog.equal(n, jj, x, 1.0, 1.0)  # columns sum to 1
     prog.less(len(ii), np.arange(len(ii)), x, -1.0, 0.0)  # X >= 0
-    scale = sum(float(np.linalg.norm(P) * np.linalg.norm(Q)) for P, Q in emb) or 1.0
-    regs = [add_registration(prog, xv, P, Q, 1.0 / scale, band, split) for P, Q in emb]
-    return _Matching(xv, regs, row_sums, col_sums)
+    return xv, row_sums, col_sums
+
+
+def _build_lifted(prog: ConicProgram, n: int, K: Affinity) -> _Matching:
+    """Schellewald & Schnörr's lift of ``x = vec(X)`` (see :mod:`~accord.matching.schellewald`).
+
+    ``[[1, xᵀ], [x, Z]] ⪰ 0`` with ``diag(Z) = x``, the gangster zeros and ``X`` doubly
+    stochastic; maximises ``<K, Z> / (n λ_max(K))``, at most 1 on permutations
+    (``xᵀKx ≤ ‖x‖² λ_max`` with ``‖x‖² = n``) like the cuts' normalised terms.
+    """
+    xv, row_sums, col_sums = _doubly_stochastic(prog, n, None)
+    xf = xv.reshape(-1, order="F")  # x_p at p = j n + i, K's order
+    N = n * n
+    p, q = gangster_free(n)
+    z = prog.variables(len(p))
+    blk = prog.psd([N + 1])[0]
+    idx = 1 + np.arange(N)
+    prog.psd_const(blk, 0, 0, 1.0)
+    prog.psd_entry(blk, idx, 0, xf)
+    prog.psd_entry(blk, idx, idx, xf)  # diag(Z) = x
+    prog.psd_entry(blk, 1 + p, 1 + q, z)
+    Kd = K.to_dense()
+    lam = float(np.linalg.eigvalsh((Kd + Kd.T) / 2.0)[-1])
+    scale = n * lam if lam > 0 else 1.0
+    prog.minimise(xf, -np.diag(Kd) / scale)
+    prog.minimise(z, -(Kd[p, q] + Kd[q, p]) / scale)
+    return _Matching(xv, [], row_sums, col_sums, lift=(p, q, z))
 
 
 def _initial_support(K: Affinity, n: int, per_node: int) -> npt.NDArray[np.bool_]:
@@ -497,6 +558,13 @@ def _embed(
     Kp = K if n == K.n1 == K.n2 else K.padded(n, n)
     stages: dict[str, float] = {"affinity": time.perf_counter() - t0}
     t = time.perf_counter()
+    if s.relaxation == "schellewald":
+        if n * n > MAX_DIM:
+            raise ProblemTooLargeError(
+                f"Schellewald's lift has a PSD block of side n² + 1 = {n * n + 1}; at most "
+                f"{MAX_DIM + 1} is accepted (use relaxation='embedding')"
+            )
+        return Kp, [], stages
     emb = _embeddings(kpsvd(Kp, k=s.k), s)
     stages["kpsvd+hope"] = time.perf_counter() - t
     return Kp, emb, stages
@@ -525,12 +593,17 @@ def _settings(
     support: int | None = None,
     verbose: bool = False,
     decompose: bool = True,
+    relaxation: str = "embedding",
 ) -> _Settings:
     _check(k, threshold, max_dim, band, solver, coupling, cluster_weight, tries)
     if support is not None and (
         isinstance(support, bool) or not isinstance(support, numbers.Integral) or support < 1
     ):
         raise SolverSettingError(f"support must be an integer >= 1 or None, got {support!r}")
+    if relaxation not in RELAXATIONS:
+        raise SolverSettingError(f"relaxation must be one of {RELAXATIONS}, got {relaxation!r}")
+    if relaxation == "schellewald" and support is not None:
+        raise SolverSettingError("support (column generation) needs relaxation='embedding'")
     if dims is not None:
         dims = tuple(int(d) for d in dims)
         if not dims or min(dims) < 1:
@@ -551,6 +624,7 @@ def _settings(
         None if support is None else int(support),
         bool(verbose),
         bool(decompose),
+        str(relaxation),
     )
 
 
@@ -712,6 +786,7 @@ def joint(
     seed: int = 0,
     support: int | None = None,
     decompose: bool = True,
+    relaxation: str = "embedding",
     verbose: bool = False,
 ) -> JointResult:
     """Match two point sets' Delaunay graphs and split each in two clusters, jointly.
@@ -778,6 +853,16 @@ def joint(
         over both graphs no longer meets the matching's blocks in one interior-point
         solve (``bench-results/joint.md``, formulation choices). ``False``: always
         solve the coupled program whole.
+    relaxation : {"embedding", "schellewald"}, default "embedding"
+        The matching part of the SDP: the paper's embedding relaxation (Eq. 10), or the
+        lift of Schellewald & Schnörr (2005) (:func:`~accord.matching.schellewald`, a PSD
+        block of side ``n² + 1``), which with the cuts and the coupling is the paper's
+        "Schellewald with clustering" baseline of Fig. 6 (left). The lift's term is
+        ``<K, Z> / (n λ_max(K))``, at most 1 on permutations; ``k``, ``threshold``,
+        ``max_dim``, ``dims``, ``band``, ``split`` and ``support`` do not apply. Its
+        matching is rounded as :func:`~accord.matching.schellewald` does (``tries``
+        Gaussian samples), then polished (``refine``). Use ``solver="scs"`` beyond about
+        8 nodes: an interior-point solver's time grows as ``n¹²`` there.
     verbose : bool, default False
         Let the SDP solver print its iterations (on stdout), for long solves.
 
@@ -789,6 +874,8 @@ def joint(
     ------
     MatchingInputError
         For bad point arrays, a ``K`` or ``W`` of the wrong size.
+    ProblemTooLargeError
+        For Schellewald's lift beyond 30 nodes (``n² > 900``).
     SolverSettingError
         For a setting out of range, an unknown or missing solver, or a solver failure.
 
@@ -821,6 +908,7 @@ def joint(
         support,
         verbose,
         decompose,
+        relaxation,
     )
     a, b, K, n = _prepare(P1, P2, K, sigma)
     n1, n2 = len(a), len(b)
@@ -866,7 +954,10 @@ def joint(
         return const, crows, [G1, G2]
 
     def build(prog: ConicProgram, sup: npt.NDArray[np.bool_] | None) -> tuple[_Matching, Any]:
-        mat = _build_matching(prog, n, emb, s.band, s.split, sup)
+        if s.relaxation == "schellewald":
+            mat = _build_lifted(prog, n, Kp)
+        else:
+            mat = _build_matching(prog, n, emb, s.band, s.split, sup)
         if coupled:
             return mat, cuts(prog, mat.xv, None)
         return mat, (0.0, np.zeros(0, dtype=np.int64), [])
@@ -944,7 +1035,11 @@ def joint(
 
     t = time.perf_counter()
     Xr = run.mat.relaxed(sol.x)
-    rounded, perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb, refine)
+    if run.mat.lift is not None:
+        rounded = round_lifted(run.mat.lifted(sol.x), Kp, s.tries, s.seed)
+        perm = ipfp_refine(Kp, rounded) if refine else rounded
+    else:
+        rounded, perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb, refine)
     rng = np.random.default_rng(s.seed)
     if s.coupling == "joint":
         labels = hyperplane_labels(grams[0], s.tries, rng)

@@ -31,9 +31,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import ProblemTooLargeError, SolverSettingError
+from .affinity import Affinity
 from .solve import AffinityLike, MatchResult, _as_affinity, linear_assignment
 
-__all__ = ["SdpMatchResult", "schellewald"]
+__all__ = ["SdpMatchResult", "gangster_free", "round_lifted", "schellewald"]
 
 SOLVERS = ("CLARABEL", "SCS", "MOSEK")
 MAX_DIM = 900
@@ -73,6 +74,45 @@ def _gangster(n1: int, n2: int) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.i
     same_a = (a[:, None] == a[None, :]) & (i[:, None] != i[None, :])
     r, c = np.nonzero(np.triu(same_i | same_a, 1))
     return r.astype(np.int64), c.astype(np.int64)
+
+
+def round_lifted(
+    Y: npt.NDArray[np.float64], K: Affinity, rounds: int, seed: int
+) -> npt.NDArray[np.int64]:
+    """The best matching, by ``K``'s objective, read from a lifted ``Y = [[1, xᵀ], [x, Z]]``.
+
+    Candidates: the linear assignment of ``x``, of the leading eigenvector of ``Y``, and of
+    ``rounds`` Gaussian samples ``x + L g`` with ``L Lᵀ = Z - x xᵀ`` (Schellewald &
+    Schnörr's reading of ``Y`` as mean and second moment).
+    """
+    n1, n2 = K.n1, K.n2
+    xv = Y[0, 1:]
+    candidates = [xv]
+    _, V = np.linalg.eigh(Y)
+    top = V[:, -1] * np.sign(V[0, -1] or 1.0)
+    candidates.append(top[1:])
+    if rounds:
+        cov = Y[1:, 1:] - np.outer(xv, xv)
+        cw, cV = np.linalg.eigh((cov + cov.T) / 2)
+        L = cV * np.sqrt(np.clip(cw, 0.0, None))
+        rng = np.random.default_rng(seed)
+        samples = xv[None, :] + rng.standard_normal((rounds, len(xv))) @ L.T
+        candidates.extend(samples)
+    best, best_obj = None, -np.inf
+    for cand in candidates:
+        a = linear_assignment(cand.reshape((n1, n2), order="F"), maximize=True)
+        obj = K.objective(a)
+        if obj > best_obj:
+            best, best_obj = a, obj
+    assert best is not None
+    return np.asarray(best, dtype=np.int64)
+
+
+def gangster_free(n: int) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """Index pairs ``p > q`` of ``Z`` (``n x n`` matchings) that the gangster rule keeps."""
+    p, q = np.tril_indices(n * n, -1)
+    keep = (p % n != q % n) & (p // n != q // n)
+    return p[keep].astype(np.int64), q[keep].astype(np.int64)
 
 
 def schellewald(
@@ -179,24 +219,8 @@ def schellewald(
         raise SolverSettingError(f"solver {solver} returned no solution (status {prob.status})")
     Yv = np.asarray(Y.value)
     xv = Yv[0, 1:]
-    candidates = [xv]
-    _, V = np.linalg.eigh(Yv)
-    top = V[:, -1] * np.sign(V[0, -1] or 1.0)
-    candidates.append(top[1:])
-    if rounds:
-        cov = Yv[1:, 1:] - np.outer(xv, xv)
-        cw, cV = np.linalg.eigh((cov + cov.T) / 2)
-        L = cV * np.sqrt(np.clip(cw, 0.0, None))
-        rng = np.random.default_rng(seed)
-        samples = xv[None, :] + rng.standard_normal((rounds, N)) @ L.T
-        candidates.extend(samples)
-    best, best_obj = None, -np.inf
-    for cand in candidates:
-        a = linear_assignment(cand.reshape((n1, n2), order="F"), maximize=True)
-        obj = k.objective(a)
-        if obj > best_obj:
-            best, best_obj = a, obj
-    assert best is not None
+    best = round_lifted(Yv, k, rounds, seed)
+    best_obj = k.objective(best)
     best.setflags(write=False)
     stats = prob.solver_stats
     return SdpMatchResult(
