@@ -34,7 +34,12 @@ PARTS = [
     ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
     ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),
     ("joint-cmu-k7.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 7"),
-    ("joint-hotel.md", "python -m accord.bench.joint --sections hotel --pairs 10 --k 4"),
+    (
+        "joint-hotel.md",
+        "python -m accord.bench.joint --sections hotel --pairs 10 --k 4 "
+        "--hotel-gaps 0,10,20,30,40,50,60,70,80,90,100",
+    ),
+    ("joint-notes.md", "written by hand: how to read the joint parts, what is still short"),
 ]
 
 

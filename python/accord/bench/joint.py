@@ -443,11 +443,10 @@ def _dims_section(frames: np.ndarray, quick: bool) -> list[str]:
     return [*out, ""]
 
 
-def _hotel_section(data: str, pairs: int, k: int) -> list[str]:
-    """The joint rows on CMU Hotel at gaps 80-100, against RRWM and FGM-D on the same pairs."""
+def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
+    """The joint rows on CMU Hotel at ``gaps``, against RRWM and FGM-D on the same pairs."""
     frames = M.load_cmu("hotel", data)
     print("CMU Hotel", file=sys.stderr, flush=True)
-    gaps = [80, 90, 100]
     rows: dict[str, list[float]] = {
         k: [] for k in ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint+IPFP", "obj rrwm", "s")
     }
@@ -471,7 +470,8 @@ def _hotel_section(data: str, pairs: int, k: int) -> list[str]:
             rows[key].append(float(np.median(vals) if key == "s" else np.mean(vals)))
         print(f"  Hotel gap {gap}: joint {rows['joint'][-1]:.3f}", file=sys.stderr, flush=True)
     out = [
-        f"### CMU Hotel, gaps 80-100 (first {pairs} pairs per gap; gap 100 has one pair)",
+        f"### CMU Hotel, gaps {gaps[0]}-{gaps[-1]} (first {pairs} pairs per gap; gap 100 has "
+        "one pair)",
         "",
         f"`joint_match(k={k}, max_dim=2, eps=1e-5)`: the paper's rounding ('joint', `r.rounded`) "
         "and the default polished answer ('+ IPFP', `r.assignment`) of the same solve, "
@@ -574,6 +574,11 @@ def main(argv: list[str] | None = None) -> int:
         help="comma-separated sections to run",
     )
     p.add_argument("--k", type=int, default=7, help="Kronecker terms (cmu and hotel sections)")
+    p.add_argument(
+        "--hotel-gaps",
+        default="80,90,100",
+        help="comma-separated frame gaps of the hotel section (the stretch target's: 80-100)",
+    )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
@@ -597,6 +602,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{f' --pairs {args.pairs}' if args.pairs else ''}"
         f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}"
         f"{f' --k {args.k}' if args.k != 7 else ''}"
+        f"{f' --hotel-gaps {args.hotel_gaps}' if args.hotel_gaps != '80,90,100' else ''}"
         f" --sections {args.sections}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
@@ -684,7 +690,8 @@ def main(argv: list[str] | None = None) -> int:
             "",
         ]
     if "hotel" in todo:
-        parts += _hotel_section(args.data, pairs, args.k)
+        hotel_gaps = [int(g) for g in args.hotel_gaps.split(",")]
+        parts += _hotel_section(args.data, pairs, args.k, hotel_gaps)
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
     text = "\n".join(parts) + "\n"
     args.out.write_text(text)

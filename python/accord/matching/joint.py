@@ -714,7 +714,7 @@ def joint_match(
     The parameters are those of :func:`joint` without the clustering ones, except the
     default ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the
     polished answer is as accurate with 4 terms (m-acc 1.0 at every gap but 0.987 at 90)
-    in half the time (≈8 s per pair, ``bench-results/joint-cmu-k4.md``).
+    in half the time (≈6 s per pair, ``bench-results/joint-cmu-k4.md``).
 
     Example
     -------
