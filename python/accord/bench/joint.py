@@ -496,7 +496,10 @@ def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
         "SDP optimum (normalised units: matching term + both cuts, each in [0, 1]), coupling "
         "rows with a dual > 1e-6, m-acc and c-acc, per coupling variant. 'joint' is Eq. 6 "
         "relaxed through one Gram matrix over both graphs (the default), 'paper' is Eqs. "
-        "12-14 as printed (separate L̄ with diag(L̄) = z, X_ij ≤ L̄[i, n+j]), 'none' drops it.",
+        "12-14 as printed (separate L̄ with diag(L̄) = z, X_ij ≤ L̄[i, n+j]), 'none' drops it."
+        " 'joint' is solved in parts (`decompose`): 0 active rows there means the uncoupled "
+        "optimum, with a cross block found for it, is the coupled optimum (its duals, zero on "
+        "the coupling, are dual optimal); 'paper' is solved whole.",
         "",
         "| sigma | seed | coupling | SDP value | active rows | m-acc | c-acc | CPU s |",
         "|---|---|---|---|---|---|---|---|",
