@@ -281,8 +281,28 @@ def test_decomposition_reaches_the_coupled_optimum() -> None:
         whole = M.joint(P, Q, k=2, decompose=False, eps=None)
         parts = M.joint(P, Q, k=2, eps=None)
         assert not whole.decomposed
+        assert parts.decomposed, seed  # two far-apart blobs: the coupling costs nothing
         assert parts.sdp_value == pytest.approx(whole.sdp_value, abs=1e-5), seed
         assert M.accuracy(parts.assignment, whole.assignment) == 1.0
+
+
+def test_decomposition_equals_the_whole_program_on_random_weights() -> None:
+    # random cut weights and cluster weights (the coupling then binds, and the parts fall
+    # back to the whole program): the optimum is the coupled program's
+    rng = np.random.default_rng(18)
+    for trial in range(4):
+        n = int(rng.integers(5, 8))
+        P = rng.uniform(0, 300, (n, 2))
+        perm = rng.permutation(n)
+        W1 = sym(rng, n) ** 2
+        W2 = sym(rng, n) ** 2
+        np.fill_diagonal(W1, 0.0)
+        np.fill_diagonal(W2, 0.0)
+        kw = {"k": 1, "W1": W1, "W2": W2, "cluster_weight": float(rng.choice([0.3, 3.0]))}
+        Q = P[perm] + rng.normal(0, 10, P.shape)
+        whole = M.joint(P, Q, decompose=False, eps=None, **kw)
+        parts = M.joint(P, Q, eps=None, **kw)
+        assert parts.sdp_value == pytest.approx(whole.sdp_value, abs=2e-6), trial
 
 
 def test_decomposition_falls_back_when_the_coupling_binds() -> None:
