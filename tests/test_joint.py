@@ -382,6 +382,23 @@ def test_the_default_polish_never_lowers_the_objective() -> None:
         assert polished.sdp_value == pytest.approx(plain.sdp_value, rel=1e-6)
 
 
+def test_ipfp_from_a_relaxed_start() -> None:
+    rng = np.random.default_rng(19)
+    P = rng.uniform(0, 300, (9, 2))
+    perm = rng.permutation(9)
+    K = M.point_affinity(P, P[perm] + rng.normal(0, 5, P.shape))
+    truth = np.argsort(perm)
+    X = np.full((9, 9), 1.0 / 9.0)  # the barycentre of the doubly stochastic matrices
+    out = J.ipfp_refine(K, X)
+    assert out.dtype == np.int64 and sorted(out.tolist()) == list(range(9))
+    # from a relaxed X near the truth, the best permutation met is at least as good as it
+    near = 0.8 * np.eye(9)[truth] + 0.2 * X
+    assert K.objective(J.ipfp_refine(K, near)) >= K.objective(truth) - 1e-9
+    # a permutation start is never made worse
+    start = rng.permutation(9)
+    assert K.objective(J.ipfp_refine(K, start)) >= K.objective(start) - 1e-12
+
+
 def test_verbose_shows_the_solver_log(capfd: pytest.CaptureFixture[str]) -> None:
     P = np.random.default_rng(13).uniform(0, 100, (6, 2))
     M.joint_match(P, P[::-1], k=1)

@@ -13,8 +13,8 @@ Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``
    (:mod:`~accord.matching.maxcut`, Eq. 11) and the coupling (Eqs. 6, 12-14).
 5. Rounding: ``X`` by linear assignment and interleaved Procrustes, the clusters by random
    hyperplanes.
-6. (Default, not in the paper) every rounding of ``X`` polished by IPFP on ``K``, the best
-   kept (``refine``).
+6. (Default, not in the paper) every rounding of ``X``, and the relaxed ``X`` itself,
+   polished by IPFP on ``K``, the best kept (``refine``).
 
 The coupling
 ------------
@@ -71,8 +71,9 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   (the problem being solved) rather than the lowest embedding residual. Clusters come from
   random hyperplanes through the Gram matrix (``sign(y)`` is 0 by symmetry), choosing
   the best cut among those that agree most with the rounded matching.
-* By default (``refine=True``) each rounded matching is then polished by IPFP on the Lawler
-  objective and the best kept, a local ascent from the SDP's answer on the problem the SDP
+* By default (``refine=True``) each rounded matching, and the relaxed ``X`` itself, is then
+  polished by IPFP on the Lawler objective and the best kept, a local ascent from the SDP's
+  answer on the problem the SDP
   relaxes: at the embedding dimension affordable here (``d = 2``) the embedding problem
   itself prefers wrong matchings (``bench-results/joint-dims.md``), and the polish corrects
   them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-80, ``bench-results/joint-cmu-k4.md``).
@@ -474,11 +475,13 @@ def _initial_support(K: Affinity, n: int, per_node: int) -> npt.NDArray[np.bool_
 
 
 def ipfp_refine(
-    K: Affinity, start: npt.NDArray[np.int64], iters: int = 50
+    K: Affinity, start: npt.NDArray[np.int64] | npt.NDArray[np.float64], iters: int = 50
 ) -> npt.NDArray[np.int64]:
-    """IPFP (Leordeanu et al. 2009) on the Lawler objective from a permutation ``start``.
+    """IPFP (Leordeanu et al. 2009) on the Lawler objective from ``start``.
 
-    Never returns a permutation with a lower ``vec(X)ᵀ K vec(X)`` than ``start``.
+    ``start`` is a permutation (``(n1,)`` ints: never returns one with a lower
+    ``vec(X)ᵀ K vec(X)``) or a relaxed ``X`` (``(n1, n2)``, e.g. an SDP's: the best
+    permutation met on the way is returned).
     """
     n1, n2 = K.n1, K.n2
 
@@ -488,8 +491,12 @@ def ipfp_refine(
         X[np.flatnonzero(ok), perm[ok]] = 1.0
         return X.reshape(-1, order="F")
 
-    best, best_obj = start, K.objective(start)
-    x = vec(start)
+    if np.ndim(start) == 2:
+        best, best_obj = None, -np.inf
+        x = np.asarray(start, dtype=np.float64).reshape(-1, order="F")
+    else:
+        best, best_obj = np.asarray(start, dtype=np.int64), K.objective(start)
+        x = vec(best)
     for _ in range(iters):
         Kx = K.matvec(x)
         b_perm = linear_assignment(Kx.reshape(n1, n2, order="F"), maximize=True)
@@ -503,6 +510,7 @@ def ipfp_refine(
         if np.allclose(step, 0) or C <= 1e-12 * max(1.0, abs(best_obj)):
             break
         x = b if D >= 0 else x + min(-C / D, 1.0) * step
+    assert best is not None
     return np.asarray(best, dtype=np.int64)
 
 
@@ -519,8 +527,9 @@ def _round_matching(
 
     The candidates are the assignment of ``X`` and the interleavings started from it and
     from the relaxed ``R``. Returns the best candidate and, with ``refine``, the best of the
-    candidates each polished by IPFP (the one that polishes best need not be the best
-    before: on CMU House the plain assignment often is); without, the best candidate again.
+    candidates each polished by IPFP and of IPFP from the relaxed ``X`` (the one that
+    polishes best need not be the best before: on CMU House the plain assignment often
+    is); without, the best candidate again.
     """
     plain = linear_assignment(Xr, maximize=True)
     Rs = []
@@ -532,8 +541,19 @@ def _round_matching(
     best = cands[int(np.argmax([K.objective(c) for c in cands]))]
     if not refine:
         return best, best
-    polished = [ipfp_refine(K, c) for c in cands]
-    return best, polished[int(np.argmax([K.objective(c) for c in polished]))]
+    return best, _polish(K, cands, Xr)
+
+
+def _polish(
+    K: Affinity, cands: list[npt.NDArray[np.int64]], Xr: npt.NDArray[np.float64]
+) -> npt.NDArray[np.int64]:
+    """The best, by ``K``'s objective, of IPFP from every candidate and from the relaxed X.
+
+    IPFP started at the SDP's relaxed ``X`` itself adds the most on CMU Hotel's wide gaps
+    (gap 70: m-acc 0.89 → 0.98 over 10 pairs, ``bench-results/joint-notes.md``).
+    """
+    polished = [ipfp_refine(K, c) for c in cands] + [ipfp_refine(K, Xr)]
+    return polished[int(np.argmax([K.objective(c) for c in polished]))]
 
 
 def _prepare(
@@ -826,11 +846,11 @@ def joint(
         Clarabel). 1e-5 saves a fifth of the iterations on CMU House with the same
         matchings (``bench-results/joint.md``, formulation choices).
     refine : bool, default True
-        Polish each rounding of the SDP's answer by IPFP on the Lawler objective
-        (:func:`ipfp_refine`) and keep the best (never lower than the best unpolished
-        rounding). Not part of the paper's method: ``False`` gives the
+        Polish each rounding of the SDP's answer, and the relaxed ``X`` itself, by IPFP on
+        the Lawler objective (:func:`ipfp_refine`) and keep the best (never lower than the
+        best unpolished rounding). Not part of the paper's method: ``False`` gives the
         paper's rounding alone. On CMU House (first 10 pairs of every gap) the polish lifts
-        m-acc from ≈0.67 to 1.0 at the large gaps (``bench-results/joint-cmu.md``).
+        m-acc from ≈0.67 to 1.0 at the large gaps (``bench-results/joint-cmu-k4.md``).
     tries : int, default 200
         Random hyperplanes for the cluster rounding.
     seed : int, default 0
@@ -1037,7 +1057,7 @@ def joint(
     Xr = run.mat.relaxed(sol.x)
     if run.mat.lift is not None:
         rounded = round_lifted(run.mat.lifted(sol.x), Kp, s.tries, s.seed)
-        perm = ipfp_refine(Kp, rounded) if refine else rounded
+        perm = _polish(Kp, [rounded], Xr) if refine else rounded
     else:
         rounded, perm = _round_matching(Kp, n, Xr, sol.x, run.mat.regs, emb, refine)
     rng = np.random.default_rng(s.seed)
