@@ -76,7 +76,7 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   answer on the problem the SDP
   relaxes: at the embedding dimension affordable here (``d = 2``) the embedding problem
   itself prefers wrong matchings (``bench-results/joint-dims.md``), and the polish corrects
-  them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-80, ``bench-results/joint-cmu-k4.md``).
+  them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-90, ``bench-results/joint-cmu-k4.md``).
 """
 
 from __future__ import annotations
@@ -733,7 +733,7 @@ def joint_match(
 
     The parameters are those of :func:`joint` without the clustering ones, except the
     default ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the
-    polished answer is as accurate with 4 terms (m-acc 1.0 at every gap but 0.987 at 90)
+    polished answer is as accurate with 4 terms (m-acc 1.0 at every gap)
     in half the time (≈6 s per pair, ``bench-results/joint-cmu-k4.md``).
 
     Example
