@@ -95,7 +95,15 @@ from ._conic import ConicProgram, ConicSolution
 from .affinity import Affinity, affinity, delaunay_affinity
 from .hope import hope
 from .kpsvd import KronTerms, kpsvd
-from .maxcut import add_gram, cut_objective, cut_value, gram, hyperplane_labels, weights
+from .maxcut import (
+    add_gram,
+    cut_objective,
+    cut_value,
+    gram,
+    gram_factor,
+    hyperplane_labels,
+    weights,
+)
 from .pmsdp import Registration, add_registration, polar, reduced_costs
 from .schellewald import MAX_DIM, gangster_free, round_lifted
 from .solve import linear_assignment, solve
@@ -1113,9 +1121,9 @@ def _cross_block(
     """
 
     def factor(G: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        w, U = np.linalg.eigh((G + G.T) / 2.0)
-        keep = w > 1e-6 * max(float(w[-1]), 1e-300)
-        out: npt.NDArray[np.float64] = U[:, keep] * np.sqrt(w[keep])
+        V = gram_factor(G)  # column c: eigenvector times sqrt(eigenvalue), clipped at 0
+        w = (V * V).sum(axis=0)
+        out: npt.NDArray[np.float64] = V[:, w > 1e-6 * max(float(w.max()), 1e-300)]
         return out
 
     V1, V2 = factor(G1), factor(G2)

@@ -66,14 +66,19 @@ def _count(value: object, what: str, lo: int) -> int:
     return int(value)
 
 
+def _lower_pairs(
+    n1: int, n2: int
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.bool_]]:
+    """Index pairs ``p > q`` of ``Z`` and whether they share a node (row or column of X)."""
+    p, q = np.tril_indices(n1 * n2, -1)
+    shared = (p % n1 == q % n1) | (p // n1 == q // n1)
+    return p.astype(np.int64), q.astype(np.int64), shared
+
+
 def _gangster(n1: int, n2: int) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
-    """Index pairs ``p < q`` of ``Z`` that vanish on matchings (shared row or column)."""
-    p = np.arange(n1 * n2)
-    i, a = p % n1, p // n1
-    same_i = (i[:, None] == i[None, :]) & (a[:, None] != a[None, :])
-    same_a = (a[:, None] == a[None, :]) & (i[:, None] != i[None, :])
-    r, c = np.nonzero(np.triu(same_i | same_a, 1))
-    return r.astype(np.int64), c.astype(np.int64)
+    """Index pairs of ``Z`` that vanish on matchings (shared row or column)."""
+    p, q, shared = _lower_pairs(n1, n2)
+    return p[shared], q[shared]
 
 
 def round_lifted(
@@ -110,9 +115,8 @@ def round_lifted(
 
 def gangster_free(n: int) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """Index pairs ``p > q`` of ``Z`` (``n x n`` matchings) that the gangster rule keeps."""
-    p, q = np.tril_indices(n * n, -1)
-    keep = (p % n != q % n) & (p // n != q // n)
-    return p[keep].astype(np.int64), q[keep].astype(np.int64)
+    p, q, shared = _lower_pairs(n, n)
+    return p[~shared], q[~shared]
 
 
 def schellewald(
