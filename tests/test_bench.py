@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -109,3 +110,27 @@ def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
     assert res["acc"][0] == 1.0 and res["refined"][0] == 1.0  # frame against itself
     assert res["refined_ratio"][1] >= res["ratio"][1]  # the polish never lowers K's objective
     assert all(0.0 <= v <= 1.0 for v in res["acc"] + res["refined"])
+
+
+def test_joint_all_pairs_section_resumes_from_its_cache(
+    data_dir: Path, tmp_path: Path, monkeypatch: Any
+) -> None:
+    pytest = __import__("pytest")
+    pytest.importorskip("clarabel")
+    from accord.bench import joint as bench
+
+    cache = tmp_path / "pairs.jsonl"
+    first = bench.all_pairs_section("house", str(data_dir), 1, [109], tmp_path, cache)
+    assert "| pairs | 2 |" in first  # frames (0, 109) and (1, 110)
+    assert len(cache.read_text().splitlines()) == 2
+
+    def no_rerun(*args: Any) -> None:
+        raise AssertionError("a cached pair was solved again")
+
+    monkeypatch.setattr(bench, "_all_pairs_run", no_rerun)
+    again = bench.all_pairs_section("house", str(data_dir), 1, [109], tmp_path, cache)
+    assert again == first
+    with cache.open("a") as fh:
+        fh.write("{not json\n")
+    with pytest.raises(ValueError, match=r"pairs\.jsonl:3"):
+        bench.all_pairs_section("house", str(data_dir), 1, [109], tmp_path, cache)

@@ -39,6 +39,16 @@ PARTS = [
         "python -m accord.bench.joint --sections hotel --pairs 10 --k 4 "
         "--hotel-gaps 0,10,20,30,40,50,60,70,80,90,100",
     ),
+    (
+        "joint-house-all.md",
+        "python -m accord.bench.joint --sections house-all --k 4 --cache FILE "
+        "--out bench-results/joint-house-all.md",
+    ),
+    (
+        "joint-hotel-all.md",
+        "python -m accord.bench.joint --sections hotel-all --k 4 --cache FILE "
+        "--out bench-results/joint-hotel-all.md",
+    ),
     ("joint-notes.md", "written by hand: how to read the joint parts, what is still short"),
 ]
 

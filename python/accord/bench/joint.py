@@ -15,6 +15,9 @@
 * **Fig. 5, CMU House, joint rows.** The 3DV protocol: frames ``(i, i + gap)`` for the first
   pairs of every gap 0…90, second frame permuted; m-acc and time per pair of
   :func:`accord.matching.joint_match`.
+* **Fig. 5, all pairs** (sections ``house-all``, ``hotel-all``; not in the default set, ≈1 h
+  each): every pair of every gap 0…100, the joint SDP against RRWM and FGM-D on the same
+  pairs, with a PNG; ``--cache FILE`` keeps finished pairs so a stopped run resumes.
 * **Does the coupling bind?**: the three coupling variants of :func:`accord.matching.joint`
   on the non-uniform instances: SDP optimum, coupling rows with non-zero duals, accuracy.
 * **Why d = 2 misses (CMU House)**: for the embedding problem of Eq. 10 itself (no
@@ -29,7 +32,7 @@
   solved whole vs. in parts (``decompose``), on one instance of each size.
 
 Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,fig6-11,
-fig6-28,fig7-33,cmu,hotel] [--out bench-results/joint.md]``.
+fig6-28,fig7-33,cmu,hotel,house-all,hotel-all] [--cache FILE] [--out bench-results/joint.md]``.
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ import accord.matching._conic as C
 
 __all__ = ["cmu_rows", "main", "primitives", "synthetic_instance"]
 
+_ALL_GAPS = "0,10,20,30,40,50,60,70,80,90,100"
 PAPER_HOUSE_FIRST10 = [1, 1, 1, 1, 0.993, 1, 1, 1, 1, 0.937]
 
 
@@ -478,13 +482,164 @@ def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
         "and RRWM / FGM-D on the same permuted pairs. 'obj' rows: Lawler objective over the "
         "ground truth's (mean).",
         "",
-        "| | " + " | ".join(str(g) for g in gaps) + " |",
-        "|---" * (len(gaps) + 1) + "|",
     ]
-    for key, vals in rows.items():
-        label = "median s/pair (joint)" if key == "s" else key
-        out.append(f"| {label} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
+    labels = {"s": "median s/pair (joint)"}
+    out += _gap_table(gaps, [(labels.get(key, key), vals, ".3f") for key, vals in rows.items()])
     return [*out, ""]
+
+
+def _gap_table(gaps: list[int], rows: list[tuple[str, list[float], str]]) -> list[str]:
+    """A markdown table with one column per gap; rows are ``(label, values, format)``."""
+    out = ["| | " + " | ".join(str(g) for g in gaps) + " |", "|---" * (len(gaps) + 1) + "|"]
+    for label, vals, fmt in rows:
+        out.append(f"| {label} | " + " | ".join(format(v, fmt) for v in vals) + " |")
+    return out
+
+
+def _pyplot() -> Any:
+    """The pyplot module on the Agg backend, or ``None`` when matplotlib is missing."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    return plt
+
+
+def _all_pairs(
+    frames: np.ndarray, gaps: list[int], seed: int = 0
+) -> Iterator[tuple[int, int, np.ndarray, np.ndarray, Any, np.ndarray]]:
+    """``(gap, i, P1, P2, K, truth)`` for every pair ``(i, i + gap)``, P2 permuted.
+
+    Each pair's permutation comes from its own generator (``seed, gap, i``), so a resumed
+    run (``--cache``) sees the same pairs as an uninterrupted one.
+    """
+    for gap in gaps:
+        for i in range(len(frames) - gap):
+            perm = np.random.default_rng([seed, gap, i]).permutation(frames.shape[1])
+            a, b = frames[i], frames[i + gap][perm]
+            yield gap, i, a, b, M.delaunay_affinity(a, b), np.argsort(perm)
+
+
+ALL_PAIRS_KEYS = ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint", "obj joint+IPFP", "obj rrwm")
+
+
+def _all_pairs_run(
+    a: np.ndarray, b: np.ndarray, K: Any, truth: np.ndarray, k: int
+) -> dict[str, float]:
+    """One pair: the joint SDP (paper's rounding and polished), RRWM and FGM-D."""
+    best = K.objective(truth)
+    c0 = time.process_time()
+    r = M.joint_match(a, b, K=K, k=k, eps=1e-5)
+    cpu = time.process_time() - c0
+    assert r.rounded is not None
+    rr = M.solve(K, len(a), len(b), method="rrwm")
+    fd = M.solve(M.delaunay_affinity(a, b, factorized=True), len(a), len(b), method="fgm-d")
+    return {
+        "joint": M.accuracy(r.rounded, truth),
+        "+ IPFP": M.accuracy(r.assignment, truth),
+        "rrwm": M.accuracy(rr.assignment, truth),
+        "fgm-d": M.accuracy(fd.assignment, truth),
+        "obj joint": K.objective(r.rounded) / best,
+        "obj joint+IPFP": r.objective / best,
+        "obj rrwm": K.objective(rr.assignment) / best,
+        "s": r.seconds,
+        "cpu": cpu,
+    }
+
+
+def all_pairs_section(
+    sequence: str, data: str, k: int, gaps: list[int], out_dir: Path, cache: Path | None
+) -> list[str]:
+    """Fig. 5's all-pairs protocol for the joint SDP on ``sequence`` (house or hotel).
+
+    Every pair of every gap, against RRWM and FGM-D on the same permuted pairs. With
+    ``cache`` (a JSON-lines file) each finished pair is appended as it completes and
+    pairs already there are not run again, so a stopped run resumes where it stopped.
+    """
+    import json
+
+    frames = M.load_cmu(sequence, data)
+    done: dict[tuple[int, int], dict[str, float]] = {}
+    if cache is not None and cache.exists():
+        for line_no, line in enumerate(cache.read_text().splitlines(), 1):
+            try:
+                rec = json.loads(line)
+                if rec["sequence"] == sequence and rec["k"] == k:
+                    done[(int(rec["gap"]), int(rec["i"]))] = rec["values"]
+            except (ValueError, KeyError, TypeError) as exc:
+                raise ValueError(f"{cache}:{line_no}: not a cached pair ({exc})") from exc
+    total = sum(max(len(frames) - g, 0) for g in gaps)
+    print(f"CMU {sequence}, all {total} pairs ({len(done)} cached)", file=sys.stderr, flush=True)
+    runs: dict[int, list[dict[str, float]]] = {g: [] for g in gaps}
+    started, fresh = time.perf_counter(), 0
+    for gap, i, a, b, K, truth in _all_pairs(frames, gaps):
+        vals = done.get((gap, i))
+        if vals is None:
+            vals = _all_pairs_run(a, b, K, truth, k)
+            fresh += 1
+            if cache is not None:
+                rec = {"sequence": sequence, "k": k, "gap": gap, "i": i, "values": vals}
+                with cache.open("a") as fh:
+                    fh.write(json.dumps(rec) + "\n")
+        runs[gap].append(vals)
+        if len(runs[gap]) == len(frames) - gap:
+            rate = (time.perf_counter() - started) / max(fresh, 1)
+            print(
+                f"  {sequence} gap {gap}: {len(runs[gap])} pairs, joint+IPFP "
+                f"{np.mean([v['+ IPFP'] for v in runs[gap]]):.3f}, rrwm "
+                f"{np.mean([v['rrwm'] for v in runs[gap]]):.3f} ({rate:.1f} s/new pair)",
+                file=sys.stderr,
+                flush=True,
+            )
+    gaps = [g for g in gaps if runs[g]]
+    rows = {
+        key: [float(np.mean([v[key] for v in runs[g]])) for g in gaps] for key in ALL_PAIRS_KEYS
+    }
+    wall = [float(np.median([v["s"] for v in runs[g]])) for g in gaps]
+    cpu = [float(np.median([v["cpu"] for v in runs[g]])) for g in gaps]
+    out = [
+        f"### Fig. 5, CMU {sequence.capitalize()}, all pairs: the joint SDP against RRWM and FGM-D",
+        "",
+        f"Every frame pair (i, i + gap), {sum(len(runs[g]) for g in gaps)} pairs, the second "
+        f"frame permuted (its own seed per pair). `joint_match(k={k}, max_dim=2, eps=1e-5)`: "
+        "the paper's rounding ('joint', `r.rounded`) and the default polished answer "
+        "('+ IPFP', `r.assignment`) of the same solve; RRWM and FGM-D on the same pairs. "
+        "'obj' rows: Lawler objective over the ground truth's (mean). Times: the joint "
+        "method's, median per pair.",
+        "",
+    ]
+    table = [("pairs", [float(len(runs[g])) for g in gaps], ".0f")]
+    table += [(key, means, ".3f") for key, means in rows.items()]
+    table += [("median wall s/pair", wall, ".1f"), ("median CPU s/pair", cpu, ".1f")]
+    out += [*_gap_table(gaps, table), ""]
+    png = out_dir / f"joint-{sequence}-all.png"
+    if _plot_gaps(gaps, rows, png, f"CMU {sequence}, all pairs"):
+        out += [f"![CMU {sequence}, all pairs]({png.name})", ""]
+    return out
+
+
+def _plot_gaps(gaps: list[int], rows: dict[str, list[float]], path: Path, title: str) -> bool:
+    plt = _pyplot()
+    if plt is None:
+        return False
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.4))
+    for ax, prefix, label in ((axes[0], "", "m-acc"), (axes[1], "obj ", "objective ratio")):
+        for key, vals in rows.items():
+            if key.startswith("obj ") == bool(prefix):
+                ax.plot(gaps, vals, marker="o", label=key.removeprefix("obj "))
+        ax.set_xlabel("frame gap")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylim(-0.02, 1.02)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
 
 
 def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
@@ -522,12 +677,8 @@ def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
 
 
 def _plot(res: dict[str, Any], path: Path, title: str) -> bool:
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
+    plt = _pyplot()
+    if plt is None:
         return False
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
     for ax, key, label in zip(axes, ("m", "c", "mc"), ("m-acc", "c-acc", "m&c-acc")):
@@ -582,6 +733,17 @@ def main(argv: list[str] | None = None) -> int:
         default="80,90,100",
         help="comma-separated frame gaps of the hotel section (the stretch target's: 80-100)",
     )
+    p.add_argument(
+        "--all-gaps",
+        default=_ALL_GAPS,
+        help="comma-separated frame gaps of the house-all and hotel-all sections",
+    )
+    p.add_argument(
+        "--cache",
+        type=Path,
+        default=None,
+        help="JSON-lines file of finished all-pairs runs: appended to, and reused on a re-run",
+    )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
     quick = args.quick
@@ -606,6 +768,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}"
         f"{f' --k {args.k}' if args.k != 7 else ''}"
         f"{f' --hotel-gaps {args.hotel_gaps}' if args.hotel_gaps != '80,90,100' else ''}"
+        f"{f' --all-gaps {args.all_gaps}' if args.all_gaps != _ALL_GAPS else ''}"
         f" --sections {args.sections}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
@@ -695,6 +858,13 @@ def main(argv: list[str] | None = None) -> int:
     if "hotel" in todo:
         hotel_gaps = [int(g) for g in args.hotel_gaps.split(",")]
         parts += _hotel_section(args.data, pairs, args.k, hotel_gaps)
+    for sequence in ("house", "hotel"):
+        if f"{sequence}-all" in todo:
+            all_gaps = [int(g) for g in args.all_gaps.split(",")]
+            parts += all_pairs_section(
+                sequence, args.data, args.k, all_gaps, args.out.parent, args.cache
+            )
+            args.out.write_text("\n".join(parts) + "\n")
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
     text = "\n".join(parts) + "\n"
     args.out.write_text(text)
