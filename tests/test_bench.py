@@ -90,13 +90,13 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
 
     res = synthetic_sweep(11, [0.0], 1, 2)
     rows = res["methods"]
-    assert {"joint", "joint + IPFP", "joint w/o coupling", "SGM"} <= set(rows)
+    assert {"joint", "joint + polish", "joint w/o coupling", "SGM"} <= set(rows)
     assert "Schellewald + clustering" in rows  # the paper's 11-node baseline
     for name, d in rows.items():
         assert len(d["m"]) == 1 and 0.0 <= d["m"][0] <= 1.0, name
         assert 0.0 <= d["c"][0] <= 1.0, name
     # on this noiseless instance the polished answer is the ground truth
-    assert rows["joint + IPFP"]["m"][0] == 1.0
+    assert rows["joint + polish"]["m"][0] == 1.0
 
 
 def test_joint_cmu_rows_on_house(data_dir: Path) -> None:

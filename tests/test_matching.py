@@ -307,3 +307,67 @@ def test_benchmark_script_runs(data_dir: Path) -> None:
     assert res["methods"]["sm"]["pairs"] == [12, 2]
     big = bench.large_benchmark(60, ["ipfp"])
     assert big["methods"]["ipfp"]["acc"] == 1.0 and big["nnz"] > 0
+
+
+def _exchange_neighbours(a: np.ndarray, n2: int) -> list[np.ndarray]:
+    """Every matching one 2-opt move away: two rows trade partners, or a row takes a free node."""
+    out = []
+    for i in range(len(a)):
+        for j in range(i + 1, len(a)):
+            b = a.copy()
+            b[[i, j]] = b[[j, i]]
+            out.append(b)
+        for c in set(range(n2)) - set(a.tolist()):
+            b = a.copy()
+            b[i] = c
+            out.append(b)
+    return out
+
+
+@pytest.mark.parametrize("form", ["dense", "sparse", "factorized"])
+def test_two_opt_is_a_local_optimum_that_never_loses(form: str) -> None:
+    rng = np.random.default_rng(3)
+    for trial in range(30):
+        n1, n2 = (int(v) for v in rng.integers(2, 6, 2))
+        P1, P2 = rng.uniform(0, 100, (n1, 2)), rng.uniform(0, 100, (n2, 2))
+        K = M.delaunay_affinity(P1, P2, sigma=800.0, factorized=form == "factorized")
+        if form == "dense":
+            K = M.Affinity.from_dense(K.to_dense(), n1, n2)
+        start = np.full(n1, -1, dtype=np.int64)
+        m = min(n1, n2) - int(rng.integers(0, 2))
+        start[rng.permutation(n1)[:m]] = rng.permutation(n2)[:m]
+        out = M.two_opt(K, start)
+        value = K.objective(out)
+        assert value >= K.objective(start) - 1e-12, trial
+        for b in _exchange_neighbours(out, n2):
+            assert K.objective(b) <= value + 1e-9 * max(1.0, value), (trial, b, out)
+
+
+def test_two_opt_climbs_past_ipfp_and_rejects_bad_input() -> None:
+    from accord.matching.joint import ipfp_refine
+
+    P1, P2, truth = permuted(25, 4)
+    rng = np.random.default_rng(0)
+    K = M.delaunay_affinity(P1, P2 + rng.normal(0, 12.0, P2.shape))
+    gains = []
+    for seed in range(5):
+        start = np.random.default_rng(seed).permutation(25)
+        ipfp = ipfp_refine(K, start)
+        polished = M.two_opt(K, ipfp)
+        gains.append(K.objective(polished) - K.objective(ipfp))
+    assert min(gains) >= 0.0 and max(gains) > 0.0  # IPFP's fixed points are not 2-opt optima
+    assert M.two_opt(K, truth, max_swaps=0).tolist() == truth.tolist()
+    from accord.errors import MatchingInputError, SolverSettingError
+
+    for bad in (
+        truth[:-1],
+        np.r_[truth[:-1], truth[0]],
+        truth.astype(float),
+        np.r_[truth[:-1], -2],
+    ):
+        with pytest.raises(MatchingInputError, match="assignment"):
+            M.two_opt(K, bad)
+    with pytest.raises(MatchingInputError, match="Affinity"):
+        M.two_opt(K.to_dense(), truth)  # type: ignore[arg-type]
+    with pytest.raises(SolverSettingError, match="max_swaps"):
+        M.two_opt(K, truth, max_swaps=-1)

@@ -2,8 +2,9 @@
 use crate::args;
 use crate::errors::raise;
 use accord_core::matching::{
-    self, sinkhorn::sinkhorn, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity,
-    KoopmansBeckmann, MatchingError, Method, MethodConfig, SparseAffinity,
+    self, sinkhorn::sinkhorn, two_opt, two_opt::TwoOptSettings, Affinity, AffinityOp,
+    DenseAffinity, FactorizedAffinity, KoopmansBeckmann, MatchingError, Method, MethodConfig,
+    SparseAffinity,
 };
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -466,6 +467,37 @@ pub fn match_solve<'py>(
     ))
 }
 
+/// The 2-opt local search from `assignment` (`-1` = unmatched), with the GIL released:
+/// `(assignment, objective, swaps, converged)`.
+#[pyfunction]
+#[pyo3(signature = (k, assignment, max_swaps=None))]
+pub fn match_two_opt<'py>(
+    py: Python<'py>,
+    k: &Bound<'py, PyAffinity>,
+    assignment: PyReadonlyArray1<'py, i64>,
+    max_swaps: Option<i64>,
+) -> PyResult<(Bound<'py, PyArray1<i64>>, f64, usize, bool)> {
+    let start = assignment_vec(&assignment);
+    let settings = TwoOptSettings {
+        max_swaps: max_swaps.map(|m| count(py, m, "max_swaps")).transpose()?,
+    };
+    let inner = &k.get().inner;
+    let out = py
+        .detach(|| two_opt::run(inner, &start, &settings))
+        .map_err(|e| matching_error(py, e))?;
+    let a: Vec<i64> = out
+        .assignment
+        .iter()
+        .map(|a| a.map_or(-1, |v| v as i64))
+        .collect();
+    Ok((
+        PyArray1::from_vec(py, a),
+        out.objective,
+        out.swaps,
+        out.converged,
+    ))
+}
+
 /// Exact linear assignment of a `(nr, nc)` cost matrix: `(column of each row or -1, total)`.
 #[pyfunction]
 pub fn linear_assignment<'py>(
@@ -541,6 +573,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(match_methods, m)?)?;
     m.add_function(wrap_pyfunction!(match_settings, m)?)?;
     m.add_function(wrap_pyfunction!(match_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(match_two_opt, m)?)?;
     m.add_function(wrap_pyfunction!(linear_assignment, m)?)?;
     m.add_function(wrap_pyfunction!(sinkhorn_normalize, m)?)?;
     m.add_function(wrap_pyfunction!(delaunay_edges, m)?)?;

@@ -190,7 +190,7 @@ def _methods(
 ) -> dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]]:
     base = "fgm-d" if "fgm-d" in M.methods() else "rrwm"
     out: dict[str, Callable[[dict[str, np.ndarray], int], dict[str, Any]]] = {
-        "joint": lambda inst, s: _joint(inst, "joint", k, polished="joint + IPFP"),
+        "joint": lambda inst, s: _joint(inst, "joint", k, polished="joint + polish"),
         "joint w/o coupling": lambda inst, s: _joint(inst, "none", k),
     }
     if schellewald:  # the paper runs it on 11 nodes only (its runtime)
@@ -211,7 +211,7 @@ def synthetic_sweep(
     """
     methods = _methods(k, schellewald=nodes == 11 and outliers == 0)
     # rows derived from another method's run (the polished joint answer)
-    names = [n for m in methods for n in (m, "joint + IPFP" if m == "joint" else None) if n]
+    names = [n for m in methods for n in (m, "joint + polish" if m == "joint" else None) if n]
     keys = ("m", "c", "mc", "seconds", "cpu", "active", "decomposed")
     out: dict[str, Any] = {"nodes": nodes + outliers, "sigmas": sigmas, "k": k, "methods": {}}
     for name in names:
@@ -452,7 +452,7 @@ def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
     frames = M.load_cmu("hotel", data)
     print("CMU Hotel", file=sys.stderr, flush=True)
     rows: dict[str, list[float]] = {
-        k: [] for k in ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint+IPFP", "obj rrwm", "s")
+        k: [] for k in ("joint", "+ polish", "rrwm", "fgm-d", "obj joint+polish", "obj rrwm", "s")
     }
     runs: dict[int, dict[str, list[float]]] = {g: {key: [] for key in rows} for g in gaps}
     for gap, a, b, K, truth in _first_pairs(frames, gaps, pairs):
@@ -463,10 +463,10 @@ def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
         fd = M.solve(M.delaunay_affinity(a, b, factorized=True), 30, 30, method="fgm-d")
         acc = runs[gap]
         acc["joint"].append(M.accuracy(r.rounded, truth))
-        acc["+ IPFP"].append(M.accuracy(r.assignment, truth))
+        acc["+ polish"].append(M.accuracy(r.assignment, truth))
         acc["rrwm"].append(M.accuracy(rr.assignment, truth))
         acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
-        acc["obj joint+IPFP"].append(r.objective / best)
+        acc["obj joint+polish"].append(r.objective / best)
         acc["obj rrwm"].append(K.objective(rr.assignment) / best)
         acc["s"].append(r.seconds)
     for gap in gaps:
@@ -478,7 +478,7 @@ def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
         "one pair)",
         "",
         f"`joint_match(k={k}, max_dim=2, eps=1e-5)`: the paper's rounding ('joint', `r.rounded`) "
-        "and the default polished answer ('+ IPFP', `r.assignment`) of the same solve, "
+        "and the default polished answer ('+ polish', `r.assignment`) of the same solve, "
         "and RRWM / FGM-D on the same permuted pairs. 'obj' rows: Lawler objective over the "
         "ground truth's (mean).",
         "",
@@ -523,7 +523,7 @@ def _all_pairs(
             yield gap, i, a, b, M.delaunay_affinity(a, b), np.argsort(perm)
 
 
-ALL_PAIRS_KEYS = ("joint", "+ IPFP", "rrwm", "fgm-d", "obj joint", "obj joint+IPFP", "obj rrwm")
+ALL_PAIRS_KEYS = ("joint", "+ polish", "rrwm", "fgm-d", "obj joint", "obj joint+polish", "obj rrwm")
 
 
 def _all_pairs_run(
@@ -539,11 +539,11 @@ def _all_pairs_run(
     fd = M.solve(M.delaunay_affinity(a, b, factorized=True), len(a), len(b), method="fgm-d")
     return {
         "joint": M.accuracy(r.rounded, truth),
-        "+ IPFP": M.accuracy(r.assignment, truth),
+        "+ polish": M.accuracy(r.assignment, truth),
         "rrwm": M.accuracy(rr.assignment, truth),
         "fgm-d": M.accuracy(fd.assignment, truth),
         "obj joint": K.objective(r.rounded) / best,
-        "obj joint+IPFP": r.objective / best,
+        "obj joint+polish": r.objective / best,
         "obj rrwm": K.objective(rr.assignment) / best,
         "s": r.seconds,
         "cpu": cpu,
@@ -588,8 +588,8 @@ def all_pairs_section(
         if len(runs[gap]) == len(frames) - gap:
             rate = (time.perf_counter() - started) / max(fresh, 1)
             print(
-                f"  {sequence} gap {gap}: {len(runs[gap])} pairs, joint+IPFP "
-                f"{np.mean([v['+ IPFP'] for v in runs[gap]]):.3f}, rrwm "
+                f"  {sequence} gap {gap}: {len(runs[gap])} pairs, joint+polish "
+                f"{np.mean([v['+ polish'] for v in runs[gap]]):.3f}, rrwm "
                 f"{np.mean([v['rrwm'] for v in runs[gap]]):.3f} ({rate:.1f} s/new pair)",
                 file=sys.stderr,
                 flush=True,
@@ -606,13 +606,18 @@ def all_pairs_section(
         f"Every frame pair (i, i + gap), {sum(len(runs[g]) for g in gaps)} pairs, the second "
         f"frame permuted (its own seed per pair). `joint_match(k={k}, max_dim=2, eps=1e-5)`: "
         "the paper's rounding ('joint', `r.rounded`) and the default polished answer "
-        "('+ IPFP', `r.assignment`) of the same solve; RRWM and FGM-D on the same pairs. "
-        "'obj' rows: Lawler objective over the ground truth's (mean). Times: the joint "
-        "method's, median per pair.",
+        "('+ polish', `r.assignment`: IPFP then 2-opt) of the same solve; RRWM and FGM-D on "
+        "the same pairs. "
+        "'obj' rows: Lawler objective over the ground truth's (mean); 'first 10 pairs' rows: "
+        "the same runs restricted to pairs i = 0…9 of each gap (the 3DV protocol's pairs). "
+        "Times: the joint method's, median per pair.",
         "",
     ]
     table = [("pairs", [float(len(runs[g])) for g in gaps], ".0f")]
     table += [(key, means, ".3f") for key, means in rows.items()]
+    for key in ("joint", "+ polish", "rrwm", "fgm-d"):  # the 3DV protocol's subset
+        first = [float(np.mean([v[key] for v in runs[g][:10]])) for g in gaps]
+        table.append((f"{key}, first 10 pairs", first, ".3f"))
     table += [("median wall s/pair", wall, ".1f"), ("median CPU s/pair", cpu, ".1f")]
     out += [*_gap_table(gaps, table), ""]
     png = out_dir / f"joint-{sequence}-all.png"
@@ -811,8 +816,8 @@ def main(argv: list[str] | None = None) -> int:
             f"### {title}",
             "",
             f"{seeds} seed(s) per sigma; joint SDP with k = {k} Kronecker terms, HOPE d ≤ 2, "
-            "Clarabel; 'joint' is the paper's rounding (`refine=False`), 'joint + IPFP' the same "
-            "with the IPFP polish (`refine=True`, the default)."
+            "Clarabel; 'joint' is the paper's rounding (`refine=False`), 'joint + polish' the same "
+            "with the polish (IPFP then 2-opt, `refine=True`, the default)."
             + sch
             + " Share of instances whose coupled optimum came from the parts (`decompose`), "
             "per sigma: "
@@ -836,9 +841,9 @@ def main(argv: list[str] | None = None) -> int:
             f" k = {args.k})",
             "",
             f"`joint_match(k={args.k}, max_dim=2, eps=1e-5)`: 'joint SDP' is the paper's "
-            "rounding (`r.rounded`), '+ IPFP' the answer with the default polish "
-            "(`r.assignment`, `refine=True`: each rounding polished by IPFP on K, best kept), "
-            "from the same solve.",
+            "rounding (`r.rounded`), '+ polish' the answer with the default polish "
+            "(`r.assignment`, `refine=True`: each rounding polished by IPFP then 2-opt on K, "
+            "best kept), from the same solve.",
             "",
             "| | " + " | ".join(str(g) for g in gaps) + " |",
             "|---" * (len(gaps) + 1) + "|",
@@ -846,9 +851,9 @@ def main(argv: list[str] | None = None) -> int:
             + " | ".join(f"{v:g}" for v in PAPER_HOUSE_FIRST10)
             + " |",
             "| joint SDP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["acc"]) + " |",
-            "| + IPFP m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["refined"]) + " |",
+            "| + polish m-acc | " + " | ".join(f"{v:.3f}" for v in cmu["refined"]) + " |",
             "| joint SDP objective ratio | " + " | ".join(f"{v:.3f}" for v in cmu["ratio"]) + " |",
-            "| + IPFP objective ratio | "
+            "| + polish objective ratio | "
             + " | ".join(f"{v:.3f}" for v in cmu["refined_ratio"])
             + " |",
             "| median wall s/pair | " + " | ".join(f"{v:.1f}" for v in cmu["seconds"]) + " |",

@@ -5,7 +5,8 @@ Build an affinity matrix ``K`` (:func:`affinity` for attributed graphs,
 of :func:`methods`: SM, SMAC, IPFP(-U/-S), RRWM, GA, PM, SGM (unseeded, i.e. FAQ), FGM-U and
 FGM-D (on a factorized ``K``), and the SDP relaxation of Schellewald & Schnörr
 (:func:`schellewald`, small graphs).
-Evaluate with :func:`accuracy` and :func:`objective_ratio`.
+Polish any matching with :func:`two_opt`. Evaluate with :func:`accuracy` and
+:func:`objective_ratio`.
 
 Example
 -------
@@ -35,6 +36,7 @@ from .solve import (
     methods,
     sinkhorn,
     solve,
+    two_opt,
 )
 
 __all__ = [
@@ -63,4 +65,5 @@ __all__ = [
     "schellewald",
     "sinkhorn",
     "solve",
+    "two_opt",
 ]

@@ -14,7 +14,7 @@ Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``
 5. Rounding: ``X`` by linear assignment and interleaved Procrustes, the clusters by random
    hyperplanes.
 6. (Default, not in the paper) every rounding of ``X``, and the relaxed ``X`` itself,
-   polished by IPFP on ``K``, the best kept (``refine``).
+   polished by IPFP and 2-opt exchanges on ``K``, the best kept (``refine``).
 
 The coupling
 ------------
@@ -72,9 +72,9 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   random hyperplanes through the Gram matrix (``sign(y)`` is 0 by symmetry), choosing
   the best cut among those that agree most with the rounded matching.
 * By default (``refine=True``) each rounded matching, and the relaxed ``X`` itself, is then
-  polished by IPFP on the Lawler objective and the best kept, a local ascent from the SDP's
-  answer on the problem the SDP
-  relaxes: at the embedding dimension affordable here (``d = 2``) the embedding problem
+  polished by IPFP and then 2-opt exchanges (:func:`~accord.matching.two_opt`) on the
+  Lawler objective and the best kept, a local ascent from the SDP's answer on the problem
+  the SDP relaxes: at the embedding dimension affordable here (``d = 2``) the embedding problem
   itself prefers wrong matchings (``bench-results/joint-dims.md``), and the polish corrects
   them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-90, ``bench-results/joint-cmu-k4.md``).
 """
@@ -106,7 +106,7 @@ from .maxcut import (
 )
 from .pmsdp import Registration, add_registration, polar, reduced_costs
 from .schellewald import MAX_DIM, gangster_free, round_lifted
-from .solve import linear_assignment, solve
+from .solve import linear_assignment, solve, two_opt
 
 __all__ = [
     "COUPLINGS",
@@ -155,7 +155,7 @@ class JointResult:
     stages : dict
         Seconds per stage.
     rounded : numpy.ndarray of int64
-        The paper's rounding alone, before the IPFP polish (``refine``).
+        The paper's rounding alone, before the IPFP + 2-opt polish (``refine``).
     pairs, rounds : int
         Size of the final support and number of SDP solves (see ``support`` in
         :func:`joint`).
@@ -177,7 +177,7 @@ class JointResult:
     X: npt.NDArray[np.float64]
     stages: dict[str, float] = field(default_factory=dict)
     rounded: npt.NDArray[np.int64] | None = None
-    """The paper's rounding before the IPFP polish (equal to ``assignment`` when
+    """The paper's rounding before the IPFP + 2-opt polish (equal to ``assignment`` when
     ``refine=False``)."""
     pairs: int = 0
     """Pairs ``(i, j)`` in the SDP's final support (``n²`` without column generation)."""
@@ -535,9 +535,9 @@ def _round_matching(
 
     The candidates are the assignment of ``X`` and the interleavings started from it and
     from the relaxed ``R``. Returns the best candidate and, with ``refine``, the best of the
-    candidates each polished by IPFP and of IPFP from the relaxed ``X`` (the one that
-    polishes best need not be the best before: on CMU House the plain assignment often
-    is); without, the best candidate again.
+    candidates each polished (:func:`_polish`) and of the polish from the relaxed ``X``
+    (the one that polishes best need not be the best before: on CMU House the plain
+    assignment often is); without, the best candidate again.
     """
     plain = linear_assignment(Xr, maximize=True)
     Rs = []
@@ -555,12 +555,16 @@ def _round_matching(
 def _polish(
     K: Affinity, cands: list[npt.NDArray[np.int64]], Xr: npt.NDArray[np.float64]
 ) -> npt.NDArray[np.int64]:
-    """The best, by ``K``'s objective, of IPFP from every candidate and from the relaxed X.
+    """The best, by ``K``'s objective, of IPFP then 2-opt from every candidate and the relaxed X.
 
     IPFP started at the SDP's relaxed ``X`` itself adds the most on CMU Hotel's wide gaps
-    (gap 70: m-acc 0.89 → 0.98 over 10 pairs, ``bench-results/joint-notes.md``).
+    (gap 70: m-acc 0.89 → 0.98 over 10 pairs, ``bench-results/joint-notes.md``). IPFP stops
+    where no linear-assignment step improves; the 2-opt exchanges (:func:`two_opt`) climb
+    on from there (Hotel, first 10 pairs: gaps 40 and 50 from 0.987 to 1.0, objective
+    ratio 0.998 → 1.0; ≈1 ms per start at 30 nodes).
     """
-    polished = [ipfp_refine(K, c) for c in cands] + [ipfp_refine(K, Xr)]
+    starts: list[npt.NDArray[np.int64] | npt.NDArray[np.float64]] = [*cands, Xr]
+    polished = [two_opt(K, ipfp_refine(K, c)) for c in starts]
     return polished[int(np.argmax([K.objective(c) for c in polished]))]
 
 
@@ -855,8 +859,9 @@ def joint(
         matchings (``bench-results/joint.md``, formulation choices).
     refine : bool, default True
         Polish each rounding of the SDP's answer, and the relaxed ``X`` itself, by IPFP on
-        the Lawler objective (:func:`ipfp_refine`) and keep the best (never lower than the
-        best unpolished rounding). Not part of the paper's method: ``False`` gives the
+        the Lawler objective (:func:`ipfp_refine`) and then 2-opt exchanges
+        (:func:`~accord.matching.two_opt`), and keep the best (never lower than the best
+        unpolished rounding). Not part of the paper's method: ``False`` gives the
         paper's rounding alone. On CMU House (first 10 pairs of every gap) the polish lifts
         m-acc from ≈0.67 to 1.0 at the large gaps (``bench-results/joint-cmu-k4.md``).
     tries : int, default 200

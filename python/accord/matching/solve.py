@@ -21,6 +21,7 @@ __all__ = [
     "methods",
     "sinkhorn",
     "solve",
+    "two_opt",
 ]
 
 AffinityLike = Union[Affinity, "npt.NDArray[np.float64]", Any]
@@ -213,6 +214,57 @@ def solve(
         converged=converged,
         method=name,
     )
+
+
+def two_opt(
+    K: Affinity, assignment: npt.ArrayLike, *, max_swaps: int | None = None
+) -> npt.NDArray[np.int64]:
+    """Polish a matching by 2-opt: exchange partners of two nodes while ``vec(X)ᵀKvec(X)`` rises.
+
+    Each round tries every exchange of the partners of two nodes of G1 (either may be
+    unmatched, or take a node of G2 nobody has) and applies the best one, until none
+    raises the objective (or ``max_swaps`` exchanges, default ``10 (n1 + n2)``). The
+    answer never scores below ``assignment`` and no single exchange improves it; it
+    climbs past IPFP's fixed points, which only see linear-assignment steps. A round
+    costs ``O(max(n1, n2)²)`` entry lookups of ``K`` and one product ``K x`` (Rust, GIL
+    released).
+
+    Parameters
+    ----------
+    K : Affinity
+    assignment : (n1,) int array
+        Partner in G2 of every node of G1, ``-1`` for unmatched.
+
+    Raises
+    ------
+    MatchingInputError
+        For a non-Affinity ``K``, or an assignment of the wrong length, with a node out of
+        range or used twice.
+
+    Example
+    -------
+    >>> import numpy as np, accord.matching as M
+    >>> P = np.array([[0.0, 0.0], [100.0, 0.0], [0.0, 80.0], [130.0, 120.0], [60.0, 200.0]])
+    >>> K = M.delaunay_affinity(P, P)
+    >>> M.two_opt(K, [1, 0, 2, 3, 4]).tolist()
+    [0, 1, 2, 3, 4]
+    """
+    if not isinstance(K, Affinity):
+        raise MatchingInputError(f"K must be an accord.matching.Affinity, got {type(K).__name__}")
+    a = np.asarray(assignment)
+    if a.ndim != 1 or not np.issubdtype(a.dtype, np.integer) or (a.size and a.min() < -1):
+        raise MatchingInputError(
+            f"assignment must be a 1-D int array of nodes of G2 or -1, got {a.dtype} {a.shape}"
+        )
+    if max_swaps is not None and (
+        isinstance(max_swaps, bool) or not isinstance(max_swaps, numbers.Integral) or max_swaps < 0
+    ):
+        raise SolverSettingError(f"max_swaps must be a non-negative integer, got {max_swaps!r}")
+    out, _value, _swaps, _converged = _core.match_two_opt(
+        K.core, np.ascontiguousarray(a, dtype=np.int64), max_swaps
+    )
+    out.setflags(write=False)
+    return out
 
 
 def linear_assignment(cost: npt.ArrayLike, *, maximize: bool = False) -> npt.NDArray[np.int64]:

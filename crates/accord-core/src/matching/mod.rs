@@ -14,7 +14,8 @@
 //! - [`sinkhorn`]: Sinkhorn–Knopp normalisation;
 //! - the solvers, one per file: [`sm`], [`smac`], [`ipfp`], [`rrwm`], [`ga`], [`pm`],
 //!   [`sgm`] (unseeded), [`fgm`] (FGM-U/FGM-D, on the factorised form only), all
-//!   behind [`solve`], which pads non-square problems with dummy nodes.
+//!   behind [`solve`], which pads non-square problems with dummy nodes;
+//! - [`two_opt`]: the pairwise-exchange local search that polishes any matching.
 
 pub mod affinity;
 pub mod assignment;
@@ -32,6 +33,7 @@ pub mod sinkhorn;
 pub mod sm;
 pub mod smac;
 mod solve;
+pub mod two_opt;
 
 pub use affinity::{
     Affinity, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann, SparseAffinity,

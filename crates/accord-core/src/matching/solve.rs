@@ -121,6 +121,14 @@ pub fn objective<A: AffinityOp + ?Sized>(
     k: &A,
     assignment: &[Option<usize>],
 ) -> Result<f64, MatchingError> {
+    Ok(k.quadratic(&indicator(k, assignment)?))
+}
+
+/// `vec(X)` of a partial assignment, checked: `n1` entries, distinct nodes of G₂ below `n2`.
+pub(crate) fn indicator<A: AffinityOp + ?Sized>(
+    k: &A,
+    assignment: &[Option<usize>],
+) -> Result<Vec<f64>, MatchingError> {
     let (n1, n2) = (k.n1(), k.n2());
     let bad = |got: String| MatchingError::Shape {
         what: "assignment",
@@ -140,7 +148,7 @@ pub fn objective<A: AffinityOp + ?Sized>(
             x[a * n1 + i] = 1.0;
         }
     }
-    Ok(k.quadratic(&x))
+    Ok(x)
 }
 
 /// Matching accuracy `tr(XᵀX_gt) / tr(1ᵀX_gt)`: the fraction of ground-truth matches

@@ -109,4 +109,7 @@ impl AffinityOp for DenseAffinity {
             y.iter_mut().enumerate().for_each(row);
         }
     }
+    fn entry(&self, r: usize, c: usize) -> f64 {
+        self.values[r * self.dim() + c]
+    }
 }

@@ -234,4 +234,21 @@ impl AffinityOp for FactorizedAffinity {
             }
         }
     }
+    fn entry(&self, r: usize, c: usize) -> f64 {
+        // the terms of row r of `matvec` that multiply x[c]
+        let (n1, m2) = (self.n1, self.edges2.len());
+        let (a, i, b, j) = (r / n1, r % n1, c / n1, c % n1);
+        let mut s = if r == c { self.node[r] } else { 0.0 };
+        for &(b2, f, out2) in &self.adj2[self.off2[a]..self.off2[a + 1]] {
+            if b2 as usize != b {
+                continue;
+            }
+            for &(j1, e, out1) in &self.adj1[self.off1[i]..self.off1[i + 1]] {
+                if j1 as usize == j && (!self.directed || out1 == out2) {
+                    s += self.edge[e as usize * m2 + f as usize];
+                }
+            }
+        }
+        s
+    }
 }

@@ -182,4 +182,11 @@ impl AffinityOp for KoopmansBeckmann {
             }
         }
     }
+    fn entry(&self, r: usize, c: usize) -> f64 {
+        // K[(i,a), (j,b)] = A₁[i, j] A₂[a, b] (+ N[i, a] on the diagonal)
+        let (n1, n2) = (self.n1, self.n2);
+        let (a, i, b, j) = (r / n1, r % n1, c / n1, c % n1);
+        let diag = if r == c { self.node[r] } else { 0.0 };
+        self.a1[i * n1 + j] * self.a2[a * n2 + b] + diag
+    }
 }

@@ -45,6 +45,9 @@ pub trait AffinityOp: Sync {
     }
     /// `y = K x`. Both slices have length [`AffinityOp::dim`]; `y` is overwritten.
     fn matvec(&self, x: &[f64], y: &mut [f64]);
+    /// The entry `K[r, c]` (both below [`AffinityOp::dim`]), for local searches that
+    /// look at a few entries per move ([`crate::matching::two_opt`]).
+    fn entry(&self, r: usize, c: usize) -> f64;
     /// `xᵀ K x` (allocates one vector; not for hot loops).
     fn quadratic(&self, x: &[f64]) -> f64 {
         let mut y = vec![0.0; self.dim()];
@@ -158,6 +161,14 @@ impl AffinityOp for Affinity {
             Affinity::Sparse(s) => s.matvec(x, y),
             Affinity::KoopmansBeckmann(k) => k.matvec(x, y),
             Affinity::Factorized(f) => f.matvec(x, y),
+        }
+    }
+    fn entry(&self, r: usize, c: usize) -> f64 {
+        match self {
+            Affinity::Dense(d) => d.entry(r, c),
+            Affinity::Sparse(s) => s.entry(r, c),
+            Affinity::KoopmansBeckmann(k) => k.entry(r, c),
+            Affinity::Factorized(f) => f.entry(r, c),
         }
     }
 }

@@ -401,4 +401,11 @@ impl AffinityOp for SparseAffinity {
             }
         }
     }
+    fn entry(&self, r: usize, c: usize) -> f64 {
+        let (lo, hi) = (self.indptr[r], self.indptr[r + 1]);
+        let cols = &self.indices[lo..hi];
+        // columns are sorted and distinct (checked on construction)
+        cols.binary_search(&(c as u32))
+            .map_or(0.0, |k| self.values[lo + k])
+    }
 }
