@@ -1,11 +1,14 @@
 //! Graph matching: the affinity convention, dense/sparse/Koopmans–Beckmann agreement, exact
 //! linear assignment against brute force, Sinkhorn, and every solver on noise-free problems.
+mod common;
+
 use accord_core::matching::sinkhorn::sinkhorn;
 use accord_core::matching::{
     accuracy, delaunay_affinity, delaunay_edges, delaunay_factorized, linear_assignment, objective,
     solve, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann,
     MatchingError, Method, MethodConfig, SparseAffinity,
 };
+use common::random_edges;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -77,18 +80,6 @@ fn affinity_index_convention_by_hand() {
     assert_eq!(kd[idx(1, 1, 0, 0)], 1.0);
     assert_eq!(kd[idx(0, 1, 1, 0)], 0.0);
     assert_eq!(kd.iter().filter(|v| **v != 0.0).count(), 2);
-}
-
-fn random_edges(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Vec<[i64; 2]> {
-    let mut e = Vec::new();
-    for u in 0..n {
-        for v in u + 1..n {
-            if rng.gen::<f64>() < p {
-                e.push([u as i64, v as i64]);
-            }
-        }
-    }
-    e
 }
 
 #[test]

@@ -1,25 +1,16 @@
 //! `AffinityOp::entry` in every storage form, and the 2-opt local search against an
 //! exhaustive check of its neighbourhood on small random problems.
+mod common;
+
 use accord_core::matching::two_opt::{self, TwoOptSettings};
 use accord_core::matching::{
     objective, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann, MatchingError,
     SparseAffinity,
 };
+use common::random_edges;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn random_edges(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Vec<[i64; 2]> {
-    let mut e = Vec::new();
-    for u in 0..n {
-        for v in u + 1..n {
-            if rng.gen::<f64>() < p {
-                e.push([u as i64, v as i64]);
-            }
-        }
-    }
-    e
-}
 
 fn entries(k: &impl AffinityOp) -> Vec<f64> {
     let n = k.dim();

@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests: where the benchmark data lives, readers of its
-//! text files, and random rigid motions.
+//! text files, random rigid motions and random graphs.
 //!
 //! Use from a test file with `mod common;`.
 #![allow(dead_code)]
@@ -106,4 +106,17 @@ pub fn random_rotation(rng: &mut ChaCha8Rng) -> [[f64; 3]; 3] {
 /// `r p + t`.
 pub fn apply(r: &[[f64; 3]; 3], t: [f64; 3], p: [f64; 3]) -> [f64; 3] {
     [0, 1, 2].map(|a| r[a][0] * p[0] + r[a][1] * p[1] + r[a][2] * p[2] + t[a])
+}
+
+/// The edges `(u, v)`, `u < v`, of an Erdős–Rényi graph on `n` nodes with edge probability `p`.
+pub fn random_edges(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Vec<[i64; 2]> {
+    let mut e = Vec::new();
+    for u in 0..n {
+        for v in u + 1..n {
+            if rng.gen::<f64>() < p {
+                e.push([u as i64, v as i64]);
+            }
+        }
+    }
+    e
 }
