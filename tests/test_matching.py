@@ -371,3 +371,28 @@ def test_two_opt_climbs_past_ipfp_and_rejects_bad_input() -> None:
         M.two_opt(K.to_dense(), truth)  # type: ignore[arg-type]
     with pytest.raises(SolverSettingError, match="max_swaps"):
         M.two_opt(K, truth, max_swaps=-1)
+
+
+def test_cli_two_opt_polishes_the_method_answer(tmp_path: Path) -> None:
+    P, Q, _truth = permuted(15, seed=2)
+    Q = Q + np.random.default_rng(0).normal(0, 25.0, Q.shape)
+    np.savetxt(tmp_path / "a.txt", P)
+    np.savetxt(tmp_path / "b.txt", Q)
+
+    def run(*extra: str) -> subprocess.CompletedProcess[str]:
+        cmd = [sys.executable, "-m", "accord", "match", str(tmp_path / "a.txt")]
+        cmd += [str(tmp_path / "b.txt"), *extra]
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+
+    p = run("--method", "sm", "--two-opt", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    K = M.delaunay_affinity(P, Q)
+    assert out["two_opt"]["method_assignment"] == M.solve(K, method="sm").assignment.tolist()
+    assert out["objective"] >= out["two_opt"]["method_objective"]
+    assert out["objective"] == pytest.approx(K.objective(np.array(out["assignment"])))
+    assert out["assignment"] == M.two_opt(K, M.solve(K, method="sm").assignment).tolist()
+    p = run("--method", "sm", "--two-opt")
+    assert p.returncode == 0 and "2-opt: objective" in p.stdout
+    p = run("--method", "joint", "--two-opt")
+    assert p.returncode == 2 and "--two-opt" in p.stderr

@@ -142,6 +142,12 @@ def _parser() -> argparse.ArgumentParser:
         help="a method setting (repeatable); VALUE is a number (joint / joint-match also "
         "take true/false flags and names, see above)",
     )
+    ma.add_argument(
+        "--two-opt",
+        action="store_true",
+        help="polish the method's matching by 2-opt exchanges (accord.matching.two_opt); "
+        "the joint methods polish by default (--set refine=false turns it off)",
+    )
     ma.add_argument("--json", action="store_true", help="print one JSON object")
     ma.set_defaults(run=_match)
 
@@ -240,6 +246,8 @@ def _maxclique(args: argparse.Namespace) -> int:
 
 def _match(args: argparse.Namespace) -> int:
     if args.method in ("joint", "joint-match"):
+        if args.two_opt:
+            raise _BadArgument("--two-opt: the joint methods polish by default (refine=true)")
         return _match_joint(args)
     settings: dict[str, float] = {}
     for item in args.set:
@@ -253,16 +261,31 @@ def _match(args: argparse.Namespace) -> int:
     fgm = args.method.startswith("fgm")
     K = accord.matching.delaunay_affinity(p1, p2, sigma=args.sigma, factorized=fgm)
     r = accord.matching.solve(K, K.n1, K.n2, args.method, **settings)
+    out = {"n1": K.n1, "n2": K.n2, **r.to_dict()}
+    if args.two_opt:
+        t0 = time.perf_counter()
+        polished = accord.matching.two_opt(K, r.assignment)
+        out["two_opt"] = {
+            "method_assignment": out["assignment"],
+            "method_objective": r.objective,
+            "seconds": time.perf_counter() - t0,
+        }
+        out["assignment"], out["objective"] = polished.tolist(), K.objective(polished)
     if args.json:
-        _print_json({"n1": K.n1, "n2": K.n2, **r.to_dict()})
+        _print_json(out)
     else:
         print(f"G1: {K.n1} points, G2: {K.n2} points, K: {K.nnz} non-zeros")
         print(
             f"{r.method}: objective {r.objective:.6g} in {r.seconds * 1e3:.2f} ms "
             f"({r.iterations} iterations{'' if r.converged else ', not converged'})"
         )
+        if args.two_opt:
+            print(
+                f"2-opt: objective {out['objective']:.6g} "
+                f"in {out['two_opt']['seconds'] * 1e3:.2f} ms"
+            )
         print("assignment (node of POINTS2 for each node of POINTS1, -1 = none):")
-        print(" ".join(map(str, r.assignment.tolist())))
+        print(" ".join(map(str, out["assignment"])))
     return EXIT_OK
 
 
