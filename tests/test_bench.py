@@ -134,3 +134,18 @@ def test_joint_all_pairs_section_resumes_from_its_cache(
         fh.write("{not json\n")
     with pytest.raises(ValueError, match=r"pairs\.jsonl:3"):
         bench.all_pairs_section("house", str(data_dir), 1, [109], tmp_path, cache)
+
+
+def test_joint_kterms_section_has_a_row_per_k() -> None:
+    pytest = __import__("pytest")
+    pytest.importorskip("clarabel")
+    from accord.bench.joint import kterms_section
+
+    out = kterms_section(11, [2, 3], [0.0], 1)
+    rows = [
+        line.split(" | ") for line in out if line.startswith("| 2 |") or line.startswith("| 3 |")
+    ]
+    assert len(rows) == 2
+    for cells in rows:
+        polished, rounded, c_acc = (float(v) for v in cells[1:4])
+        assert 0.0 <= rounded <= 1.0 and 0.0 <= polished <= 1.0 and c_acc == 1.0

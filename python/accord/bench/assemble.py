@@ -29,7 +29,7 @@ PARTS = [
     (
         "joint.md",
         "python -m accord.bench.joint --seeds 2 --sigmas 0,5,10,15,20 "
-        "--sections choices,coupling,fig6-11,fig6-28,fig7-33",
+        "--sections choices,coupling,kterms,fig6-11,fig6-28,fig7-33",
     ),
     ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
     ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),

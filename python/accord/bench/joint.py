@@ -18,6 +18,8 @@
 * **Fig. 5, all pairs** (sections ``house-all``, ``hotel-all``; not in the default set, ≈1 h
   each): every pair of every gap 0…100, the joint SDP against RRWM and FGM-D on the same
   pairs, with a PNG; ``--cache FILE`` keeps finished pairs so a stopped run resumes.
+* **Kronecker terms** (``kterms``): the joint method per ``k`` on the same 11- and 28-node
+  instances, polished and paper's-rounding m-acc, c-acc and time: the sweeps' ``k``.
 * **Does the coupling bind?**: the three coupling variants of :func:`accord.matching.joint`
   on the non-uniform instances: SDP optimum, coupling rows with non-zero duals, accuracy.
 * **Why d = 2 misses (CMU House)**: for the embedding problem of Eq. 10 itself (no
@@ -31,8 +33,9 @@
   Kronecker terms, the tolerance, the KKT's iterative refinement and the coupled program
   solved whole vs. in parts (``decompose``), on one instance of each size.
 
-Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,fig6-11,
-fig6-28,fig7-33,cmu,hotel,house-all,hotel-all] [--cache FILE] [--out bench-results/joint.md]``.
+Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,kterms,
+fig6-11,fig6-28,fig7-33,cmu,hotel,house-all,hotel-all] [--cache FILE]
+[--out bench-results/joint.md]``.
 """
 
 from __future__ import annotations
@@ -320,7 +323,7 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
         (11, "k=6, d<=3, auto, Clarabel, eps 1e-8", {"k": 6, "max_dim": 3, "eps": None}, False),
         (11, "k=3, d<=2, auto, Clarabel, eps 1e-5", {"k": 3}, False),
     ]
-    for nodes, k in ((11, 6), (28, 3)):  # KKT refinement, decomposition, both defaults
+    for nodes, k in ((11, 4), (28, 3)):  # KKT refinement, decomposition, both defaults
         base = f"k={k}, d<=2, auto, Clarabel"
         synthetic += [
             (nodes, f"{base}, {refined}, coupled whole", {"k": k, "decompose": False}, True),
@@ -647,6 +650,53 @@ def _plot_gaps(gaps: list[int], rows: dict[str, list[float]], path: Path, title:
     return True
 
 
+def kterms_section(nodes: int, ks: list[int], sigmas: list[float], seeds: int) -> list[str]:
+    """How many Kronecker terms? The joint method per ``k`` on the same synthetic instances.
+
+    Mean m-acc of the polished answer (the default) and of the paper's rounding, mean c-acc,
+    median wall and CPU seconds; the runs interleave the values of ``k`` instance by
+    instance, so machine load hits them alike.
+    """
+    print(f"Kronecker terms, {nodes} nodes", file=sys.stderr, flush=True)
+    keys = ("polished", "rounded", "c", "wall", "cpu")
+    runs: dict[int, dict[str, list[float]]] = {k: {key: [] for key in keys} for k in ks}
+    for sigma in sigmas:
+        for seed in range(seeds):
+            inst = synthetic_instance(nodes, sigma, seed)
+            for k in ks:
+                c0, t0 = time.process_time(), time.perf_counter()
+                r = M.joint(inst["P1"], inst["P2"], k=k)
+                wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+                assert r.rounded is not None and r.clusters1 is not None
+                assert r.clusters2 is not None
+                f1, f2 = M.fscore(r.clusters1, inst["c1"]), M.fscore(r.clusters2, inst["c2"])
+                vals = runs[k]
+                vals["polished"].append(M.accuracy(r.assignment, inst["truth"]))
+                vals["rounded"].append(M.accuracy(r.rounded, inst["truth"]))
+                vals["c"].append(float(np.sqrt(f1 * f2)))
+                vals["wall"].append(wall)
+                vals["cpu"].append(cpu)
+    count = len(sigmas) * seeds
+    out = [
+        f"### Kronecker terms on {nodes} nodes ({count} instances: sigma "
+        f"{', '.join(f'{v:g}' for v in sigmas)}, {seeds} seeds each)",
+        "",
+        "`M.joint(P1, P2, k=k)` with every other setting at its default, on the Fig. 6 "
+        "instances. 'polished' is the default answer (IPFP then 2-opt), 'rounded' the "
+        "paper's rounding alone.",
+        "",
+        "| k | m-acc polished | m-acc rounded | c-acc | median wall s | median CPU s |",
+        "|---|---|---|---|---|---|",
+    ]
+    for k in ks:
+        v = runs[k]
+        out.append(
+            f"| {k} | {np.mean(v['polished']):.3f} | {np.mean(v['rounded']):.3f} | "
+            f"{np.mean(v['c']):.3f} | {np.median(v['wall']):.3f} | {np.median(v['cpu']):.3f} |"
+        )
+    return [*out, ""]
+
+
 def _coupling_section(sigmas: list[float], seeds: int) -> list[str]:
     """Does the coupling bind? The three couplings on the non-uniform 33-node instances."""
     print("coupling", file=sys.stderr, flush=True)
@@ -729,7 +779,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sigmas", default=None, help="comma-separated noise levels")
     p.add_argument(
         "--sections",
-        default="choices,dims,coupling,fig6-11,fig6-28,fig7-33,cmu,hotel",
+        default="choices,dims,coupling,kterms,fig6-11,fig6-28,fig7-33,cmu,hotel",
         help="comma-separated sections to run",
     )
     p.add_argument("--k", type=int, default=7, help="Kronecker terms (cmu and hotel sections)")
@@ -790,9 +840,14 @@ def main(argv: list[str] | None = None) -> int:
     if "coupling" in todo:
         parts += _coupling_section(sigmas, seeds)
         args.out.write_text("\n".join(parts) + "\n")
+    if "kterms" in todo:
+        ksig = [0.0, 5.0, 10.0, 15.0, 20.0]
+        parts += kterms_section(11, [3, 4, 5, 6], ksig, 2 if quick else 10)
+        parts += kterms_section(28, [3, 5, 7], ksig, 1 if quick else 2)
+        args.out.write_text("\n".join(parts) + "\n")
 
     sweeps = [
-        ("fig6-11", 11, 0, 6, "Fig. 6 (left): 11 nodes, Gaussian noise"),
+        ("fig6-11", 11, 0, 4, "Fig. 6 (left): 11 nodes, Gaussian noise"),
         ("fig6-28", 28, 0, 3, "Fig. 6 (right): 28 nodes, Gaussian noise"),
         ("fig7-33", 28, 5, 3, "Fig. 7: 28 nodes + 5 clustered outliers (non-uniform clusters)"),
     ]
