@@ -743,10 +743,10 @@ def joint_match(
 ) -> JointResult:
     """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
 
-    The parameters are those of :func:`joint` without the clustering ones, except the
-    default ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the
-    polished answer is as accurate with 4 terms (m-acc 1.0 at every gap)
-    in half the time (≈6 s per pair, ``bench-results/joint-cmu-k4.md``).
+    The parameters are those of :func:`joint` without the clustering ones; the default
+    ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the polished
+    answer is as accurate with 4 terms (m-acc 1.0 at every gap) in half the time (≈6 s
+    per pair, ``bench-results/joint-cmu-k4.md``).
 
     Example
     -------
@@ -803,7 +803,7 @@ def joint(
     W1: npt.ArrayLike | None = None,
     W2: npt.ArrayLike | None = None,
     sigma: float = 2500.0,
-    k: int = 7,
+    k: int = 4,
     threshold: float = 0.93,
     max_dim: int | None = 2,
     dims: tuple[int, ...] | None = None,
@@ -833,8 +833,14 @@ def joint(
         Intra-graph weights for the cut (default: Euclidean distances, §2.1).
     sigma : float, default 2500.0
         Edge-affinity scale s² (pixels² for CMU).
-    k : int, default 7
-        Kronecker terms kept (002_…txt: 7 for CMU and 28 nodes, 6 for 11 nodes).
+    k : int, default 4
+        Kronecker terms kept (002_…txt: 7 for CMU and 28 nodes, 6 for 11 nodes). With the
+        default polish 4 is as accurate as the paper's counts at a fraction of the time:
+        11 nodes, 50 instances: m-acc 0.707 (k = 4) against 0.691 (k = 6) in 0.46 s
+        against 0.57 s; 28 nodes, 10 instances: 0.636 with k = 7 in 9.4 s, 0.707 with
+        k = 5 in 5.9 s, 0.564 with k = 3 in 3.3 s; CMU House: 1.0 at every gap with k = 4
+        (``bench-results/joint.md``, Kronecker terms; ``joint-cmu-k4.md``). The paper's
+        rounding alone (``refine=False``) gains from more terms.
     threshold : float, default 0.93
         HOPE energy threshold that picks each term's dimension (then unified over the two
         graphs, at least 2).
