@@ -797,7 +797,8 @@ def main(argv: list[str] | None = None) -> int:
         "--cache",
         type=Path,
         default=None,
-        help="JSON-lines file of finished all-pairs runs: appended to, and reused on a re-run",
+        help="JSON-lines file of finished all-pairs runs: appended to, and reused on a re-run "
+        "(keyed by sequence, k, gap and pair; start a new file after changing the code)",
     )
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
