@@ -457,3 +457,30 @@ fn fgm_recovers_a_permutation_and_needs_the_factors() {
     }
     assert_eq!("fgm".parse::<Method>().unwrap(), Method::FgmD);
 }
+
+#[test]
+fn ga_normalize_equals_ga_on_the_scaled_matrix() {
+    // FGM's GA scales K so that its entries sum to n1·n2; `normalize = 1` does it inside
+    let (sparse, _, _) = permuted_problem(12, 9);
+    let values = sparse.to_dense().unwrap();
+    let total: f64 = values.iter().sum();
+    let dim = 12 * 12;
+    let scaled: Vec<f64> = values.iter().map(|v| v * dim as f64 / total).collect();
+    let scaled = Affinity::Dense(DenseAffinity::new(12, 12, scaled).unwrap());
+    let mut norm = MethodConfig::default_for(Method::Ga);
+    norm.settings_mut().set("normalize", 1.0).unwrap();
+    let a = solve(&sparse, &norm).unwrap();
+    let b = solve(&scaled, &MethodConfig::default_for(Method::Ga)).unwrap();
+    assert_eq!(a.assignment, b.assignment);
+    for (u, v) in a.x.iter().zip(&b.x) {
+        assert!((u - v).abs() < 1e-9);
+    }
+    assert!(norm.settings_mut().set("normalize", 2.0).is_ok()); // range checked on solve
+    assert!(matches!(
+        solve(&sparse, &norm),
+        Err(MatchingError::InvalidSetting {
+            name: "normalize",
+            ..
+        })
+    ));
+}

@@ -27,6 +27,11 @@ PARTS = [
     ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
     ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
     (
+        "matching-ga-fgm.md",
+        "python -m accord.bench.matching --methods ga,ga-fgm --large 0 --title ... "
+        "(the command is in the section)",
+    ),
+    (
         "joint.md",
         "python -m accord.bench.joint --seeds 2 --sigmas 0,5,10,15,20 "
         "--sections choices,coupling,kterms,fig6-11,fig6-28,fig7-33",

@@ -46,8 +46,17 @@ __all__ = [
     "schellewald_benchmark",
 ]
 
-CLASSIC = ["ga", "pm", "sm", "smac", "ipfp", "ipfp-s", "rrwm", "sgm", "fgm-u", "fgm-d"]
-"""The Fig. 5 methods (the paper's list, plus SGM)."""
+CLASSIC = ["ga", "ga-fgm", "pm", "sm", "smac", "ipfp", "ipfp-s", "rrwm", "sgm", "fgm-u", "fgm-d"]
+"""The Fig. 5 methods (the paper's list, plus SGM and FGM's variant of GA)."""
+
+TITLE = "Graph matching: CMU House/Hotel (Fig. 5 of 002_…txt, FGM protocol)"
+
+VARIANTS: dict[str, tuple[str, dict[str, float]]] = {
+    # FGM's benchmark GA (Cour's gmPosCGrad) scales K to entries summing to n1 n2 first;
+    # the same beta schedule then runs at another effective temperature
+    "ga-fgm": ("ga", {"normalize": 1}),
+}
+"""Benchmark rows that are a method with non-default settings: ``name: (method, settings)``."""
 
 PUBLISHED_HOUSE = {
     # FGM's committed result files (all pairs), see shared/notes/joint-matching-sdp.md §3
@@ -63,6 +72,8 @@ PUBLISHED_HOTEL = {
     "rrwm": [1, 1, 1, 1, 0.998, 0.993, 0.986, 0.963, 0.737, 0.421],
     "fgm-u": [1, 1, 1, 1, 0.999, 0.999, 0.986, 0.966, 0.805, 0.415],
 }
+PUBLISHED_HOUSE_GAP90 = {"ga-fgm": 0.537, "pm": 0.489, "smac": 0.889}
+"""FGM's published House accuracy at gap 90 (all pairs) for the methods without a full row."""
 PUBLISHED_HOUSE_FIRST10_SM = [1, 0.993, 0.947, 0.870, 0.767, 0.677, 0.700, 0.677, 0.620, 0.610]
 
 
@@ -103,8 +114,10 @@ def cmu_benchmark(
             )
             best = K.objective(truth)
             for m in methods:
+                base, settings = VARIANTS.get(m, (m, {}))
                 c0 = time.process_time()
-                r = M.solve(Kf if m.startswith("fgm") else K, method=m)
+                Km = Kf if m.startswith("fgm") else K
+                r = M.solve(Km, Km.n1, Km.n2, base, **settings)
                 cpu = time.process_time() - c0
                 cur[m]["acc"].append(M.accuracy(r.assignment, truth))
                 cur[m]["ratio"].append(r.objective / best)
@@ -330,6 +343,15 @@ def _reproduction(res: dict[str, Any], sequence: str) -> list[str]:
             ours = res["methods"][m]["acc"][: len(pub)]
             worst = max(abs(a - b) for a, b in zip(ours, pub))
             lines.append(f"- {m}: max |ours - published| over gaps 0..90 = {worst:.3f}")
+    gaps = res["gaps"]
+    if sequence == "house" and 90 in gaps:
+        for m, pub90 in PUBLISHED_HOUSE_GAP90.items():
+            if m in res["methods"]:
+                ours90 = res["methods"][m]["acc"][gaps.index(90)]
+                lines.append(
+                    f"- {m}, gap 90 (the only published value): ours {ours90:.3f}, "
+                    f"published {pub90:.3f}, |difference| {abs(ours90 - pub90):.3f}"
+                )
     if sequence == "house" and "sm" in res["methods"]:
         f10 = res["methods"]["sm"]["acc_first10"][:10]
         worst = max(abs(a - b) for a, b in zip(f10, PUBLISHED_HOUSE_FIRST10_SM))
@@ -352,6 +374,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, help="write the markdown section to this file")
     p.add_argument("--plots", type=Path, help="write PNG plots into this folder")
     p.add_argument("--json", type=Path, help="also write the results to this file")
+    p.add_argument("--title", default=TITLE, help="heading of the markdown section")
     args = p.parse_args(argv)
     methods = args.methods.split(",")
     sequences = [q for q in args.sequence.split(",") if q]
@@ -361,7 +384,7 @@ def main(argv: list[str] | None = None) -> int:
     command = "python -m accord.bench.matching " + " ".join(
         argv if argv is not None else sys.argv[1:]
     )
-    md = ["## Graph matching: CMU House/Hotel (Fig. 5 of 002_…txt, FGM protocol)", ""]
+    md = [f"## {args.title}", ""]
     md += [f"- {k}: {v}" for k, v in machine_info(command)]
     md += [
         "",

@@ -7,6 +7,11 @@
 //! `Σ|Δx| < inner_tol`. The parameters default to the paper's (β₀ = 0.5, β_f = 10,
 //! β_r = 1.075, I₀ = 4, I₁ = 30, ε₀ = 0.5, ε₁ = 0.05). `K` is used as given, so the
 //! schedule depends on its scale.
+//!
+//! `normalize = 1` first scales `K` so that its entries sum to `n1·n2`, as the GA of FGM's
+//! benchmark code does (Cour's implementation, `gmPosCGrad`); with it the CMU House curve
+//! of FGM's paper is reproduced (m-acc 0.537 at gap 90 over all pairs, against 1.0 with `K`
+//! as given, where the same β schedule runs at a lower effective temperature).
 use super::method::{check, check_count, impl_settings};
 use super::sinkhorn::sinkhorn_with;
 use super::{AffinityOp, SolverOutput};
@@ -28,6 +33,9 @@ pub struct GaSettings {
     pub sinkhorn_iter: usize,
     /// Sinkhorn stops when every row sum is within this of 1. Default 0.05; > 0.
     pub sinkhorn_tol: f64,
+    /// 1: scale `K` so its entries sum to `n1·n2` (FGM's benchmark GA; no scaling when the
+    /// sum is not positive); 0 (default): `K` as given.
+    pub normalize: usize,
 }
 
 impl Default for GaSettings {
@@ -40,6 +48,7 @@ impl Default for GaSettings {
             inner_tol: 0.5,
             sinkhorn_iter: 30,
             sinkhorn_tol: 0.05,
+            normalize: 0,
         }
     }
 }
@@ -52,6 +61,7 @@ impl_settings!(GaSettings, "ga", [
     inner_tol: float, "inner loop stops when sum |dx| is below inner_tol";
     sinkhorn_iter: int, "most Sinkhorn passes";
     sinkhorn_tol: float, "Sinkhorn tolerance on the row sums";
+    normalize: int, "1: scale K to entries summing to n1*n2 first (FGM's benchmark GA)";
 ], |s| {
     check("beta0", s.beta0, 0.0, true, 1e6, "must be in (0, 1e6]")?;
     check("beta_max", s.beta_max, s.beta0, false, 1e6, "must be in [beta0, 1e6]")?;
@@ -59,7 +69,8 @@ impl_settings!(GaSettings, "ga", [
     check_count("inner_iter", s.inner_iter)?;
     check("inner_tol", s.inner_tol, 0.0, false, f64::MAX, "must be >= 0")?;
     check_count("sinkhorn_iter", s.sinkhorn_iter)?;
-    check("sinkhorn_tol", s.sinkhorn_tol, 0.0, true, f64::MAX, "must be > 0")
+    check("sinkhorn_tol", s.sinkhorn_tol, 0.0, true, f64::MAX, "must be > 0")?;
+    check("normalize", s.normalize as f64, 0.0, false, 1.0, "must be 0 or 1")
 });
 
 /// Graduated assignment on `k`.
@@ -74,13 +85,26 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &GaSettings) -> SolverOutput {
     let mut rows = vec![0.0; n1];
     let mut beta = s.beta0;
     let (mut iterations, mut converged) = (0, false);
+    // K · scale has entries summing to n1·n2 (1ᵀK1 by one product)
+    let scale = if s.normalize == 1 {
+        let ones = vec![1.0; n];
+        k.matvec(&ones, &mut q);
+        let total: f64 = q.iter().sum();
+        if total > 0.0 {
+            n as f64 / total
+        } else {
+            1.0
+        }
+    } else {
+        1.0
+    };
     while beta <= s.beta_max * (1.0 + 1e-12) {
         for _ in 0..s.inner_iter {
             iterations += 1;
             k.matvec(&x, &mut q);
             let qmax = q.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
             for v in q.iter_mut() {
-                *v = (beta * (*v - qmax)).exp();
+                *v = (beta * scale * (*v - qmax)).exp();
             }
             sinkhorn_with(&mut q, n1, n2, s.sinkhorn_iter, s.sinkhorn_tol, &mut rows);
             let change: f64 = q.iter().zip(&x).map(|(a, b)| (a - b).abs()).sum();
