@@ -302,9 +302,10 @@ def test_benchmark_script_runs(data_dir: Path) -> None:
     from accord.bench import matching as bench
 
     frames = M.load_cmu("house", data_dir)[:12]
-    res = bench.cmu_benchmark(frames, ["sm", "rrwm", "ga-fgm"], [0, 10])
+    res = bench.cmu_benchmark(frames, ["sm", "rrwm", "ga-fgm", "pm-zass"], [0, 10])
     assert res["methods"]["rrwm"]["acc"] == [1.0, 1.0]
     assert res["methods"]["ga-fgm"]["acc"][0] == 1.0  # a variant row: GA with normalize=1
+    assert res["methods"]["pm-zass"]["acc"][0] == 1.0  # PM with the authors' projection
     assert res["methods"]["sm"]["pairs"] == [12, 2]
     big = bench.large_benchmark(60, ["ipfp"])
     assert big["methods"]["ipfp"]["acc"] == 1.0 and big["nnz"] > 0

@@ -484,3 +484,36 @@ fn ga_normalize_equals_ga_on_the_scaled_matrix() {
         })
     ));
 }
+
+#[test]
+fn pm_with_the_authors_projection() {
+    // Zass & Shashua's Bregman projection (precision 0.01) instead of Sinkhorn
+    for (n, seed) in [(10, 3), (16, 4)] {
+        let (sparse, _, truth) = permuted_problem(n, seed);
+        let mut c = MethodConfig::default_for(Method::Pm);
+        c.settings_mut().set("projection", 1.0).unwrap();
+        let r = solve(&sparse, &c).unwrap();
+        assert_eq!(r.assignment, truth, "n = {n}");
+        // near the doubly stochastic set: the three iterates agree to 0.01 per entry
+        let total: f64 = r.x.iter().sum();
+        assert!(
+            (total - n as f64).abs() < 0.01 * (n * n) as f64,
+            "total {total}"
+        );
+        for i in 0..n {
+            let row: f64 = (0..n).map(|a| r.x[a * n + i]).sum();
+            assert!(row > 0.0 && row < 1.0 + 0.01 * n as f64, "row {i}: {row}");
+        }
+        assert!(r.x.iter().all(|v| v.is_finite() && *v >= 0.0));
+    }
+    let (sparse, _, _) = permuted_problem(6, 1);
+    let mut c = MethodConfig::default_for(Method::Pm);
+    c.settings_mut().set("projection", 2.0).unwrap();
+    assert!(matches!(
+        solve(&sparse, &c),
+        Err(MatchingError::InvalidSetting {
+            name: "projection",
+            ..
+        })
+    ));
+}

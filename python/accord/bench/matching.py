@@ -46,8 +46,21 @@ __all__ = [
     "schellewald_benchmark",
 ]
 
-CLASSIC = ["ga", "ga-fgm", "pm", "sm", "smac", "ipfp", "ipfp-s", "rrwm", "sgm", "fgm-u", "fgm-d"]
-"""The Fig. 5 methods (the paper's list, plus SGM and FGM's variant of GA)."""
+CLASSIC = [
+    "ga",
+    "ga-fgm",
+    "pm",
+    "pm-zass",
+    "sm",
+    "smac",
+    "ipfp",
+    "ipfp-s",
+    "rrwm",
+    "sgm",
+    "fgm-u",
+    "fgm-d",
+]
+"""The Fig. 5 methods (the paper's list, plus SGM and the variants FGM's benchmark runs)."""
 
 TITLE = "Graph matching: CMU House/Hotel (Fig. 5 of 002_…txt, FGM protocol)"
 
@@ -55,6 +68,8 @@ VARIANTS: dict[str, tuple[str, dict[str, float]]] = {
     # FGM's benchmark GA (Cour's gmPosCGrad) scales K to entries summing to n1 n2 first;
     # the same beta schedule then runs at another effective temperature
     "ga-fgm": ("ga", {"normalize": 1}),
+    # Zass & Shashua's own projection (nearestDSmax_RE, precision 0.01), as FGM runs PM
+    "pm-zass": ("pm", {"projection": 1}),
 }
 """Benchmark rows that are a method with non-default settings: ``name: (method, settings)``."""
 
@@ -72,7 +87,13 @@ PUBLISHED_HOTEL = {
     "rrwm": [1, 1, 1, 1, 0.998, 0.993, 0.986, 0.963, 0.737, 0.421],
     "fgm-u": [1, 1, 1, 1, 0.999, 0.999, 0.986, 0.966, 0.805, 0.415],
 }
-PUBLISHED_HOUSE_GAP90 = {"ga-fgm": 0.537, "pm": 0.489, "smac": 0.889}
+PUBLISHED_HOUSE_GAP90 = {
+    "ga": 0.537,
+    "ga-fgm": 0.537,
+    "pm": 0.489,
+    "pm-zass": 0.489,
+    "smac": 0.889,
+}
 """FGM's published House accuracy at gap 90 (all pairs) for the methods without a full row."""
 PUBLISHED_HOUSE_FIRST10_SM = [1, 0.993, 0.947, 0.870, 0.767, 0.677, 0.700, 0.677, 0.620, 0.610]
 
