@@ -27,8 +27,8 @@ PARTS = [
     ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
     ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
     (
-        "matching-ga-fgm.md",
-        "python -m accord.bench.matching --methods ga,ga-fgm --large 0 --title ... "
+        "matching-fgm-variants.md",
+        "python -m accord.bench.matching --methods ga,ga-fgm,pm,pm-zass --large 0 --title ... "
         "(the command is in the section)",
     ),
     (
