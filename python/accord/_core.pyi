@@ -25,6 +25,7 @@ __all__ = [
     "match_methods",
     "match_settings",
     "match_solve",
+    "match_two_opt",
     "max_clique",
     "point_cloud_formats",
     "point_normal_graph",
