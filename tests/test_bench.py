@@ -81,6 +81,11 @@ def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
     assert out.index("intro") < out.index("## Contents") < out.index("## Machine")
     assert out.index("## Machine") < out.index("## Graph matching")
     assert "- Graph matching" in out and "`registration.md`: not generated" in out
+    (tmp_path / "matching.md").write_text(
+        "## Graph matching\n\n![plot](m.png) ![w](http://x/y.png)\n"
+    )
+    out = assemble.assemble(tmp_path, "bench-results")
+    assert "![plot](bench-results/m.png)" in out and "![w](http://x/y.png)" in out
 
 
 def test_joint_synthetic_sweep_runs_every_method() -> None:

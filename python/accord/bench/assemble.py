@@ -10,6 +10,8 @@ Run ``python -m accord.bench.assemble [--results bench-results] [--out BENCHMARK
 from __future__ import annotations
 
 import argparse
+import os
+import re
 import sys
 from pathlib import Path
 
@@ -58,8 +60,12 @@ PARTS = [
 ]
 
 
-def assemble(results: Path) -> str:
-    """The concatenated report; parts that are missing are listed as not run."""
+def assemble(results: Path, images: str = "") -> str:
+    """The concatenated report; parts that are missing are listed as not run.
+
+    ``images`` is prepended to the plots the parts link by bare file name (``![..](x.png)``,
+    beside the part in ``results``), so that they resolve from where the report is written.
+    """
     chunks = []
     index = ["", "## Contents", ""]
     missing = []
@@ -69,6 +75,8 @@ def assemble(results: Path) -> str:
             missing.append(f"- `{name}`: not generated (`{command}`)")
             continue
         text = path.read_text(encoding="utf-8").strip() + "\n"
+        if images:
+            text = _IMAGE.sub(lambda m: f"{m.group(1)}{images}/{m.group(2)}", text)
         first = next((ln for ln in text.splitlines() if ln.startswith("#")), name)
         index.append(f"- {first.lstrip('#').strip()} (`{name}`) — `{command}`")
         chunks.append(text)
@@ -84,13 +92,19 @@ def assemble(results: Path) -> str:
     return "\n".join(out) + "\n"
 
 
+_IMAGE = re.compile(r"(!\[[^\]]*\]\()([^)/:]+\.png\))")
+"""A markdown image linked by a bare file name."""
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line: ``python -m accord.bench.assemble``."""
     ap = argparse.ArgumentParser(prog="python -m accord.bench.assemble", description=__doc__)
     ap.add_argument("--results", default="bench-results", help="folder of the reports")
     ap.add_argument("--out", default="BENCHMARK.md", help="file to write ('-' = stdout)")
     args = ap.parse_args(argv)
-    report = assemble(Path(args.results))
+    results = Path(args.results)
+    where = Path.cwd() if args.out == "-" else Path(args.out).resolve().parent
+    report = assemble(results, os.path.relpath(results.resolve(), where).replace(os.sep, "/"))
     if args.out == "-":
         sys.stdout.write(report)
     else:
