@@ -8,7 +8,7 @@ use accord_core::matching::{
     solve, Affinity, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann,
     MatchingError, Method, MethodConfig, SparseAffinity,
 };
-use common::random_edges;
+use common::{random_edges, random_lawler_inputs};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -86,13 +86,7 @@ fn affinity_index_convention_by_hand() {
 fn dense_sparse_and_koopmans_beckmann_agree() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     for trial in 0..20 {
-        let (n1, n2) = (rng.gen_range(1..7), rng.gen_range(1..7));
-        let (e1, e2) = (
-            random_edges(&mut rng, n1, 0.5),
-            random_edges(&mut rng, n2, 0.5),
-        );
-        let node: Vec<f64> = (0..n1 * n2).map(|_| rng.gen()).collect();
-        let w: Vec<f64> = (0..e1.len() * e2.len()).map(|_| rng.gen()).collect();
+        let (n1, n2, e1, e2, node, w) = random_lawler_inputs(&mut rng, 7, 0.5);
         let m2 = e2.len();
         let sparse =
             SparseAffinity::from_edges(n1, &e1, n2, &e2, Some(&node), |e, f| w[e * m2 + f], false)

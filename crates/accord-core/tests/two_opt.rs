@@ -7,7 +7,7 @@ use accord_core::matching::{
     objective, AffinityOp, DenseAffinity, FactorizedAffinity, KoopmansBeckmann, MatchingError,
     SparseAffinity,
 };
-use common::random_edges;
+use common::random_lawler_inputs;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -21,13 +21,7 @@ fn entries(k: &impl AffinityOp) -> Vec<f64> {
 fn entry_agrees_with_the_dense_matrix_in_every_form() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     for trial in 0..20 {
-        let (n1, n2) = (rng.gen_range(1..6), rng.gen_range(1..6));
-        let (e1, e2) = (
-            random_edges(&mut rng, n1, 0.6),
-            random_edges(&mut rng, n2, 0.6),
-        );
-        let node: Vec<f64> = (0..n1 * n2).map(|_| rng.gen()).collect();
-        let w: Vec<f64> = (0..e1.len() * e2.len()).map(|_| rng.gen()).collect();
+        let (n1, n2, e1, e2, node, w) = random_lawler_inputs(&mut rng, 6, 0.6);
         let m2 = e2.len();
         let aff = |e: usize, f: usize| w[e * m2 + f];
         for directed in [false, true] {

@@ -391,6 +391,11 @@ fn assignment_vec(a: &PyReadonlyArray1<'_, i64>) -> Vec<Option<usize>> {
         .collect()
 }
 
+/// The inverse of [`assignment_vec`]: `-1` for unmatched.
+fn assignment_i64(a: &[Option<usize>]) -> Vec<i64> {
+    a.iter().map(|v| v.map_or(-1, |v| v as i64)).collect()
+}
+
 fn parse_method(py: Python<'_>, name: &str) -> PyResult<Method> {
     name.parse::<Method>().map_err(|e| matching_error(py, e))
 }
@@ -445,11 +450,7 @@ pub fn match_solve<'py>(
         .detach(|| matching::solve(inner, &config))
         .map_err(|e| matching_error(py, e))?;
     let (n1, n2) = (inner.n1(), inner.n2());
-    let assignment: Vec<i64> = r
-        .assignment
-        .iter()
-        .map(|a| a.map_or(-1, |v| v as i64))
-        .collect();
+    let assignment = assignment_i64(&r.assignment);
     let mut x = vec![0.0; n1 * n2];
     for i in 0..n1 {
         for a in 0..n2 {
@@ -485,13 +486,8 @@ pub fn match_two_opt<'py>(
     let out = py
         .detach(|| two_opt::run(inner, &start, &settings))
         .map_err(|e| matching_error(py, e))?;
-    let a: Vec<i64> = out
-        .assignment
-        .iter()
-        .map(|a| a.map_or(-1, |v| v as i64))
-        .collect();
     Ok((
-        PyArray1::from_vec(py, a),
+        PyArray1::from_vec(py, assignment_i64(&out.assignment)),
         out.objective,
         out.swaps,
         out.converged,
@@ -511,12 +507,10 @@ pub fn linear_assignment<'py>(
     let a = py
         .detach(|| matching::linear_assignment(nr, nc, &c, maximize))
         .map_err(|e| matching_error(py, e))?;
-    let cols: Vec<i64> = a
-        .col_of_row
-        .iter()
-        .map(|c| c.map_or(-1, |v| v as i64))
-        .collect();
-    Ok((PyArray1::from_vec(py, cols), a.total))
+    Ok((
+        PyArray1::from_vec(py, assignment_i64(&a.col_of_row)),
+        a.total,
+    ))
 }
 
 /// Sinkhorn normalisation of a non-negative `(n1, n2)` matrix (a new array).

@@ -459,19 +459,9 @@ def _hotel_section(data: str, pairs: int, k: int, gaps: list[int]) -> list[str]:
     }
     runs: dict[int, dict[str, list[float]]] = {g: {key: [] for key in rows} for g in gaps}
     for gap, a, b, K, truth in _first_pairs(frames, gaps, pairs):
-        best = K.objective(truth)
-        r = M.joint_match(a, b, K=K, k=k, eps=1e-5)
-        assert r.rounded is not None
-        rr = M.solve(K, 30, 30, method="rrwm")
-        fd = M.solve(M.delaunay_affinity(a, b, factorized=True), 30, 30, method="fgm-d")
-        acc = runs[gap]
-        acc["joint"].append(M.accuracy(r.rounded, truth))
-        acc["+ polish"].append(M.accuracy(r.assignment, truth))
-        acc["rrwm"].append(M.accuracy(rr.assignment, truth))
-        acc["fgm-d"].append(M.accuracy(fd.assignment, truth))
-        acc["obj joint+polish"].append(r.objective / best)
-        acc["obj rrwm"].append(K.objective(rr.assignment) / best)
-        acc["s"].append(r.seconds)
+        run = _all_pairs_run(a, b, K, truth, k)  # the same runs as the all-pairs section
+        for key in rows:
+            runs[gap][key].append(run[key])
     for gap in gaps:
         for key, vals in runs[gap].items():
             rows[key].append(float(np.median(vals) if key == "s" else np.mean(vals)))

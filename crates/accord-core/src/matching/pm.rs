@@ -128,7 +128,7 @@ fn zass_projection(
         .map(|i| (0..n2).map(|a| a * n1 + i).collect())
         .collect();
     let cols: Vec<Vec<usize>> = (0..n2).map(|a| (a * n1..(a + 1) * n1).collect()).collect();
-    let all: Vec<Vec<usize>> = vec![(0..n).collect()];
+    let all: Vec<usize> = (0..n).collect();
     let start: Vec<f64> = y.iter().map(|v| total * v / sum).collect();
     let (mut f1, mut f2, mut f3) = (start.clone(), start.clone(), start);
     let (mut l1, mut l2, mut l3) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -155,7 +155,7 @@ fn zass_projection(
         for t in 0..n {
             h[t] = ratio(t, &f2) - l3[t];
         }
-        exact_total(y, &h, &all[0], total, precision, &mut f3);
+        exact_total(y, &h, &all, total, precision, &mut f3);
         f3.iter_mut().filter(|v| v.is_nan()).for_each(|v| *v = 0.0);
         for t in 0..n {
             l3[t] += ratio(t, &f3) - ratio(t, &f2);

@@ -120,3 +120,26 @@ pub fn random_edges(rng: &mut ChaCha8Rng, n: usize, p: f64) -> Vec<[i64; 2]> {
     }
     e
 }
+
+/// Random inputs of a Lawler affinity: `(n1, n2, edges1, edges2, node, w)` with `n1, n2` in
+/// `1..max_n`, Erdős–Rényi edges of probability `p`, node affinities (`n1 × n2` row-major)
+/// and edge affinities (`m1 × m2` row-major), uniform in `[0, 1)`.
+#[allow(clippy::type_complexity)]
+pub fn random_lawler_inputs(
+    rng: &mut ChaCha8Rng,
+    max_n: usize,
+    p: f64,
+) -> (
+    usize,
+    usize,
+    Vec<[i64; 2]>,
+    Vec<[i64; 2]>,
+    Vec<f64>,
+    Vec<f64>,
+) {
+    let (n1, n2) = (rng.gen_range(1..max_n), rng.gen_range(1..max_n));
+    let (e1, e2) = (random_edges(rng, n1, p), random_edges(rng, n2, p));
+    let node: Vec<f64> = (0..n1 * n2).map(|_| rng.gen()).collect();
+    let w: Vec<f64> = (0..e1.len() * e2.len()).map(|_| rng.gen()).collect();
+    (n1, n2, e1, e2, node, w)
+}
