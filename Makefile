@@ -17,7 +17,7 @@ lint:
 	$(PYTHON) -m mypy
 
 rust-test:
-	cargo test -p accord-core --release --locked
+	cargo test -p accord-core --locked
 
 ## Builds the extension in release mode and installs the package (and the `accord` command).
 install:
