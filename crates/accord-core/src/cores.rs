@@ -1,5 +1,6 @@
 //! k-core numbers and the degeneracy (smallest-last) order, after Batagelj & Zaversnik (2003).
 
+use crate::clique::Control;
 use crate::graph::Graph;
 
 /// Core decomposition of a graph.
@@ -35,15 +36,22 @@ pub struct Cores {
 /// assert_eq!(c.clique_tail, 3);
 /// ```
 pub fn core_decomposition(g: &Graph) -> Cores {
+    core_decomposition_until(g, &Control::unlimited()).expect("an unlimited control never stops")
+}
+
+/// [`core_decomposition`] that gives up (`None`) once `control` says stop; the clock is read
+/// every few thousand peeled vertices, so on a graph of millions of edges the answer to a
+/// time limit or an interrupt comes within milliseconds.
+pub fn core_decomposition_until(g: &Graph, control: &Control) -> Option<Cores> {
     let n = g.n();
     if n == 0 {
-        return Cores {
+        return Some(Cores {
             core: vec![],
             order: vec![],
             position: vec![],
             degeneracy: 0,
             clique_tail: 0,
-        };
+        });
     }
     let mut deg: Vec<u32> = (0..n).map(|v| g.degree(v as u32) as u32).collect();
     let md = *deg.iter().max().unwrap() as usize;
@@ -74,6 +82,9 @@ pub fn core_decomposition(g: &Graph) -> Cores {
     let mut alive = vec![true; n];
     let mut remaining_edges = g.m();
     for i in 0..n {
+        if i % 4096 == 4095 && control.should_stop() {
+            return None;
+        }
         let v = vert[i] as usize;
         let remaining = n - i;
         if !tail_found && 2 * remaining_edges == remaining * (remaining - 1) {
@@ -103,13 +114,13 @@ pub fn core_decomposition(g: &Graph) -> Cores {
         }
     }
     let degeneracy = *deg.iter().max().unwrap();
-    Cores {
+    Some(Cores {
         core: deg,
         order: vert,
         position: pos,
         degeneracy,
         clique_tail,
-    }
+    })
 }
 
 /// Core numbers only; see [`core_decomposition`].

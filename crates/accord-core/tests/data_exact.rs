@@ -1,4 +1,5 @@
-//! `exact` on the real benchmark graphs in `shared/data` (ω known), as far as CI time allows.
+//! `exact` on the real benchmark graphs in `shared/data` (ω known), as far as CI time allows:
+//! the optimum, proven, and the same vertices at any thread count.
 //!
 //! Graphs whose proof takes more than a few seconds here (p_hat500-3, brock400_*, C250.9,
 //! gen400_p0.9_55, keller5) are left to the benchmark (`python -m accord.bench maxclique`).
@@ -28,12 +29,22 @@ fn solve_exact(g: &Graph, threads: usize) -> accord_core::clique::Clique {
     max_clique(g, &SolverConfig::default_for(Solver::Exact), &opts).unwrap()
 }
 
+/// ω proven at every thread count, and the same vertices at 1, 2 and 4 threads and across
+/// repeated runs (the canonical maximum clique, whatever the workers' scheduling).
 fn check(name: &str, g: &Graph, omega: usize) {
-    for threads in [1, 2] {
+    let mut first: Option<Vec<u32>> = None;
+    for threads in [1, 2, 4, 2, 4] {
         let r = solve_exact(g, threads);
         assert!(is_clique(g, &r.vertices), "{name}");
         assert_eq!(r.size(), omega, "{name} threads={threads}");
         assert!(r.optimal && r.upper_bound == omega, "{name} not proven");
+        match &first {
+            None => first = Some(r.vertices),
+            Some(c) => assert_eq!(
+                &r.vertices, c,
+                "{name}: another clique at threads={threads}"
+            ),
+        }
     }
 }
 

@@ -225,3 +225,67 @@ fn list_solvers_refuse_graphs_over_their_memory_limit() {
         assert!(err.to_string().contains("use `exact`"));
     }
 }
+
+/// `count` disjoint planted cliques of `k` vertices on a sparse random background (whose own
+/// cliques are far smaller), so the maximum clique is one of `count` ties.
+fn tied_cliques(rng: &mut ChaCha8Rng, n: usize, p: f64, k: usize, count: usize) -> Graph {
+    let mut vertices: Vec<u32> = (0..n as u32).collect();
+    for i in 0..k * count {
+        let j = rng.gen_range(i..n);
+        vertices.swap(i, j);
+    }
+    let mut edges = vec![];
+    for u in 0..n as u32 {
+        for v in u + 1..n as u32 {
+            if rng.gen_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    for clique in vertices[..k * count].chunks(k) {
+        for (i, &a) in clique.iter().enumerate() {
+            for &b in &clique[i + 1..] {
+                edges.push((a, b));
+            }
+        }
+    }
+    Graph::from_edges(n, edges).unwrap()
+}
+
+#[test]
+fn exact_solvers_return_the_same_clique_at_any_thread_count() {
+    // Graphs with many maximum cliques: planted ties, and dense random graphs (whose
+    // maximum cliques usually tie). Workers that find different ties must still agree.
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let mut graphs = vec![];
+    for _ in 0..4 {
+        graphs.push(tied_cliques(&mut rng, 1000, 0.01, 8, 30));
+    }
+    for trial in 0..8 {
+        graphs.push(random_graph(&mut rng, 90 + 10 * trial, 0.75));
+    }
+    for (index, g) in graphs.iter().enumerate() {
+        for solver in exact_solvers() {
+            if solver != Solver::Exact && g.n() > 100 && g.density() > 0.5 {
+                continue; // the single-threaded textbook baselines are slow there
+            }
+            let solve = |threads| {
+                let opts = SolveOptions {
+                    threads: Some(threads),
+                    ..Default::default()
+                };
+                let r = max_clique(g, &SolverConfig::default_for(solver), &opts).unwrap();
+                assert!(r.optimal, "{solver} graph {index}");
+                r.vertices
+            };
+            let reference = solve(1);
+            for threads in [1, 2, 4, 2, 4] {
+                assert_eq!(
+                    solve(threads),
+                    reference,
+                    "{solver} graph {index} threads={threads}"
+                );
+            }
+        }
+    }
+}

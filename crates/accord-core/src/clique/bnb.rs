@@ -9,40 +9,80 @@
 use super::maxsat::MaxSat;
 use super::Control;
 use crate::graph::BitGraph;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
-/// The best clique found so far, shared by every worker of a solve.
+/// The priority of the clique an [`Incumbent`] starts from (the heuristic's): above every
+/// root, so that no root searches for a tie with it.
+pub(crate) const INITIAL: u32 = u32::MAX;
+
+/// The best clique found so far, shared by every worker of a solve, under a total order:
+/// larger first, then higher *priority* (the index of the subproblem that found it, or
+/// [`INITIAL`]). A worker whose priority is above the incumbent's also accepts a clique of
+/// the incumbent's size ([`Incumbent::threshold`]), so the final clique comes from the
+/// highest-priority subproblem holding a maximum clique, whatever the scheduling.
 #[derive(Debug)]
 pub(crate) struct Incumbent {
-    size: AtomicUsize,
+    /// `size << 32 | priority`: one word, so size and priority are read consistently.
+    state: AtomicU64,
     clique: Mutex<Vec<u32>>,
 }
 
 impl Incumbent {
     pub fn new(clique: Vec<u32>) -> Incumbent {
         Incumbent {
-            size: AtomicUsize::new(clique.len()),
+            state: AtomicU64::new(key(clique.len(), INITIAL)),
             clique: Mutex::new(clique),
+        }
+    }
+
+    /// An incumbent of size `size` without a clique: searches started from it look only for
+    /// cliques larger than `size`.
+    pub fn with_size(size: usize) -> Incumbent {
+        Incumbent {
+            state: AtomicU64::new(key(size, INITIAL)),
+            clique: Mutex::new(Vec::new()),
         }
     }
 
     /// Size of the best clique so far.
     #[inline]
     pub fn size(&self) -> usize {
-        self.size.load(Ordering::Relaxed)
+        (self.state.load(Ordering::Relaxed) >> 32) as usize
     }
 
-    /// Replaces the incumbent if `clique` is larger. Returns whether it did.
-    pub fn offer(&self, clique: &[u32]) -> bool {
-        if clique.len() <= self.size() {
+    /// Priority of the best clique so far.
+    #[inline]
+    pub fn priority(&self) -> u32 {
+        self.state.load(Ordering::Relaxed) as u32
+    }
+
+    /// The size a clique found at `priority` must exceed to be accepted: the incumbent's size,
+    /// or one less when `priority` ranks above the incumbent's (a tie then wins).
+    #[inline]
+    pub fn threshold(&self, priority: u32) -> usize {
+        let s = self.state.load(Ordering::Relaxed);
+        let size = (s >> 32) as usize;
+        if priority > s as u32 {
+            size.saturating_sub(1)
+        } else {
+            size
+        }
+    }
+
+    /// Replaces the incumbent if `clique`, found at `priority`, ranks above it. Returns
+    /// whether it did.
+    pub fn offer(&self, clique: &[u32], priority: u32) -> bool {
+        let k = key(clique.len(), priority);
+        if k <= self.state.load(Ordering::Relaxed) {
             return false;
         }
         let mut best = self.clique.lock().unwrap_or_else(|e| e.into_inner());
-        if clique.len() > best.len() {
+        // every store happens under the lock, so this load is the current state
+        if k > self.state.load(Ordering::Relaxed) {
             best.clear();
             best.extend_from_slice(clique);
-            self.size.store(clique.len(), Ordering::Relaxed);
+            self.state.store(k, Ordering::Relaxed);
             true
         } else {
             false
@@ -52,6 +92,11 @@ impl Incumbent {
     pub fn into_clique(self) -> Vec<u32> {
         self.clique.into_inner().unwrap_or_else(|e| e.into_inner())
     }
+}
+
+#[inline]
+fn key(size: usize, priority: u32) -> u64 {
+    (size as u64) << 32 | priority as u64
 }
 
 /// Which bound refinements the search applies on top of greedy colouring.
@@ -116,6 +161,13 @@ pub(crate) struct Search<'a> {
     pub node_budget: u64,
     /// Whether the node budget interrupted the search.
     pub exhausted: bool,
+    /// Priority of the cliques this search offers (see [`Incumbent`]); [`INITIAL`] by default,
+    /// which never wins a tie.
+    pub priority: u32,
+    /// The search ends as soon as it offers a clique of this size (`usize::MAX`: never).
+    pub target: usize,
+    /// Whether a clique of `target` vertices was found.
+    pub reached: bool,
 }
 
 impl<'a> Search<'a> {
@@ -155,6 +207,9 @@ impl<'a> Search<'a> {
             stopped: false,
             node_budget: u64::MAX,
             exhausted: false,
+            priority: INITIAL,
+            target: usize::MAX,
+            reached: false,
         }
     }
 
@@ -171,7 +226,10 @@ impl<'a> Search<'a> {
         self.cand[..self.w].copy_from_slice(candidates);
         self.ensure_depth(1);
         let csize = self.prefix.len();
-        let kmin = self.incumbent.size().saturating_sub(csize);
+        let kmin = self
+            .incumbent
+            .threshold(self.priority)
+            .saturating_sub(csize);
         let (listed, colours) = self.colour_classes(0, kmin);
         (
             self.order[..listed].to_vec(),
@@ -414,14 +472,14 @@ impl<'a> Search<'a> {
         if self.nodes > self.node_budget {
             self.exhausted = true;
         }
-        if self.stopped || self.exhausted {
+        if self.stopped || self.exhausted || self.reached {
             return;
         }
         self.ensure_depth(depth + 1);
         let w = self.w;
         let n = self.g.n();
         let csize = self.prefix.len() + self.current.len();
-        let best = self.incumbent.size();
+        let best = self.incumbent.threshold(self.priority);
         let kmin = best.saturating_sub(csize);
         let (listed, colours) = self.colour_classes(depth, kmin);
         if depth == 0 {
@@ -429,7 +487,7 @@ impl<'a> Search<'a> {
         }
         let base = depth * n;
         for i in (0..listed).rev() {
-            let best = self.incumbent.size();
+            let best = self.incumbent.threshold(self.priority);
             if csize + self.colour[base + i] as usize <= best {
                 break;
             }
@@ -453,7 +511,7 @@ impl<'a> Search<'a> {
             }
             self.current.pop();
             self.cand[depth * w + (v >> 6)] &= !(1u64 << (v & 63));
-            if self.stopped || self.exhausted {
+            if self.stopped || self.exhausted || self.reached {
                 return;
             }
         }
@@ -462,7 +520,9 @@ impl<'a> Search<'a> {
     fn offer(&mut self) {
         let mut clique = self.prefix.clone();
         clique.extend(self.current.iter().map(|&i| self.map[i as usize]));
-        self.incumbent.offer(&clique);
+        if self.incumbent.offer(&clique, self.priority) && clique.len() >= self.target {
+            self.reached = true;
+        }
     }
 }
 

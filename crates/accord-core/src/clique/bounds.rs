@@ -1,5 +1,6 @@
 //! Cheap upper bounds on the clique number ω.
 
+use super::Control;
 use crate::graph::Graph;
 
 /// Number of colours used by greedy sequential colouring of the vertices in `order`.
@@ -42,12 +43,26 @@ pub fn coloring_bound(g: &Graph, order: &[u32]) -> usize {
 /// # Complexity
 /// O(n + Σ deg(v) over `order`) time, O(n) memory.
 pub fn greedy_coloring(g: &Graph, order: &[u32]) -> (Vec<u32>, usize) {
+    greedy_coloring_until(g, order, &Control::unlimited())
+        .expect("an unlimited control never stops")
+}
+
+/// [`greedy_coloring`] that gives up (`None`) once `control` says stop (checked every few
+/// thousand vertices).
+pub(crate) fn greedy_coloring_until(
+    g: &Graph,
+    order: &[u32],
+    control: &Control,
+) -> Option<(Vec<u32>, usize)> {
     const NONE: u32 = 0;
     let mut color = vec![NONE; g.n()];
     // used[c] == stamp + 1  <=>  colour c + 1 is taken by a neighbour of the current vertex
     let mut used: Vec<u32> = Vec::new();
     let mut ncolors = 0usize;
     for (stamp, &v) in order.iter().enumerate() {
+        if stamp % 4096 == 4095 && control.should_stop() {
+            return None;
+        }
         let stamp = stamp as u32 + 1;
         for &w in g.neighbors(v) {
             let c = color[w as usize];
@@ -64,7 +79,7 @@ pub fn greedy_coloring(g: &Graph, order: &[u32]) -> (Vec<u32>, usize) {
         }
         color[v as usize] = c as u32 + 1;
     }
-    (color, ncolors)
+    Some((color, ncolors))
 }
 
 #[cfg(test)]

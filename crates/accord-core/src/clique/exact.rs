@@ -10,20 +10,28 @@
 //!    incumbent `lb`, re-indexed in decreasing global core number, and solved on bitsets by
 //!    [`bnb`](super::bnb) (colour bounds, k_min branching, re-colouring, and the incremental
 //!    MaxSAT reasoning of [`maxsat`](super::maxsat) on the branching colour classes).
-//! 4. Subproblems run in parallel with rayon and share the incumbent; the answer's size does
-//!    not depend on the thread count.
+//! 4. Subproblems run in parallel with rayon and share the incumbent. The answer does not
+//!    depend on the thread count or the scheduling (the same vertices, not only the same
+//!    size): it is the heuristic clique of steps 1-2 when that is maximum; otherwise the
+//!    latest root (in the degeneracy order) whose subproblem holds a maximum clique is found
+//!    by letting later roots accept ties (see `bnb::Incumbent`), and its subproblem is
+//!    searched once more, sequentially, from the bound ω − 1; the first maximum clique that
+//!    search meets is returned. This costs one extra subproblem search.
 //!
-//! On time-out the best clique is returned with an upper bound: the largest of the
-//! incumbent and the bounds of the subproblems that did not finish.
+//! The time limit (and [`Control::stop`]) is checked inside every phase that can be long:
+//! the core decomposition, the greedy clique, the colouring, between roots and inside the
+//! search. On time-out the best clique is returned with an upper bound: the largest of the
+//! incumbent and the bounds of the subproblems that did not finish (for roots never started,
+//! their core numbers).
 
-use super::bnb::{Bounds, Incumbent, Search};
-use super::bounds::greedy_coloring;
+use super::bnb::{Bounds, Incumbent, Search, INITIAL};
+use super::bounds::greedy_coloring_until;
 use super::greedy::greedy_clique;
 use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
-use crate::cores::{core_decomposition, Cores};
+use crate::cores::{core_decomposition_until, Cores};
 use crate::graph::{BitGraph, BitSet, Graph};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicUsize, Ordering};
 
 /// Settings of the `exact` solver.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -194,7 +202,9 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             ..Default::default()
         };
     }
-    let cores = core_decomposition(g);
+    let Some(cores) = core_decomposition_until(g, control) else {
+        return interrupted(first_edge(g), g.max_degree() + 1);
+    };
     let ub_cores = cores.degeneracy as usize + 1;
     let tail = cores.order[n - cores.clique_tail..].to_vec();
     if tail.len() >= ub_cores {
@@ -218,6 +228,9 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             return certified(lower, ub_cores);
         }
     }
+    if control.should_stop() {
+        return interrupted(lower, ub_cores);
+    }
     // Global prune: only vertices whose core number allows a clique above the incumbent can
     // root or join an improving subproblem. `keep` is in degeneracy order, so core numbers
     // are non-decreasing along it.
@@ -233,7 +246,9 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     // graph and, per root, the number of distinct colours among its later neighbours
     // bounds its subproblem in O(|N⁺(v)|), which discards most roots before any building.
     let peeled_last_first: Vec<u32> = keep.iter().rev().copied().collect();
-    let (colour, colours) = greedy_coloring(g, &peeled_last_first);
+    let Some((colour, colours)) = greedy_coloring_until(g, &peeled_last_first, control) else {
+        return interrupted(lower, ub_cores);
+    };
     let dense = (kept <= settings.bitset_limit).then(|| {
         let mut label = vec![u32::MAX; n];
         BitGraph::induced(g, &keep, &mut label)
@@ -253,94 +268,197 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     } else {
         lower
     };
-    if initial.len() >= ub_cores.min(colours) {
-        return certified(initial, ub_cores.min(colours));
+    let upper = ub_cores.min(colours);
+    if initial.len() >= upper {
+        return certified(initial, upper);
     }
+    if control.should_stop() {
+        return interrupted(initial, upper);
+    }
+    let roots = Roots {
+        g,
+        cores: &cores,
+        keep: &keep,
+        keep_core: &keep_core,
+        colour: &colour,
+        dense: dense.as_ref(),
+        settings,
+        control,
+    };
     let incumbent = Incumbent::new(initial);
-    let nodes = AtomicU64::new(0);
-    let open_bound = AtomicUsize::new(0);
-    // Latest roots first: their subproblems are the smallest.
-    (0..kept)
+    let tally = Tally::default();
+    // Roots are handed out one at a time from a shared counter, latest first (their
+    // subproblems are the smallest): every worker follows the sequential order, and each
+    // keeps one scratch for the whole solve.
+    let next = AtomicI64::new(kept as i64);
+    let workers = rayon::current_num_threads();
+    (0..workers)
         .into_par_iter()
-        .rev()
         .with_max_len(1)
-        .for_each_init(
-            || Scratch::new(if dense.is_some() { 0 } else { n }),
-            |scratch, i| {
-                let v = keep[i];
-                if control.was_stopped() {
-                    // Not started: bounded by 1 + the distinct colours of its later neighbours
-                    // (O(deg v), so the bound stays cheap after a time-out).
-                    let pos = &cores.position;
-                    let later = g
-                        .neighbors(v)
-                        .iter()
-                        .filter(|&&w| pos[w as usize] > pos[v as usize])
-                        .map(|&w| colour[w as usize]);
-                    let bound = 1 + scratch.distinct(later, usize::MAX);
-                    open_bound.fetch_max(bound, Ordering::Relaxed);
-                    return;
-                }
-                let built = match &dense {
-                    Some(bg) => {
-                        build_from_bitset(bg, &keep, &keep_core, &colour, i, &incumbent, scratch)
-                    }
-                    None => build_from_csr(g, &cores, &colour, v, &incumbent, scratch),
-                };
-                if let Some((sub, map)) = built {
-                    let all = BitSet::full(sub.n(), sub.n());
-                    let mut search =
-                        Search::new(&sub, &map, &[v], settings.bounds(), control, &incumbent);
-                    // Most subproblems finish in a handful of nodes in the cheap degree order;
-                    // one that exceeds the budget is hard and is searched again from scratch
-                    // in smallest-last order (what it found meanwhile stays in the incumbent).
-                    search.node_budget = if sub.n() >= SMALLEST_LAST_FROM {
-                        SMALLEST_LAST_AFTER
-                    } else {
-                        SMALLEST_LAST_AFTER_SMALL
-                    };
-                    search.run(all.words());
-                    let mut explored = search.nodes;
-                    let mut stopped = search.stopped;
-                    let mut root_bound = search.root_bound;
-                    if search.exhausted && !stopped {
-                        let (sub, map) = smallest_last(&sub, &map);
-                        let (more, interrupted, bound) =
-                            search_hard(&sub, &map, v, settings, control, &incumbent);
-                        explored += more;
-                        stopped = interrupted;
-                        root_bound = bound.or(root_bound);
-                    }
-                    nodes.fetch_add(explored, Ordering::Relaxed);
-                    if stopped {
-                        // If the root colouring did not finish either, fall back to the size bound.
-                        let b = root_bound.unwrap_or(1 + sub.n());
-                        open_bound.fetch_max(b, Ordering::Relaxed);
-                    }
-                }
-            },
-        );
-    let timed_out = control.was_stopped();
-    let best = incumbent.into_clique();
+        .for_each(|_| roots.work(&next, &incumbent, &tally));
+    let unfinished = tally.interrupted.load(Ordering::Relaxed);
+    let unstarted = next.load(Ordering::Relaxed).max(0) as usize;
+    if unstarted > 0 {
+        // Roots never started: a clique whose earliest vertex is v has at most core(v) + 1
+        // vertices, and core numbers are non-decreasing along `keep`.
+        tally
+            .open_bound
+            .fetch_max(keep_core[unstarted - 1] as usize + 1, Ordering::Relaxed);
+    }
+    let timed_out = unfinished || unstarted > 0;
+    let mut nodes = tally.nodes.load(Ordering::Relaxed);
+    let source = incumbent.priority();
+    let size = incumbent.size();
+    let mut best = incumbent.into_clique();
+    if !timed_out && source != INITIAL {
+        // The canonical clique: the first maximum clique that a sequential search of the
+        // subproblem that found one (the latest such root, see `Incumbent`) meets when
+        // started from the bound ω - 1. Which clique phase 1 kept there depends on how the
+        // incumbent grew meanwhile, hence on the scheduling; this one does not.
+        let local = Incumbent::with_size(size - 1);
+        let mut scratch = roots.scratch();
+        let (more, _, _) = roots.root(source as usize, &local, &mut scratch, false, size);
+        nodes += more;
+        let canonical = local.into_clique();
+        if canonical.len() == size {
+            best = canonical;
+        }
+    }
     let upper_bound = if timed_out {
         // every bound here is valid; the global colouring and k-core bounds cap the per-root ones
-        best.len().max(
-            open_bound
-                .load(Ordering::Relaxed)
-                .min(colours)
-                .min(ub_cores),
-        )
+        best.len()
+            .max(tally.open_bound.load(Ordering::Relaxed).min(upper))
     } else {
         best.len()
     };
     RawClique {
-        optimal: !timed_out || upper_bound == best.len(),
+        optimal: upper_bound == best.len(),
         upper_bound,
         vertices: best,
-        stats: SolveStats {
-            nodes: nodes.load(Ordering::Relaxed),
-            timed_out,
-        },
+        stats: SolveStats { nodes, timed_out },
+    }
+}
+
+/// Counters shared by the workers of a solve.
+#[derive(Default)]
+struct Tally {
+    nodes: AtomicU64,
+    /// Largest bound of a root whose search the time limit interrupted.
+    open_bound: AtomicUsize,
+    /// Whether some root's search was interrupted.
+    interrupted: AtomicBool,
+}
+
+/// What the roots of a solve share: the pruned graph in degeneracy order and the settings.
+struct Roots<'a> {
+    g: &'a Graph,
+    cores: &'a Cores,
+    keep: &'a [u32],
+    keep_core: &'a [u32],
+    colour: &'a [u32],
+    dense: Option<&'a BitGraph>,
+    settings: &'a ExactSettings,
+    control: &'a Control,
+}
+
+impl Roots<'_> {
+    fn scratch(&self) -> Scratch {
+        Scratch::new(if self.dense.is_some() { 0 } else { self.g.n() })
+    }
+
+    /// One worker: takes roots from `next` (counting down) until none is left, none can
+    /// beat the incumbent, or the solve is stopped.
+    fn work(&self, next: &AtomicI64, incumbent: &Incumbent, tally: &Tally) {
+        let mut scratch = self.scratch();
+        for taken in 0u64.. {
+            // the flag on every root, the clock every few (a pruned root costs about a µs)
+            if self.control.was_stopped() || (taken % 16 == 15 && self.control.should_stop()) {
+                return;
+            }
+            let k = next.fetch_sub(1, Ordering::Relaxed);
+            if k <= 0 {
+                return;
+            }
+            let i = (k - 1) as usize;
+            if (self.keep_core[i] as usize) < incumbent.threshold(i as u32) {
+                // Core numbers only decrease and thresholds only increase towards the
+                // earlier roots (and over time), so none of them can beat the incumbent.
+                next.store(0, Ordering::Relaxed);
+                return;
+            }
+            let (nodes, stopped, bound) = self.root(i, incumbent, &mut scratch, true, usize::MAX);
+            tally.nodes.fetch_add(nodes, Ordering::Relaxed);
+            if stopped {
+                tally.interrupted.store(true, Ordering::Relaxed);
+                tally.open_bound.fetch_max(bound, Ordering::Relaxed);
+            }
+        }
+    }
+
+    /// Builds and searches the subproblem of root `keep[i]` against `incumbent` (offering
+    /// at priority `i`); `split`: a hard subproblem's branches may run in parallel;
+    /// `target`: stop at the first clique of this size. Returns (nodes, interrupted, the
+    /// subproblem's bound when interrupted).
+    fn root(
+        &self,
+        i: usize,
+        incumbent: &Incumbent,
+        scratch: &mut Scratch,
+        split: bool,
+        target: usize,
+    ) -> (u64, bool, usize) {
+        let v = self.keep[i];
+        let lb = incumbent.threshold(i as u32);
+        let built = match self.dense {
+            Some(bg) => {
+                build_from_bitset(bg, self.keep, self.keep_core, self.colour, i, lb, scratch)
+            }
+            None => build_from_csr(self.g, self.cores, self.colour, v, lb, scratch),
+        };
+        let Some((sub, map)) = built else {
+            return (0, false, 0);
+        };
+        let all = BitSet::full(sub.n(), sub.n());
+        let bounds = self.settings.bounds();
+        let mut search = Search::new(&sub, &map, &[v], bounds, self.control, incumbent);
+        search.priority = i as u32;
+        search.target = target;
+        // Most subproblems finish in a handful of nodes in the cheap degree order; one that
+        // exceeds the budget is hard and is searched again from scratch in smallest-last
+        // order (what it found meanwhile stays in the incumbent).
+        search.node_budget = if sub.n() >= SMALLEST_LAST_FROM {
+            SMALLEST_LAST_AFTER
+        } else {
+            SMALLEST_LAST_AFTER_SMALL
+        };
+        search.run(all.words());
+        let mut explored = search.nodes;
+        let mut stopped = search.stopped;
+        let mut root_bound = search.root_bound;
+        if search.exhausted && !stopped && !search.reached {
+            let (sub, map) = smallest_last(&sub, &map);
+            let hard = Hard {
+                sub: &sub,
+                map: &map,
+                v,
+                priority: i as u32,
+                bounds,
+                control: self.control,
+                incumbent,
+                target,
+            };
+            let (more, interrupted, bound) = hard.search(split);
+            explored += more;
+            stopped = interrupted;
+            root_bound = bound.or(root_bound);
+        }
+        // If the root colouring did not finish either, fall back to the size bound.
+        let bound = if stopped {
+            root_bound.unwrap_or(1 + sub.n())
+        } else {
+            0
+        };
+        (explored, stopped, bound)
     }
 }
 
@@ -352,6 +470,27 @@ fn certified(vertices: Vec<u32>, upper_bound: usize) -> RawClique {
         upper_bound,
         stats: SolveStats::default(),
     }
+}
+
+/// The best clique known when the solve was stopped before its search, with a valid bound.
+fn interrupted(vertices: Vec<u32>, upper_bound: usize) -> RawClique {
+    let upper_bound = upper_bound.max(vertices.len());
+    RawClique {
+        optimal: upper_bound == vertices.len(),
+        upper_bound,
+        vertices,
+        stats: SolveStats {
+            nodes: 0,
+            timed_out: true,
+        },
+    }
+}
+
+/// The first edge of `g` as a clique (one vertex if there is none); `g` is not empty.
+fn first_edge(g: &Graph) -> Vec<u32> {
+    (0..g.n() as u32)
+        .find_map(|v| g.neighbors(v).first().map(|&w| vec![v, w]))
+        .unwrap_or_else(|| vec![0])
 }
 
 /// CLIPPER+ Alg. 1 on the bitset form of the pruned graph (indices in degeneracy order, so
@@ -474,70 +613,86 @@ fn peel_and_compact(
     Some((small, map))
 }
 
-/// Searches a hard subproblem rooted at `v`. With one worker thread this is one search;
-/// with more, the root is coloured once and each of its branches (vertex `t` of the colour
-/// order, with the candidates the sequential search would give it: those before `t`,
-/// intersected with N(t)) becomes a rayon task sharing the incumbent, so one dominant
-/// subproblem no longer serialises the solve. Returns (nodes, interrupted, root bound).
-fn search_hard(
-    sub: &BitGraph,
-    map: &[u32],
+/// A hard subproblem rooted at `v`, relabelled in smallest-last order.
+struct Hard<'a> {
+    sub: &'a BitGraph,
+    map: &'a [u32],
     v: u32,
-    settings: &ExactSettings,
-    control: &Control,
-    incumbent: &Incumbent,
-) -> (u64, bool, Option<usize>) {
-    let n = sub.n();
-    let all = BitSet::full(n, n);
-    let mut root = Search::new(sub, map, &[v], settings.bounds(), control, incumbent);
-    if rayon::current_num_threads() == 1 {
-        root.run(all.words());
-        return (root.nodes, root.stopped, root.root_bound);
+    priority: u32,
+    bounds: Bounds,
+    control: &'a Control,
+    incumbent: &'a Incumbent,
+    target: usize,
+}
+
+impl Hard<'_> {
+    fn new_search(&self, prefix: &[u32]) -> Search<'_> {
+        let mut s = Search::new(
+            self.sub,
+            self.map,
+            prefix,
+            self.bounds,
+            self.control,
+            self.incumbent,
+        );
+        s.priority = self.priority;
+        s.target = self.target;
+        s
     }
-    let (order, colours, bound) = root.root_colouring(all.words());
-    let explored = AtomicU64::new(1);
-    let interrupted = std::sync::atomic::AtomicBool::new(false);
-    (0..order.len())
-        .into_par_iter()
-        .rev()
-        .with_max_len(1)
-        .for_each(|t| {
-            if control.should_stop() {
-                interrupted.store(true, Ordering::Relaxed);
-                return;
-            }
-            if (colours[t] as usize) < incumbent.size() {
-                return; // the colour bound of this branch, as in the sequential loop
-            }
-            let vt = order[t] as usize;
-            let mut cand = all.clone();
-            for &u in &order[t..] {
-                cand.remove(u as usize);
-            }
-            cand.intersect_with(sub.row(vt));
-            if cand.is_empty() {
-                incumbent.offer(&[v, map[vt]]);
-                return;
-            }
-            let mut search = Search::new(
-                sub,
-                map,
-                &[v, map[vt]],
-                settings.bounds(),
-                control,
-                incumbent,
-            );
-            search.run(cand.words());
-            explored.fetch_add(search.nodes, Ordering::Relaxed);
-            if search.stopped {
-                interrupted.store(true, Ordering::Relaxed);
-            }
-        });
-    (
-        explored.load(Ordering::Relaxed),
-        interrupted.load(Ordering::Relaxed),
-        Some(bound),
-    )
+
+    /// Searches the subproblem. With one worker thread (or `split` false) this is one
+    /// search; with more, the root is coloured once and each of its branches (vertex `t` of
+    /// the colour order, with the candidates the sequential search would give it: those
+    /// before `t`, intersected with N(t)) becomes a rayon task sharing the incumbent, so one
+    /// dominant subproblem no longer serialises the solve. Returns (nodes, interrupted, root
+    /// bound).
+    fn search(&self, split: bool) -> (u64, bool, Option<usize>) {
+        let n = self.sub.n();
+        let all = BitSet::full(n, n);
+        let mut root = self.new_search(&[self.v]);
+        if !split || rayon::current_num_threads() == 1 {
+            root.run(all.words());
+            return (root.nodes, root.stopped, root.root_bound);
+        }
+        let (order, colours, bound) = root.root_colouring(all.words());
+        let explored = AtomicU64::new(1);
+        let interrupted = AtomicBool::new(false);
+        (0..order.len())
+            .into_par_iter()
+            .rev()
+            .with_max_len(1)
+            .for_each(|t| {
+                if self.control.should_stop() {
+                    interrupted.store(true, Ordering::Relaxed);
+                    return;
+                }
+                if (colours[t] as usize) < self.incumbent.threshold(self.priority) {
+                    return; // the colour bound of this branch, as in the sequential loop
+                }
+                let vt = order[t] as usize;
+                let mut cand = all.clone();
+                for &u in &order[t..] {
+                    cand.remove(u as usize);
+                }
+                cand.intersect_with(self.sub.row(vt));
+                let prefix = [self.v, self.map[vt]];
+                if cand.is_empty() {
+                    self.incumbent.offer(&prefix, self.priority);
+                    return;
+                }
+                let mut search = self.new_search(&prefix);
+                search.run(cand.words());
+                explored.fetch_add(search.nodes, Ordering::Relaxed);
+                if search.stopped {
+                    interrupted.store(true, Ordering::Relaxed);
+                }
+            });
+        (
+            explored.load(Ordering::Relaxed),
+            interrupted.load(Ordering::Relaxed),
+            Some(bound),
+        )
+    }
 }
 
 /// Relabels a subproblem in smallest-last (degeneracy) order, the vertex peeled last first
@@ -618,10 +773,9 @@ fn build_from_bitset(
     keep_core: &[u32],
     colour: &[u32],
     i: usize,
-    incumbent: &Incumbent,
+    lb: usize,
     s: &mut Scratch,
 ) -> Option<(BitGraph, Vec<u32>)> {
-    let lb = incumbent.size();
     if (keep_core[i] as usize) < lb {
         return None;
     }
@@ -759,10 +913,9 @@ fn build_from_csr(
     cores: &Cores,
     colour: &[u32],
     v: u32,
-    incumbent: &Incumbent,
+    lb: usize,
     s: &mut Scratch,
 ) -> Option<(BitGraph, Vec<u32>)> {
-    let lb = incumbent.size();
     let core = &cores.core;
     let pos = &cores.position;
     if (core[v as usize] as usize) < lb {
