@@ -12,15 +12,12 @@ use crate::graph::BitGraph;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
-/// The priority of the clique an [`Incumbent`] starts from (the heuristic's): above every
-/// root, so that no root searches for a tie with it.
+/// The priority of the clique an [`Incumbent`] starts from (the heuristic's).
 pub(crate) const INITIAL: u32 = u32::MAX;
 
-/// The best clique found so far, shared by every worker of a solve, under a total order:
-/// larger first, then higher *priority* (the index of the subproblem that found it, or
-/// [`INITIAL`]). A worker whose priority is above the incumbent's also accepts a clique of
-/// the incumbent's size ([`Incumbent::threshold`]), so the final clique comes from the
-/// highest-priority subproblem holding a maximum clique, whatever the scheduling.
+/// The best clique found so far, shared by every worker of a solve, with the *priority* of
+/// the subproblem that found it (its root's index, or [`INITIAL`]). Only a larger clique
+/// replaces it, so the priority names the first subproblem to reach the final size.
 #[derive(Debug)]
 pub(crate) struct Incumbent {
     /// `size << 32 | priority`: one word, so size and priority are read consistently.
@@ -57,32 +54,19 @@ impl Incumbent {
         self.state.load(Ordering::Relaxed) as u32
     }
 
-    /// The size a clique found at `priority` must exceed to be accepted: the incumbent's size,
-    /// or one less when `priority` ranks above the incumbent's (a tie then wins).
-    #[inline]
-    pub fn threshold(&self, priority: u32) -> usize {
-        let s = self.state.load(Ordering::Relaxed);
-        let size = (s >> 32) as usize;
-        if priority > s as u32 {
-            size.saturating_sub(1)
-        } else {
-            size
-        }
-    }
-
-    /// Replaces the incumbent if `clique`, found at `priority`, ranks above it. Returns
-    /// whether it did.
+    /// Replaces the incumbent if `clique`, found at `priority`, is larger. Returns whether
+    /// it did.
     pub fn offer(&self, clique: &[u32], priority: u32) -> bool {
-        let k = key(clique.len(), priority);
-        if k <= self.state.load(Ordering::Relaxed) {
+        if clique.len() <= self.size() {
             return false;
         }
         let mut best = self.clique.lock().unwrap_or_else(|e| e.into_inner());
-        // every store happens under the lock, so this load is the current state
-        if k > self.state.load(Ordering::Relaxed) {
+        // every store happens under the lock, so this is the current size
+        if clique.len() > self.size() {
             best.clear();
             best.extend_from_slice(clique);
-            self.state.store(k, Ordering::Relaxed);
+            self.state
+                .store(key(clique.len(), priority), Ordering::Relaxed);
             true
         } else {
             false
@@ -161,8 +145,7 @@ pub(crate) struct Search<'a> {
     pub node_budget: u64,
     /// Whether the node budget interrupted the search.
     pub exhausted: bool,
-    /// Priority of the cliques this search offers (see [`Incumbent`]); [`INITIAL`] by default,
-    /// which never wins a tie.
+    /// Priority of the cliques this search offers (see [`Incumbent`]); [`INITIAL`] by default.
     pub priority: u32,
     /// The search ends as soon as it offers a clique of this size (`usize::MAX`: never).
     pub target: usize,
@@ -226,10 +209,7 @@ impl<'a> Search<'a> {
         self.cand[..self.w].copy_from_slice(candidates);
         self.ensure_depth(1);
         let csize = self.prefix.len();
-        let kmin = self
-            .incumbent
-            .threshold(self.priority)
-            .saturating_sub(csize);
+        let kmin = self.incumbent.size().saturating_sub(csize);
         let (listed, colours) = self.colour_classes(0, kmin);
         (
             self.order[..listed].to_vec(),
@@ -479,7 +459,7 @@ impl<'a> Search<'a> {
         let w = self.w;
         let n = self.g.n();
         let csize = self.prefix.len() + self.current.len();
-        let best = self.incumbent.threshold(self.priority);
+        let best = self.incumbent.size();
         let kmin = best.saturating_sub(csize);
         let (listed, colours) = self.colour_classes(depth, kmin);
         if depth == 0 {
@@ -487,7 +467,7 @@ impl<'a> Search<'a> {
         }
         let base = depth * n;
         for i in (0..listed).rev() {
-            let best = self.incumbent.threshold(self.priority);
+            let best = self.incumbent.size();
             if csize + self.colour[base + i] as usize <= best {
                 break;
             }

@@ -12,11 +12,11 @@
 //!    MaxSAT reasoning of [`maxsat`](super::maxsat) on the branching colour classes).
 //! 4. Subproblems run in parallel with rayon and share the incumbent. The answer does not
 //!    depend on the thread count or the scheduling (the same vertices, not only the same
-//!    size): it is the heuristic clique of steps 1-2 when that is maximum; otherwise the
-//!    latest root (in the degeneracy order) whose subproblem holds a maximum clique is found
-//!    by letting later roots accept ties (see `bnb::Incumbent`), and its subproblem is
-//!    searched once more, sequentially, from the bound ω − 1; the first maximum clique that
-//!    search meets is returned. This costs one extra subproblem search.
+//!    size): it is the heuristic clique of steps 1-2 when that is maximum; otherwise, of
+//!    the roots whose subproblem holds a maximum clique, the latest in the degeneracy order
+//!    is searched once more, sequentially, from the bound ω − 1, and the first maximum
+//!    clique that search meets is returned. Finding that root costs nothing with one
+//!    worker and at most k − 1 extra subproblem searches with k (see `solve`).
 //!
 //! The time limit (and [`Control::stop`]) is checked inside every phase that can be long:
 //! the core decomposition, the greedy clique, the colouring, between roots and inside the
@@ -31,7 +31,8 @@ use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSet
 use crate::cores::{core_decomposition_until, Cores};
 use crate::graph::{BitGraph, BitSet, Graph};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Settings of the `exact` solver.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -156,6 +157,8 @@ struct Scratch {
     /// `seen[c] == epoch`: colour c already counted for the current root.
     seen: Vec<u64>,
     epoch: u64,
+    /// Roots this scratch has served (the clock is read every few).
+    taken: u64,
 }
 
 impl Scratch {
@@ -190,6 +193,7 @@ impl Scratch {
             local: Vec::new(),
             seen: Vec::new(),
             epoch: 0,
+            taken: 0,
         }
     }
 }
@@ -286,42 +290,68 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         control,
     };
     let incumbent = Incumbent::new(initial);
-    let tally = Tally::default();
-    // Roots are handed out one at a time from a shared counter, latest first (their
-    // subproblems are the smallest): every worker follows the sequential order, and each
-    // keeps one scratch for the whole solve.
-    let next = AtomicI64::new(kept as i64);
-    let workers = rayon::current_num_threads();
-    (0..workers)
+    let tally = Tally {
+        finished_at: (0..kept).map(|_| AtomicU32::new(0)).collect(),
+        nodes: AtomicU64::new(0),
+        open_bound: AtomicUsize::new(0),
+        interrupted: AtomicBool::new(false),
+    };
+    let pool = ScratchPool::new(&roots);
+    // Latest roots first: their subproblems are the smallest. With k workers rayon splits
+    // the range, so the others start further down the order.
+    (0..kept)
         .into_par_iter()
+        .rev()
         .with_max_len(1)
-        .for_each(|_| roots.work(&next, &incumbent, &tally));
-    let unfinished = tally.interrupted.load(Ordering::Relaxed);
-    let unstarted = next.load(Ordering::Relaxed).max(0) as usize;
-    if unstarted > 0 {
+        .for_each(|i| pool.with(|scratch| roots.work(i, &incumbent, &tally, scratch)));
+    let finished = |i: usize| tally.finished_at[i].load(Ordering::Relaxed) as usize;
+    let mut timed_out = tally.interrupted.load(Ordering::Relaxed);
+    if control.was_stopped() {
         // Roots never started: a clique whose earliest vertex is v has at most core(v) + 1
-        // vertices, and core numbers are non-decreasing along `keep`.
-        tally
-            .open_bound
-            .fetch_max(keep_core[unstarted - 1] as usize + 1, Ordering::Relaxed);
+        // vertices.
+        let open = (0..kept)
+            .filter(|&i| finished(i) == 0)
+            .map(|i| keep_core[i] as usize + 1)
+            .max();
+        if let Some(b) = open {
+            timed_out = true;
+            tally.open_bound.fetch_max(b, Ordering::Relaxed);
+        }
     }
-    let timed_out = unfinished || unstarted > 0;
     let mut nodes = tally.nodes.load(Ordering::Relaxed);
     let source = incumbent.priority();
     let size = incumbent.size();
     let mut best = incumbent.into_clique();
     if !timed_out && source != INITIAL {
-        // The canonical clique: the first maximum clique that a sequential search of the
-        // subproblem that found one (the latest such root, see `Incumbent`) meets when
-        // started from the bound ω - 1. Which clique phase 1 kept there depends on how the
-        // incumbent grew meanwhile, hence on the scheduling; this one does not.
-        let local = Incumbent::with_size(size - 1);
-        let mut scratch = roots.scratch();
-        let (more, _, _) = roots.root(source as usize, &local, &mut scratch, false, size);
-        nodes += more;
-        let canonical = local.into_clique();
-        if canonical.len() == size {
-            best = canonical;
+        // The canonical clique. A root's search proves that its subproblem holds no clique
+        // larger than the incumbent's size when it ended, so the latest root whose
+        // subproblem holds a maximum clique is `source` or one of the later roots that
+        // ended once the incumbent had reached ω (with one worker there are none). Those
+        // are searched again from the bound ω - 1, latest first and `source` (which has
+        // one) last, each sequentially and stopping at its first maximum clique; the first
+        // root that has one wins. Which clique phase 1 kept depends on the scheduling; this
+        // one does not.
+        let mut again: Vec<usize> = (source as usize + 1..kept)
+            .rev()
+            .filter(|&i| finished(i) >= size)
+            .collect();
+        again.push(source as usize);
+        // One root after the other: parallel re-searches spend CPU on roots that a later
+        // root's success makes moot.
+        let mut scratch = Scratch::new(pool.n);
+        for i in again {
+            let local = Incumbent::with_size(size - 1);
+            let (explored, stopped, _) = roots.root(i, &local, &mut scratch, false, size);
+            nodes += explored;
+            let clique = local.into_clique();
+            if clique.len() == size {
+                best = clique;
+                break;
+            }
+            if stopped {
+                // the phase-1 clique is maximum too, only not the canonical one
+                break;
+            }
         }
     }
     let upper_bound = if timed_out {
@@ -339,9 +369,40 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     }
 }
 
+/// One scratch per worker thread, made on first use: a worker waiting inside a nested
+/// parallel search may start another root, which then gets a scratch of its own.
+struct ScratchPool {
+    slots: Vec<Mutex<Option<Scratch>>>,
+    n: usize,
+}
+
+impl ScratchPool {
+    fn new(roots: &Roots) -> ScratchPool {
+        ScratchPool {
+            slots: (0..rayon::current_num_threads())
+                .map(|_| Mutex::new(None))
+                .collect(),
+            n: if roots.dense.is_some() {
+                0
+            } else {
+                roots.g.n()
+            },
+        }
+    }
+
+    fn with<R>(&self, f: impl FnOnce(&mut Scratch) -> R) -> R {
+        let slot = rayon::current_thread_index().and_then(|t| self.slots.get(t));
+        match slot.and_then(|m| m.try_lock().ok()) {
+            Some(mut guard) => f(guard.get_or_insert_with(|| Scratch::new(self.n))),
+            None => f(&mut Scratch::new(self.n)),
+        }
+    }
+}
+
 /// Counters shared by the workers of a solve.
-#[derive(Default)]
 struct Tally {
+    /// Per root: the incumbent's size when its search ended (0: not searched).
+    finished_at: Vec<AtomicU32>,
     nodes: AtomicU64,
     /// Largest bound of a root whose search the time limit interrupted.
     open_bound: AtomicUsize,
@@ -362,36 +423,20 @@ struct Roots<'a> {
 }
 
 impl Roots<'_> {
-    fn scratch(&self) -> Scratch {
-        Scratch::new(if self.dense.is_some() { 0 } else { self.g.n() })
-    }
-
-    /// One worker: takes roots from `next` (counting down) until none is left, none can
-    /// beat the incumbent, or the solve is stopped.
-    fn work(&self, next: &AtomicI64, incumbent: &Incumbent, tally: &Tally) {
-        let mut scratch = self.scratch();
-        for taken in 0u64.. {
-            // the flag on every root, the clock every few (a pruned root costs about a µs)
-            if self.control.was_stopped() || (taken % 16 == 15 && self.control.should_stop()) {
-                return;
-            }
-            let k = next.fetch_sub(1, Ordering::Relaxed);
-            if k <= 0 {
-                return;
-            }
-            let i = (k - 1) as usize;
-            if (self.keep_core[i] as usize) < incumbent.threshold(i as u32) {
-                // Core numbers only decrease and thresholds only increase towards the
-                // earlier roots (and over time), so none of them can beat the incumbent.
-                next.store(0, Ordering::Relaxed);
-                return;
-            }
-            let (nodes, stopped, bound) = self.root(i, incumbent, &mut scratch, true, usize::MAX);
-            tally.nodes.fetch_add(nodes, Ordering::Relaxed);
-            if stopped {
-                tally.interrupted.store(true, Ordering::Relaxed);
-                tally.open_bound.fetch_max(bound, Ordering::Relaxed);
-            }
+    /// Processes root `i` in phase 1 (unless the solve was stopped).
+    fn work(&self, i: usize, incumbent: &Incumbent, tally: &Tally, scratch: &mut Scratch) {
+        // the flag on every root, the clock every few (a pruned root costs about a µs)
+        scratch.taken += 1;
+        if self.control.was_stopped() || (scratch.taken % 16 == 0 && self.control.should_stop()) {
+            return;
+        }
+        let (nodes, stopped, bound) = self.root(i, incumbent, scratch, true, usize::MAX);
+        // what this root's search may have cut: cliques up to this size (see `solve`)
+        tally.finished_at[i].store(incumbent.size().max(1) as u32, Ordering::Relaxed);
+        tally.nodes.fetch_add(nodes, Ordering::Relaxed);
+        if stopped {
+            tally.interrupted.store(true, Ordering::Relaxed);
+            tally.open_bound.fetch_max(bound, Ordering::Relaxed);
         }
     }
 
@@ -408,7 +453,7 @@ impl Roots<'_> {
         target: usize,
     ) -> (u64, bool, usize) {
         let v = self.keep[i];
-        let lb = incumbent.threshold(i as u32);
+        let lb = incumbent.size();
         let built = match self.dense {
             Some(bg) => {
                 build_from_bitset(bg, self.keep, self.keep_core, self.colour, i, lb, scratch)
@@ -666,7 +711,7 @@ impl Hard<'_> {
                     interrupted.store(true, Ordering::Relaxed);
                     return;
                 }
-                if (colours[t] as usize) < self.incumbent.threshold(self.priority) {
+                if (colours[t] as usize) < self.incumbent.size() {
                     return; // the colour bound of this branch, as in the sequential loop
                 }
                 let vt = order[t] as usize;
