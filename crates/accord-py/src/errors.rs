@@ -41,7 +41,10 @@ pub fn clique_error(py: Python<'_>, e: CliqueError) -> PyErr {
         | CliqueError::UnknownSetting { .. }
         | CliqueError::InvalidSetting { .. } => "SolverSettingError",
         CliqueError::TooLarge { .. } => "ProblemTooLargeError",
-        CliqueError::ThreadPool { .. } | CliqueError::NotAClique { .. } => "InternalError",
+        CliqueError::ThreadPool { .. }
+        | CliqueError::NotAClique { .. }
+        | CliqueError::DuplicateVertex { .. }
+        | CliqueError::InconsistentBound { .. } => "InternalError",
     };
     raise(py, class, e.to_string())
 }

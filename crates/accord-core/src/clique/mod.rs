@@ -88,6 +88,29 @@ pub enum CliqueError {
         /// Second non-adjacent vertex.
         v: u32,
     },
+    /// A solver listed a vertex twice in its clique. A bug in accord, reported instead of
+    /// silently merging the copies.
+    #[error("internal error: solver {solver} listed vertex {vertex} twice in its clique")]
+    DuplicateVertex {
+        /// Solver name.
+        solver: &'static str,
+        /// The repeated vertex.
+        vertex: u32,
+    },
+    /// A solver's upper bound contradicts its own answer: below the size of the clique it
+    /// found, or above it while claiming a proof of optimality. A bug in accord, never a
+    /// certificate.
+    #[error("internal error: solver {solver} reported upper bound {upper_bound} for a clique of {size} vertices{claim}", claim = if *optimal { " it claims optimal" } else { "" })]
+    InconsistentBound {
+        /// Solver name.
+        solver: &'static str,
+        /// The bound it reported.
+        upper_bound: usize,
+        /// The size of its clique.
+        size: usize,
+        /// Whether it claimed optimality.
+        optimal: bool,
+    },
 }
 
 /// The available solvers.
@@ -412,8 +435,9 @@ pub(crate) struct RawClique {
 ///
 /// # Errors
 /// [`CliqueError::InvalidSetting`] for a setting out of range, [`CliqueError::ThreadPool`]
-/// if `threads` workers cannot be started, [`CliqueError::NotAClique`] if a solver bug is caught
-/// by the final verification.
+/// if `threads` workers cannot be started; [`CliqueError::NotAClique`],
+/// [`CliqueError::DuplicateVertex`] or [`CliqueError::InconsistentBound`] if the final
+/// verification catches a solver bug.
 ///
 /// # Example
 /// ```
@@ -474,7 +498,12 @@ fn finish(
 ) -> Result<Clique, CliqueError> {
     let mut vertices = raw.vertices;
     vertices.sort_unstable();
-    vertices.dedup();
+    if let Some(w) = vertices.windows(2).find(|w| w[0] == w[1]) {
+        return Err(CliqueError::DuplicateVertex {
+            solver: solver.name(),
+            vertex: w[0],
+        });
+    }
     if let Some((u, v)) = find_non_edge(g, &vertices) {
         return Err(CliqueError::NotAClique {
             solver: solver.name(),
@@ -482,9 +511,20 @@ fn finish(
             v,
         });
     }
-    let upper_bound = raw.upper_bound.max(vertices.len());
+    // A bound is a proof only if it is consistent with the answer: never raised to the
+    // clique's size, and a claim of optimality needs the bound to meet the size.
+    let size = vertices.len();
+    if raw.upper_bound < size || (raw.optimal && raw.upper_bound != size) {
+        return Err(CliqueError::InconsistentBound {
+            solver: solver.name(),
+            upper_bound: raw.upper_bound,
+            size,
+            optimal: raw.optimal,
+        });
+    }
+    let upper_bound = raw.upper_bound;
     Ok(Clique {
-        optimal: raw.optimal || upper_bound == vertices.len(),
+        optimal: upper_bound == size,
         upper_bound,
         vertices,
         solver,
@@ -569,6 +609,79 @@ mod tests {
         let mut c = vec![3];
         extend_to_maximal(&g, &mut c, &|_| 0.0);
         assert_eq!(c, vec![3, 2]);
+    }
+
+    fn raw(vertices: Vec<u32>, upper_bound: usize, optimal: bool) -> RawClique {
+        RawClique {
+            vertices,
+            optimal,
+            upper_bound,
+            stats: SolveStats::default(),
+        }
+    }
+
+    #[test]
+    fn an_inconsistent_bound_is_an_internal_error_not_a_proof() {
+        let g = Graph::from_edges(4, [(0, 1), (1, 2), (0, 2), (2, 3)]).unwrap();
+        let t = Instant::now();
+        // a bound below the clique found (what a wrong bound source would produce)
+        let e = finish(&g, Solver::Exact, raw(vec![0, 1, 2], 2, false), t).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                CliqueError::InconsistentBound {
+                    upper_bound: 2,
+                    size: 3,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("internal error"));
+        // optimality claimed with a bound above the size
+        let e = finish(&g, Solver::Exact, raw(vec![2, 3], 3, true), t).unwrap_err();
+        assert!(
+            matches!(e, CliqueError::InconsistentBound { optimal: true, .. }),
+            "{e}"
+        );
+        // a duplicated vertex is not hidden
+        let e = finish(&g, Solver::Exact, raw(vec![0, 1, 1], 3, false), t).unwrap_err();
+        assert!(
+            matches!(e, CliqueError::DuplicateVertex { vertex: 1, .. }),
+            "{e}"
+        );
+        // consistent answers pass, and optimality follows the bound
+        let ok = finish(&g, Solver::Exact, raw(vec![2, 0, 1], 3, true), t).unwrap();
+        assert!(ok.optimal && ok.vertices == vec![0, 1, 2]);
+        let ok = finish(&g, Solver::Greedy, raw(vec![2, 3], 3, false), t).unwrap();
+        assert!(!ok.optimal && ok.upper_bound == 3);
+    }
+
+    #[test]
+    fn every_solver_reports_a_consistent_bound() {
+        // finish() rejects inconsistent bounds, so every solver on every small graph must
+        // pass it (a solver that under-reports its bound now fails loudly here)
+        let mut state = 5u64;
+        for trial in 0..40 {
+            let n = 1 + trial % 12;
+            let mut edges = vec![];
+            for u in 0..n as u32 {
+                for v in u + 1..n as u32 {
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    if (state >> 33) % 10 < 6 {
+                        edges.push((u, v));
+                    }
+                }
+            }
+            let g = Graph::from_edges(n, edges).unwrap();
+            for &s in Solver::ALL {
+                let r = max_clique(&g, &SolverConfig::default_for(s), &SolveOptions::default());
+                let r = r.unwrap_or_else(|e| panic!("{s} trial {trial}: {e}"));
+                assert!(r.upper_bound >= r.size());
+            }
+        }
     }
 
     #[test]
