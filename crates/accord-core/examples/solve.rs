@@ -1,9 +1,11 @@
 //! Development timing tool:
 //! `cargo run --release --example solve -- GRAPH SOLVER [RUNS] [THREADS] [KEY=VALUE ...]`.
 //!
-//! GRAPH is a DIMACS `.clq` file, a 0-based edge list, or `corr:TAU:FILE` for the consistency
+//! GRAPH is a DIMACS `.clq` file, a 0-based edge list, `corr:TAU:FILE` for the consistency
 //! graph of a correspondence file (`xs ys zs xt yt zt` rows; edge iff the pairwise distances
-//! differ by at most 2 TAU). Prints n, m, the clique size, optimality and the median time.
+//! differ by at most 2 TAU), or `random:N:M` for N vertices and M uniform edge draws (the
+//! generator of `read_bench`, seed 42; e.g. `random:1000000:10000000` for the time-limit
+//! check of issue 12). Prints n, m, the clique size, optimality and the median time.
 //! `time_limit=SECONDS` among the settings replaces the default limit of 60 s.
 use accord_core::clique::{max_clique, SettingValue, SolveOptions, Solver, SolverConfig};
 use accord_core::consistency::{build_graph, BuildSettings, DistanceSettings, PairwiseDistance};
@@ -11,6 +13,16 @@ use accord_core::graph::Graph;
 use std::time::Instant;
 
 fn load(spec: &str) -> Graph {
+    if let Some(rest) = spec.strip_prefix("random:") {
+        use rand::{Rng, SeedableRng};
+        let (n, m) = rest.split_once(':').expect("random:N:M");
+        let (n, m): (usize, usize) = (n.parse().unwrap(), m.parse().unwrap());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
+        let edges: Vec<(u32, u32)> = (0..m)
+            .map(|_| (rng.gen_range(0..n as u32), rng.gen_range(0..n as u32)))
+            .collect();
+        return Graph::from_edges(n, edges).unwrap();
+    }
     if let Some(rest) = spec.strip_prefix("corr:") {
         let (tau, path) = rest.split_once(':').expect("corr:TAU:FILE");
         let tau: f64 = tau.parse().unwrap();
@@ -118,7 +130,7 @@ fn main() {
     cpu.sort_by(f64::total_cmp);
     let r = last.unwrap();
     println!(
-        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} median={:.4}s cpu={:.4}s",
+        "{} n={} m={} solver={} size={} optimal={} ub={} nodes={} timed_out={} median={:.4}s cpu={:.4}s",
         args[1],
         g.n(),
         g.m(),
@@ -127,6 +139,7 @@ fn main() {
         r.optimal,
         r.upper_bound,
         r.stats.nodes,
+        r.stats.timed_out,
         times[times.len() / 2],
         cpu[cpu.len() / 2]
     );

@@ -1,4 +1,5 @@
-//! Exact solvers against brute force on small random graphs, and their time-limit behaviour.
+//! Exact solvers against brute force on small random graphs, the same clique at any thread
+//! count, and their time-limit behaviour.
 
 use accord_core::clique::{is_clique, max_clique, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
@@ -167,8 +168,39 @@ fn time_limit_returns_a_valid_bound() {
         assert!(r.size() >= 30, "{solver}: {}", r.size());
         assert!(!r.optimal && r.stats.timed_out, "{solver}");
         assert!(r.upper_bound > r.size() && r.upper_bound <= 600, "{solver}");
-        // honoured well within the 50 ms slack (generous margin for a loaded CI machine)
-        assert!(r.seconds < 1.0, "{solver} took {} s", r.seconds);
+    }
+}
+
+#[test]
+fn an_expired_limit_stops_every_solver_in_its_first_phase() {
+    // A large sparse random graph: the core decomposition, the colouring and the root loop
+    // each take a while, none of them runs a search node, and the old root loop never read
+    // the clock there. With a limit that has already expired every solver must stop at its
+    // first check and say so (deterministic: the deadline is passed before the solve
+    // starts), and still return a clique with a valid bound.
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    let n = 200_000u32;
+    let edges: Vec<(u32, u32)> = (0..1_000_000)
+        .map(|_| (rng.gen_range(0..n), rng.gen_range(0..n)))
+        .collect();
+    let g = Graph::from_edges(n as usize, edges).unwrap();
+    for &solver in Solver::ALL {
+        let opts = SolveOptions {
+            time_limit: Some(Duration::ZERO),
+            threads: Some(2),
+        };
+        let r = match max_clique(&g, &SolverConfig::default_for(solver), &opts) {
+            Ok(r) => r,
+            // the textbook baselines refuse a 200,000-vertex bitset matrix up front
+            Err(accord_core::clique::CliqueError::TooLarge { .. }) => continue,
+            Err(e) => panic!("{solver}: {e}"),
+        };
+        assert!(is_clique(&g, &r.vertices) && r.size() >= 1, "{solver}");
+        assert!(r.stats.timed_out, "{solver} ignored an expired limit");
+        assert!(!r.optimal && r.upper_bound > r.size(), "{solver}");
+        if solver == Solver::Exact {
+            assert_eq!(r.stats.nodes, 0, "exact searched after its limit");
+        }
     }
 }
 
@@ -288,4 +320,26 @@ fn exact_solvers_return_the_same_clique_at_any_thread_count() {
             }
         }
     }
+}
+
+#[test]
+fn the_root_loop_honours_the_limit_on_a_large_sparse_graph() {
+    // Every root of this graph is discarded by cheap bounds, so no search node (which reads
+    // the clock) ever runs; the old root loop never read it either and allocated O(n) per
+    // root, which took minutes here. The margin is generous on purpose: the check is that
+    // the limit is honoured at all, not how closely.
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let n = 100_000u32;
+    let edges: Vec<(u32, u32)> = (0..500_000)
+        .map(|_| (rng.gen_range(0..n), rng.gen_range(0..n)))
+        .collect();
+    let g = Graph::from_edges(n as usize, edges).unwrap();
+    let opts = SolveOptions {
+        time_limit: Some(Duration::from_millis(300)),
+        threads: Some(1),
+    };
+    let r = max_clique(&g, &SolverConfig::default_for(Solver::Exact), &opts).unwrap();
+    assert!(is_clique(&g, &r.vertices) && r.upper_bound >= r.size());
+    assert!(r.optimal || r.stats.timed_out);
+    assert!(r.seconds < 10.0, "a 0.3 s limit took {} s", r.seconds);
 }

@@ -138,6 +138,12 @@ pub(crate) fn solve(g: &Graph, st: &BelachewGillisSettings, control: &Control) -
             }
             let mut change2 = 0.0;
             for i in 0..n {
+                // a sweep over millions of vertices is long: the limit is checked inside it
+                // (each coordinate step leaves x and A x consistent)
+                if i % 8192 == 8191 && control.should_stop() {
+                    timed_out = true;
+                    break 'stages;
+                }
                 let xi = x[i];
                 let p = nrm2 - xi * xi - 1.0;
                 let q = (1.0 + d) * ax[i] + d * xi - d * s;
@@ -174,11 +180,11 @@ pub(crate) fn solve(g: &Graph, st: &BelachewGillisSettings, control: &Control) -
             d * st.d_growth
         };
     }
-    let (vertices, _) = round_to_clique(g, &x, &support(&x, 0.0));
+    let (vertices, _) = round_to_clique(g, &x, &support(&x, 0.0), control);
     RawClique {
         vertices,
         optimal: false,
-        upper_bound: kcore_bound(g),
+        upper_bound: kcore_bound(g, control),
         stats: SolveStats {
             nodes: sweeps,
             timed_out,

@@ -121,6 +121,11 @@ pub(crate) fn solve(g: &Graph, st: &ClipperSettings, control: &Control) -> RawCl
             let mut alpha = st.step;
             let (mut fnew, mut snew, mut ok) = (f, s, false);
             for _ in 0..st.max_line_search {
+                // a trial costs a full product: the limit is checked per trial
+                if control.should_stop() {
+                    timed_out = true;
+                    break 'outer;
+                }
                 for i in 0..n {
                     unew[i] = (u[i] + alpha * mdu[i]).max(0.0);
                 }
@@ -172,13 +177,17 @@ pub(crate) fn solve(g: &Graph, st: &ClipperSettings, control: &Control) -> RawCl
     // the round(F) largest entries (original extraction), then verified rounding
     let k = (f.round().max(1.0) as usize).min(n);
     let mut order: Vec<u32> = (0..n as u32).filter(|&v| u[v as usize] > st.eps).collect();
-    order.sort_by(|&a, &b| u[b as usize].total_cmp(&u[a as usize]).then(a.cmp(&b)));
-    order.truncate(k);
-    let (vertices, _) = round_to_clique(g, &u, &order);
+    let heavier = |a: &u32, b: &u32| u[*b as usize].total_cmp(&u[*a as usize]).then(a.cmp(b));
+    if order.len() > k {
+        order.select_nth_unstable_by(k, heavier);
+        order.truncate(k);
+    }
+    order.sort_by(heavier);
+    let (vertices, _) = round_to_clique(g, &u, &order, control);
     RawClique {
         vertices,
         optimal: false,
-        upper_bound: kcore_bound(g),
+        upper_bound: kcore_bound(g, control),
         stats: SolveStats {
             nodes: iters,
             timed_out,

@@ -27,7 +27,7 @@
 //! skipping the restart took CLIPPER+ from 0.114 to 0.079 s of CPU time; on the Table I graphs
 //! every first run ends on a different clique, so their restarts are kept.
 
-use super::bounds::coloring_bound;
+use super::bounds::greedy_coloring_until;
 use super::greedy::greedy_clique;
 use super::relax::{relax_from, RelaxSettings, RelaxStats};
 use super::settings::unknown;
@@ -35,7 +35,7 @@ use super::{
     setting_bool, setting_usize, CliqueError, Control, RawClique, SettingValue, SolveStats,
     SolverSettings,
 };
-use crate::cores::core_decomposition;
+use crate::cores::core_decomposition_until;
 use crate::graph::Graph;
 
 /// Settings of CLIPPER+: those of the relaxation (same names) plus the bound and restarts.
@@ -146,7 +146,14 @@ pub fn clipper_plus(
     if g.n() == 0 {
         return (vec![], true, 0, stats);
     }
-    let cores = core_decomposition(g);
+    let Some(cores) = core_decomposition_until(g, control) else {
+        // out of time before anything was found: one edge, and the bound Δ + 1
+        let edge = (0..g.n() as u32)
+            .find_map(|v| g.neighbors(v).first().map(|&w| vec![v, w]))
+            .unwrap_or_else(|| vec![0]);
+        let ub = (g.max_degree() + 1).max(edge.len());
+        return (edge.clone(), ub == edge.len(), ub, stats);
+    };
     let greedy = greedy_clique(g, &cores, control); // line 4
     let k = greedy.len();
     stats.greedy_size = k;
@@ -165,13 +172,16 @@ pub fn clipper_plus(
         return (greedy, true, k, stats); // line 7
     }
     let mut ub = kcore_ub;
-    if settings.use_coloring_bound {
-        let colors = coloring_bound(g, &pruned);
+    if settings.use_coloring_bound && !control.should_stop() {
+        let colors = greedy_coloring_until(g, &pruned, control).map_or(ub, |(_, c)| c);
         ub = ub.min(colors.max(k));
         if ub <= k {
             stats.certified_by = Some("coloring");
             return (greedy, true, k, stats);
         }
+    }
+    if control.should_stop() {
+        return (greedy, false, ub, stats);
     }
     // line 6 (vertex order of the subgraph: increasing id, for a canonical relabelling)
     let mut keep = pruned;

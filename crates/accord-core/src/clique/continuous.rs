@@ -345,11 +345,26 @@ pub(crate) fn support_is_clique(g: &Graph, w: &[f64], eps: f64, count: &mut [u32
 /// Returns the clique and whether the candidate set itself was a clique.
 ///
 /// O(k² log Δ + n + m) for `k` candidates.
-pub(crate) fn round_to_clique(g: &Graph, w: &[f64], candidates: &[u32]) -> (Vec<u32>, bool) {
+///
+/// After a time-out (`control` stopped) only the [`ROUND_AFTER_STOP`] heaviest candidates
+/// are tried: a run cut short early has almost every vertex in its support, and sorting and
+/// testing a million of them would overrun the limit.
+pub(crate) fn round_to_clique(
+    g: &Graph,
+    w: &[f64],
+    candidates: &[u32],
+    control: &Control,
+) -> (Vec<u32>, bool) {
+    let heavier = |a: &u32, b: &u32| w[*b as usize].total_cmp(&w[*a as usize]).then(a.cmp(b));
     let mut order: Vec<u32> = candidates.to_vec();
-    order.sort_by(|&a, &b| w[b as usize].total_cmp(&w[a as usize]).then(a.cmp(&b)));
-    let mut clique: Vec<u32> = Vec::new();
     let mut was_clique = true;
+    if control.was_stopped() && order.len() > ROUND_AFTER_STOP {
+        order.select_nth_unstable_by(ROUND_AFTER_STOP, heavier);
+        order.truncate(ROUND_AFTER_STOP);
+        was_clique = false;
+    }
+    order.sort_by(heavier);
+    let mut clique: Vec<u32> = Vec::new();
     for &v in &order {
         if clique.iter().all(|&c| g.has_edge(c, v)) {
             clique.push(v);
@@ -363,6 +378,9 @@ pub(crate) fn round_to_clique(g: &Graph, w: &[f64], candidates: &[u32]) -> (Vec<
     (clique, was_clique)
 }
 
+/// Candidates [`round_to_clique`] tries after a time-out.
+pub(crate) const ROUND_AFTER_STOP: usize = 4096;
+
 /// Vertices with weight above `eps`.
 pub(crate) fn support(w: &[f64], eps: f64) -> Vec<u32> {
     (0..w.len() as u32)
@@ -372,11 +390,19 @@ pub(crate) fn support(w: &[f64], eps: f64) -> Vec<u32> {
 
 /// The k-core bound `degeneracy + 1` (0 for the empty graph), a valid upper bound on ω that
 /// the heuristics report.
-pub(crate) fn kcore_bound(g: &Graph) -> usize {
+///
+/// After a time-out (or when the decomposition itself runs out of time) the cheaper bound
+/// `Δ + 1` is reported instead.
+pub(crate) fn kcore_bound(g: &Graph, control: &Control) -> usize {
     if g.n() == 0 {
-        0
-    } else {
-        crate::cores::core_decomposition(g).degeneracy as usize + 1
+        return 0;
+    }
+    let cores = (!control.was_stopped())
+        .then(|| crate::cores::core_decomposition_until(g, control))
+        .flatten();
+    match cores {
+        Some(c) => c.degeneracy as usize + 1,
+        None => g.max_degree() + 1,
     }
 }
 
@@ -448,11 +474,11 @@ pub(crate) fn simplex_clique(g: &Graph, run: &SimplexRun, control: &Control) -> 
         return RawClique::default();
     }
     let (x, iters, timed_out) = simplex_dynamics(g, run, control);
-    let (vertices, _) = round_to_clique(g, &x, &support(&x, run.eps / n as f64));
+    let (vertices, _) = round_to_clique(g, &x, &support(&x, run.eps / n as f64), control);
     RawClique {
         vertices,
         optimal: false,
-        upper_bound: kcore_bound(g),
+        upper_bound: kcore_bound(g, control),
         stats: SolveStats {
             nodes: iters,
             timed_out,
@@ -620,7 +646,7 @@ mod tests {
     fn rounding_repairs_a_non_clique() {
         // path 0-1-2: support {0,1,2} is not a clique; rounding keeps the heaviest edge.
         let g = Graph::from_edges(3, [(0, 1), (1, 2)]).unwrap();
-        let (c, was) = round_to_clique(&g, &[0.5, 0.9, 0.1], &[0, 1, 2]);
+        let (c, was) = round_to_clique(&g, &[0.5, 0.9, 0.1], &[0, 1, 2], &Control::unlimited());
         assert!(!was);
         assert_eq!(c, vec![1, 0]);
         let mut count = vec![0; 3];

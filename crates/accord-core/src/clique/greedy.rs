@@ -1,7 +1,9 @@
 //! Degeneracy-ordered greedy maximal clique (CLIPPER+ Alg. 1, after PMC's heuristic).
 
 use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
-use crate::cores::{core_decomposition, Cores};
+#[cfg(test)]
+use crate::cores::core_decomposition;
+use crate::cores::{core_decomposition_until, Cores};
 use crate::graph::Graph;
 
 /// Settings of the greedy solver. It has no tunable parameters; the struct exists so every
@@ -27,7 +29,21 @@ impl SolverSettings for GreedySettings {
 
 /// Runs CLIPPER+ Alg. 1 and reports the k-core bound `degeneracy + 1` as upper bound.
 pub(crate) fn solve(g: &Graph, _settings: &GreedySettings, control: &Control) -> RawClique {
-    let cores = core_decomposition(g);
+    let Some(cores) = core_decomposition_until(g, control) else {
+        // out of time in the decomposition: one edge, and the bound Δ + 1
+        let vertices = (0..g.n() as u32)
+            .find_map(|v| g.neighbors(v).first().map(|&w| vec![v, w]))
+            .unwrap_or_else(|| vec![0]);
+        return RawClique {
+            upper_bound: (g.max_degree() + 1).max(vertices.len()),
+            optimal: false,
+            vertices,
+            stats: SolveStats {
+                timed_out: true,
+                ..Default::default()
+            },
+        };
+    };
     let vertices = greedy_clique(g, &cores, control);
     RawClique {
         upper_bound: if g.n() == 0 {

@@ -278,6 +278,10 @@ pub fn relax_from(
             let mut accepted = false;
             let (mut fnew, mut snew, mut nrm) = (f, 0.0, 1.0);
             for _ in 0..st.max_line_search {
+                if control.should_stop() {
+                    stats.timed_out = true;
+                    break 'outer;
+                }
                 // lines 16-18: step, retract (clip, then normalise), evaluate
                 clipped.clear();
                 clip_val.clear();
@@ -389,7 +393,7 @@ pub fn relax_from(
     // line 27 with verification and repair
     let cand = support(&u, st.eps);
     stats.support_size = cand.len();
-    let (clique, was) = round_to_clique(g, &u, &cand);
+    let (clique, was) = round_to_clique(g, &u, &cand, control);
     stats.support_was_clique = was;
     (clique, stats)
 }
@@ -418,7 +422,7 @@ pub(crate) fn solve(g: &Graph, settings: &RelaxSettings, control: &Control) -> R
     RawClique {
         vertices,
         optimal: false,
-        upper_bound: kcore_bound(g),
+        upper_bound: kcore_bound(g, control),
         stats: SolveStats {
             nodes: st.inner_iterations,
             timed_out: st.timed_out,
