@@ -154,3 +154,25 @@ def test_joint_kterms_section_has_a_row_per_k() -> None:
     for cells in rows:
         polished, rounded, c_acc = (float(v) for v in cells[1:4])
         assert 0.0 <= rounded <= 1.0 and 0.0 <= polished <= 1.0 and c_acc == 1.0
+
+
+def test_exact_section_says_what_each_column_includes(data_dir: Path) -> None:
+    from accord.bench import exact
+    from accord.bench._common import Runner
+
+    text = exact.run(
+        data_dir, Runner(30.0), quick=True, hard_limit=5.0, baseline_limit=5.0, graphs=["keller4"]
+    )
+    header = next(line for line in text.splitlines() if line.startswith("| graph |"))
+    assert "solve, wall s" in header and "read + solve, CPU s (in process)" in header
+    assert "quoted: whole process" in header
+    # every quoted source is named with its date, apart from the measured columns
+    assert "`shared/notes/peers-2026-12-17.md`, measured 2026-12-17" in text
+    assert "not measured in this run" in text
+    row = next(line for line in text.splitlines() if line.startswith("| keller4 |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[4].startswith("11 ✓")
+    assert float(cells[-4]) > 0  # read + solve was measured
+    # best peer = the fastest of every peer of both sources (Glasgow in the earlier table)
+    assert cells[-3] == "0.0171 Glasgow [B]"
+    assert exact.best_peer("ego-Twitter") == (0.0583, "MC-BRB", exact.PEERS_NOTES_SECTION_3)
