@@ -48,6 +48,7 @@ from .errors import (
     ProblemTooLargeError,
     RegistrationError,
     SolverSettingError,
+    TimeLimitError,
 )
 from .features import estimate_normals, fpfh, match_features
 from .generators import PlantedClique, SyntheticScene, random_consistency_graph, synthetic_scene
@@ -101,6 +102,7 @@ __all__ = [
     "SettingValue",
     "SolverSettingError",
     "SyntheticScene",
+    "TimeLimitError",
     "WeightedGraph",
     "__version__",
     "all_to_all",

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``accord._core`` (private; use ``accord``)."""
 
 from os import PathLike
-from typing import final
+from typing import Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -148,6 +148,8 @@ def distance_graph(
     sigma: float | None,
     endpoints: npt.NDArray[np.int64] | None,
     threads: int | None,
+    time_limit: float | None = None,
+    progress: Callable[[float], object] | None = None,
 ) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
 def point_normal_graph(
     src: npt.NDArray[np.float64],
@@ -161,6 +163,8 @@ def point_normal_graph(
     sigmas: tuple[float, float] | None,
     endpoints: npt.NDArray[np.int64] | None,
     threads: int | None,
+    time_limit: float | None = None,
+    progress: Callable[[float], object] | None = None,
 ) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
 def all_to_all(n_src: int, n_dst: int) -> npt.NDArray[np.int64]: ...
 def estimate_normals(

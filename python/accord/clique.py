@@ -206,7 +206,7 @@ def max_clique(
         inner,
         solver,
         _time_limit(time_limit),
-        _threads(threads),
+        threads,
         {name: _setting(name, value) for name, value in settings.items()},
     )
     vertices, optimal, upper_bound, name, seconds, nodes, timed_out = raw
@@ -260,17 +260,6 @@ def _time_limit(t: object) -> float | None:
             f"time_limit must be a positive finite number of seconds, got {seconds}"
         )
     return seconds
-
-
-def _threads(t: object) -> int | None:
-    if t is None:
-        return None
-    if isinstance(t, (bool, np.bool_)) or not isinstance(t, numbers.Integral):
-        raise SolverSettingError(f"threads must be a positive integer or None, got {t!r}")
-    count = int(t)
-    if count < 1:
-        raise SolverSettingError(f"threads must be a positive integer, got {count}")
-    return count
 
 
 def _setting(name: str, value: object) -> SettingValue:

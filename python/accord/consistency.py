@@ -43,7 +43,8 @@ __all__ = [
     "point_normal_consistency_graph",
 ]
 
-_MAX_THREADS = 1024
+Progress = Callable[[float], object]
+"""A progress callback: ``fn(fraction)`` with the fraction of the work done, in ``[0, 1]``."""
 
 PairTest = Callable[[npt.NDArray[np.int64], npt.NDArray[np.int64]], Any]
 """A vectorised consistency test: ``fn(i, j) -> bool mask`` for index arrays ``i < j``."""
@@ -93,18 +94,6 @@ def _points(data: object, what: str) -> npt.NDArray[np.float64]:
     return np.ascontiguousarray(a)
 
 
-def _threads(threads: object) -> int | None:
-    if threads is None:
-        return None
-    if (
-        isinstance(threads, bool)
-        or not isinstance(threads, (int, np.integer))
-        or not 1 <= threads <= _MAX_THREADS
-    ):
-        raise ConsistencyError(f"threads must be None or an integer in 1..1024, got {threads!r}")
-    return int(threads)
-
-
 def _nonneg(value: object, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ConsistencyError(f"{what} must be a number, got {type(value).__name__}")
@@ -112,6 +101,14 @@ def _nonneg(value: object, what: str) -> float:
     if not (math.isfinite(x) and x >= 0.0):
         raise ConsistencyError(f"{what} must be finite and >= 0, got {value!r}")
     return x
+
+
+def _time_limit(value: object) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ConsistencyError(f"time_limit must be a number of seconds or None, got {value!r}")
+    return float(value)
 
 
 def _endpoints(endpoints: object, n: int) -> npt.NDArray[np.int64] | None:
@@ -136,6 +133,8 @@ def consistency_graph(
     sigma: float | None = ...,
     endpoints: ArrayLike | None = ...,
     threads: int | None = ...,
+    time_limit: float | None = ...,
+    progress: Progress | None = ...,
 ) -> Graph: ...
 @overload
 def consistency_graph(
@@ -148,6 +147,8 @@ def consistency_graph(
     sigma: float | None = ...,
     endpoints: ArrayLike | None = ...,
     threads: int | None = ...,
+    time_limit: float | None = ...,
+    progress: Progress | None = ...,
 ) -> WeightedGraph: ...
 def consistency_graph(
     src_pts: ArrayLike,
@@ -159,6 +160,8 @@ def consistency_graph(
     sigma: float | None = None,
     endpoints: ArrayLike | None = None,
     threads: int | None = None,
+    time_limit: float | None = None,
+    progress: Progress | None = None,
 ) -> Graph | WeightedGraph:
     """Build the pairwise-distance consistency graph of point associations.
 
@@ -182,7 +185,16 @@ def consistency_graph(
         or :func:`match_features`. When given, associations sharing a source or a target
         point are never edges (the distinctness constraint of a one-to-one matching).
     threads : int, optional
-        Worker threads (default: all cores).
+        Worker threads, ``1 <= threads <= max(64, 4 × cores)`` (at most 1024); default all
+        cores.
+    time_limit : float, optional
+        Seconds the build may take; when it passes, :class:`TimeLimitError` is raised (no
+        partial graph: one missing edges would give a wrong maximum clique). Default: none.
+    progress : callable, optional
+        Called as ``progress(fraction)`` with the fraction of the pairs tested, about 10
+        times a second while the build runs (on the calling thread, so it may print or
+        update a widget; an exception it raises stops the build and propagates). Ctrl-C
+        stops the build too (``KeyboardInterrupt``).
 
     Returns
     -------
@@ -195,7 +207,10 @@ def consistency_graph(
     ------
     ConsistencyError
         Mismatched shapes, NaN or infinite coordinates (the row is named), fewer than 2
-        associations, a negative or NaN setting, bad ``endpoints``.
+        associations, a negative or NaN setting, bad ``endpoints``, ``threads``,
+        ``time_limit`` or ``progress``.
+    TimeLimitError
+        ``time_limit`` passed before the graph was complete.
 
     Complexity
     ----------
@@ -223,7 +238,9 @@ def consistency_graph(
     elif sigma is not None:
         raise ConsistencyError("sigma is only used with weighted=True")
     e = _endpoints(endpoints, len(p))
-    g, w, _, _ = _core.distance_graph(p, q, 2.0 * beta, dmin, s, e, _threads(threads))
+    g, w, _, _ = _core.distance_graph(
+        p, q, 2.0 * beta, dmin, s, e, threads, _time_limit(time_limit), progress
+    )
     graph = Graph._wrap(g)
     if not weighted:
         return graph
@@ -244,6 +261,8 @@ def point_normal_consistency_graph(
     oriented: bool = True,
     endpoints: ArrayLike | None = None,
     threads: int | None = None,
+    time_limit: float | None = None,
+    progress: Progress | None = None,
 ) -> Graph:
     """Build the consistency graph of oriented-point associations ``(p, n) <-> (q, m)``.
 
@@ -267,8 +286,8 @@ def point_normal_consistency_graph(
         (the normals' signs are ignored).
     endpoints : array_like of int, shape (n, 2), optional
         As in :func:`consistency_graph` (distinctness).
-    threads : int, optional
-        Worker threads (default: all cores).
+    threads, time_limit, progress
+        As in :func:`consistency_graph`.
 
     Returns
     -------
@@ -278,6 +297,8 @@ def point_normal_consistency_graph(
     ------
     ConsistencyError
         As :func:`consistency_graph`, and for a zero normal.
+    TimeLimitError
+        ``time_limit`` passed before the graph was complete.
 
     Example
     -------
@@ -295,7 +316,19 @@ def point_normal_consistency_graph(
     dmin = _nonneg(min_distance, "min_distance")
     e = _endpoints(endpoints, len(p))
     g, _, _, _ = _core.point_normal_graph(
-        p, n, q, m, 2.0 * beta, angle, dmin, bool(oriented), None, e, _threads(threads)
+        p,
+        n,
+        q,
+        m,
+        2.0 * beta,
+        angle,
+        dmin,
+        bool(oriented),
+        None,
+        e,
+        threads,
+        _time_limit(time_limit),
+        progress,
     )
     return Graph._wrap(g)
 

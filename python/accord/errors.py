@@ -31,6 +31,7 @@ __all__ = [
     "ProblemTooLargeError",
     "RegistrationError",
     "SolverSettingError",
+    "TimeLimitError",
 ]
 
 
@@ -87,6 +88,16 @@ class RegistrationError(AccordError, ValueError):
     An empty cloud, NaN/infinite coordinates, a cloud too sparse for normals at the voxel
     size, fewer than 3 mutually consistent correspondences, or a degenerate consistent set.
     Never a transform that merely looks valid.
+    """
+
+
+class TimeLimitError(AccordError):
+    """A time limit passed before a result that cannot be partial was complete.
+
+    Raised by :func:`accord.consistency_graph` (a graph missing edges would give a wrong
+    maximum clique), and by :func:`accord.register` when its graph stage runs out of time.
+    The clique solvers do not raise it: at their limit they return the best clique found,
+    with ``optimal = False``.
     """
 
 

@@ -63,10 +63,6 @@ def _positive(value: object, what: str) -> float:
     return x
 
 
-def _threads(threads: object) -> int | None:
-    return None if threads is None else _count(threads, "threads", 1, 1024)
-
-
 def estimate_normals(
     points: ArrayLike,
     *,
@@ -127,7 +123,7 @@ def estimate_normals(
     if viewpoint is not None:
         v = _array([viewpoint], "viewpoint", 3)[0]
         vp = (float(v[0]), float(v[1]), float(v[2]))
-    return _core.estimate_normals(p, kk, r, vp, _threads(threads))
+    return _core.estimate_normals(p, kk, r, vp, threads)
 
 
 def fpfh(
@@ -182,7 +178,7 @@ def fpfh(
     n = _array(normals, "normals", 3)
     r = _positive(radius, "radius")
     mn = None if max_neighbors is None else _count(max_neighbors, "max_neighbors", 2)
-    return _core.fpfh(p, n, r, mn, True, _threads(threads))
+    return _core.fpfh(p, n, r, mn, True, threads)
 
 
 def match_features(
@@ -244,5 +240,5 @@ def match_features(
             raise FeatureError(f"ratio must be in (0, 1], got {ratio!r}")
     if method not in ("auto", "kdtree", "brute"):
         raise FeatureError(f"method must be 'auto', 'kdtree' or 'brute', got {method!r}")
-    pairs, _ = _core.match_features(a, b, kk, bool(mutual), q, method, _threads(threads))
+    pairs, _ = _core.match_features(a, b, kk, bool(mutual), q, method, threads)
     return pairs

@@ -306,7 +306,7 @@ def refine_icp(
         _count(max_iterations, "max_iterations"),
         float(rotation_tolerance),
         float(translation_tolerance),
-        None if threads is None else _count(threads, "threads"),
+        threads,
     )
     return IcpResult(*raw)
 

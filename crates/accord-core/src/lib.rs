@@ -6,6 +6,7 @@
 //! - [`pointcloud`]: point clouds, their file formats and voxel down-sampling;
 //! - [`geometry`]: rigid transforms, closed-form alignment, GNC-TLS and ICP refinement;
 //! - [`parallel`]: bounded rayon pools shared by every parallel call.
+//! - [`monitor`]: a stop request and a progress counter shared with a long call.
 //! - [`consistency`]: invariants and the parallel consistency-graph builder;
 //! - [`features`]: normals, FPFH descriptors, descriptor matching.
 //! - [`matching`]: graph matching (Lawler QAP): affinities, assignment, SM/SMAC/IPFP/RRWM/GA/PM.
@@ -17,8 +18,10 @@ pub mod clique;
 pub mod consistency;
 pub mod cores;
 pub mod features;
+mod fmt;
 pub mod geometry;
 pub mod graph;
 pub mod matching;
+pub mod monitor;
 pub mod parallel;
 pub mod pointcloud;

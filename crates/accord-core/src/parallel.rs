@@ -23,6 +23,21 @@ pub enum ThreadsError {
     },
 }
 
+/// The largest thread count the front ends accept: `4 ×` the available cores, at least 64
+/// (so that a script that works on one machine keeps working on a smaller one) and at most
+/// 1024 (each thread is a stack and an OS thread; thousands take seconds to start and can
+/// exhaust the process's thread limit).
+///
+/// # Example
+/// ```
+/// let cap = accord_core::parallel::max_threads();
+/// assert!((64..=1024).contains(&cap));
+/// ```
+pub fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    cores.saturating_mul(4).clamp(64, 1024)
+}
+
 fn pools() -> &'static Mutex<HashMap<usize, Arc<rayon::ThreadPool>>> {
     static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
     POOLS.get_or_init(|| Mutex::new(HashMap::new()))

@@ -7,6 +7,7 @@ use crate::errors::raise;
 use numpy::ndarray::Array2;
 use numpy::{Element, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyBool;
 
 /// `Ok` if the 2-d array of shape `shape` has `cols` columns, else `class` naming `what`.
 fn columns(py: Python<'_>, shape: &[usize], cols: usize, what: &str, class: &str) -> PyResult<()> {
@@ -79,4 +80,59 @@ pub fn matrix<'py, T: Element>(
     let a = Array2::from_shape_vec((rows, cols), v)
         .map_err(|e| raise(py, "InternalError", format!("{what}: {e}")))?;
     Ok(PyArray2::from_owned_array(py, a))
+}
+
+/// The `threads` argument of every binding: `None` (all cores) or an integer in
+/// `1..=max_threads()` (see [`accord_core::parallel::max_threads`]); anything else is
+/// `class` (the calling module's bad-argument exception), raised before any work starts.
+pub fn threads(
+    py: Python<'_>,
+    value: Option<&Bound<'_, PyAny>>,
+    class: &str,
+) -> PyResult<Option<usize>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let max = accord_core::parallel::max_threads();
+    let bad = || {
+        let shown = value
+            .repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string());
+        raise(
+            py,
+            class,
+            format!("threads must be None or an integer in 1..={max}, got {shown}"),
+        )
+    };
+    if value.is_instance_of::<PyBool>() {
+        return Err(bad());
+    }
+    match value.extract::<i64>() {
+        Ok(t) if t >= 1 && t as u64 <= max as u64 => Ok(Some(t as usize)),
+        _ => Err(bad()),
+    }
+}
+
+/// A `time_limit` argument: `None` (no limit) or a positive finite number of seconds;
+/// anything else is `class`.
+pub fn time_limit(
+    py: Python<'_>,
+    seconds: Option<f64>,
+    class: &str,
+) -> PyResult<Option<std::time::Duration>> {
+    match seconds {
+        None => Ok(None),
+        Some(t) if t > 0.0 => std::time::Duration::try_from_secs_f64(t)
+            .map(Some)
+            .map_err(|_| bad_time_limit(py, t, class)),
+        Some(t) => Err(bad_time_limit(py, t, class)),
+    }
+}
+
+fn bad_time_limit(py: Python<'_>, t: f64, class: &str) -> PyErr {
+    raise(
+        py,
+        class,
+        format!("time_limit must be a positive finite number of seconds, got {t}"),
+    )
 }

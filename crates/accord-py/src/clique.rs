@@ -2,11 +2,12 @@
 use crate::convert::vertex_list;
 use crate::errors::{clique_error, raise};
 use crate::graph::PyGraph;
+use crate::interrupt::run_interruptible;
 use accord_core::clique::{self, SettingValue, SolveOptions, Solver, SolverConfig};
+use accord_core::monitor::Monitor;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
-use std::time::Duration;
 
 /// What `max_clique` hands to the Python layer, which builds `accord.CliqueResult` from it:
 /// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`.
@@ -85,7 +86,7 @@ pub fn solver_settings(
         .collect()
 }
 
-/// Runs solver `solver` on `g` with the GIL released.
+/// Runs solver `solver` on `g` with the GIL released; Ctrl-C stops it (`KeyboardInterrupt`).
 #[pyfunction]
 #[pyo3(signature = (g, solver, time_limit, threads, settings))]
 pub fn max_clique<'py>(
@@ -93,7 +94,7 @@ pub fn max_clique<'py>(
     g: &Bound<'py, PyGraph>,
     solver: &str,
     time_limit: Option<f64>,
-    threads: Option<i64>,
+    threads: Option<Bound<'py, PyAny>>,
     settings: &Bound<'py, PyDict>,
 ) -> PyResult<RawResult<'py>> {
     let mut config = SolverConfig::default_for(parse_solver(py, solver)?);
@@ -105,42 +106,18 @@ pub fn max_clique<'py>(
             .set(&name, value)
             .map_err(|e| clique_error(py, e))?;
     }
-    let time_limit = match time_limit {
-        None => None,
-        Some(t) if t > 0.0 => Some(Duration::try_from_secs_f64(t).map_err(|_| {
-            setting_error(
-                py,
-                format!("time_limit must be a positive finite number of seconds, got {t}"),
-            )
-        })?),
-        Some(t) => {
-            return Err(setting_error(
-                py,
-                format!("time_limit must be a positive finite number of seconds, got {t}"),
-            ))
-        }
-    };
-    let threads = match threads {
-        None => None,
-        Some(t) if t >= 1 => Some(
-            usize::try_from(t)
-                .map_err(|_| setting_error(py, format!("threads = {t} is too large")))?,
-        ),
-        Some(t) => {
-            return Err(setting_error(
-                py,
-                format!("threads must be a positive integer, got {t}"),
-            ))
-        }
-    };
+    let time_limit = crate::args::time_limit(py, time_limit, "SolverSettingError")?;
+    let threads = crate::args::threads(py, threads.as_ref(), "SolverSettingError")?;
     let options = SolveOptions {
         time_limit,
         threads,
     };
     let graph = &g.get().inner;
-    let r = py
-        .detach(|| clique::max_clique(graph, &config, &options))
-        .map_err(|e| clique_error(py, e))?;
+    let monitor = Monitor::new();
+    let r = run_interruptible(py, &monitor, || {
+        clique::max_clique_monitored(graph, &config, &options, &monitor)
+    })?
+    .map_err(|e| clique_error(py, e))?;
     let vertices: Vec<i64> = r.vertices.iter().map(|&v| v as i64).collect();
     Ok((
         PyArray1::from_vec(py, vertices),

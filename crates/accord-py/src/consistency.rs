@@ -2,18 +2,23 @@
 use crate::args::{index_pairs, matrix, points3};
 use crate::errors::raise;
 use crate::graph::PyGraph;
+use crate::interrupt::run_watched;
 use accord_core::consistency::{
-    all_to_all as core_all_to_all, build_graph, BuildSettings, ConsistencyError, ConsistencyGraph,
-    DistanceSettings, Distinct, Invariant, PairwiseDistance, PointNormal, PointNormalSettings,
-    Weighting,
+    all_to_all as core_all_to_all, build_graph_monitored, BuildSettings, ConsistencyError,
+    ConsistencyGraph, DistanceSettings, Distinct, Invariant, PairwiseDistance, PointNormal,
+    PointNormalSettings, Weighting,
 };
+use accord_core::monitor::Monitor;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
+use std::time::Duration;
 
-/// `ConsistencyError` -> `accord.ConsistencyError`, or `InternalError` for a thread failure.
+/// `ConsistencyError` -> `accord.ConsistencyError`, `TimeLimitError` for an expired limit,
+/// or `InternalError` for a thread failure (or a stop that nobody requested).
 pub fn consistency_error(py: Python<'_>, e: ConsistencyError) -> PyErr {
     let class = match e {
-        ConsistencyError::ThreadPool { .. } => "InternalError",
+        ConsistencyError::ThreadPool { .. } | ConsistencyError::Stopped => "InternalError",
+        ConsistencyError::TimeLimit { .. } => "TimeLimitError",
         _ => "ConsistencyError",
     };
     raise(py, class, e.to_string())
@@ -21,24 +26,63 @@ pub fn consistency_error(py: Python<'_>, e: ConsistencyError) -> PyErr {
 
 type RawGraph<'py> = (PyGraph, Option<Bound<'py, PyArray1<f64>>>, f64, f64);
 
-fn build<'py, I: Invariant>(
+/// How a build is run: threads, time limit and progress callback, as given from Python.
+struct Run<'a, 'py> {
+    threads: Option<usize>,
+    time_limit: Option<Duration>,
+    progress: Option<&'a Bound<'py, PyAny>>,
+}
+
+impl<'a, 'py> Run<'a, 'py> {
+    fn new(
+        py: Python<'py>,
+        threads: Option<&Bound<'py, PyAny>>,
+        time_limit: Option<f64>,
+        progress: Option<&'a Bound<'py, PyAny>>,
+    ) -> PyResult<Self> {
+        let progress = progress.filter(|p| !p.is_none());
+        if let Some(p) = progress {
+            if !p.is_callable() {
+                return Err(raise(
+                    py,
+                    "ConsistencyError",
+                    format!("progress must be None or a callable, got {}", p.repr()?),
+                ));
+            }
+        }
+        Ok(Run {
+            threads: crate::args::threads(py, threads, "ConsistencyError")?,
+            time_limit: crate::args::time_limit(py, time_limit, "ConsistencyError")?,
+            progress,
+        })
+    }
+}
+
+/// Builds on a worker (Ctrl-C and a `progress` exception stop it; see `crate::interrupt`).
+fn build<'py, I: Invariant + Sync>(
     py: Python<'py>,
     inv: I,
     endpoints: Option<Vec<(u32, u32)>>,
     weighted: bool,
-    threads: Option<usize>,
+    run: Run<'_, 'py>,
 ) -> PyResult<RawGraph<'py>> {
     let settings = BuildSettings {
-        threads,
+        threads: run.threads,
         weighted,
         ..Default::default()
     };
+    let monitor = Monitor::new();
+    let go = |inv: &(dyn Invariant + Sync)| {
+        run_watched(py, &monitor, run.progress, || {
+            build_graph_monitored(inv, &settings, run.time_limit, &monitor)
+        })
+    };
     let result: Result<ConsistencyGraph, ConsistencyError> = match endpoints {
-        None => py.detach(|| build_graph(&inv, &settings)),
+        None => go(&inv)?,
         Some(e) => {
             let (s, t): (Vec<u32>, Vec<u32>) = e.into_iter().unzip();
             let d = Distinct::new(inv, s, t).map_err(|e| consistency_error(py, e))?;
-            py.detach(|| build_graph(&d, &settings))
+            go(&d)?
         }
     };
     let cg = result.map_err(|e| consistency_error(py, e))?;
@@ -53,7 +97,7 @@ fn build<'py, I: Invariant>(
 
 /// Pairwise-distance consistency graph: `(graph, weights or None, sweep s, csr s)`.
 #[pyfunction]
-#[pyo3(signature = (src, dst, epsilon, min_distance, sigma, endpoints, threads))]
+#[pyo3(signature = (src, dst, epsilon, min_distance, sigma, endpoints, threads, time_limit=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn distance_graph<'py>(
     py: Python<'py>,
@@ -63,8 +107,11 @@ pub fn distance_graph<'py>(
     min_distance: f64,
     sigma: Option<f64>,
     endpoints: Option<PyReadonlyArray2<'py, i64>>,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<RawGraph<'py>> {
+    let run = Run::new(py, threads.as_ref(), time_limit, progress.as_ref())?;
     let p = points3(py, &src, "src_pts", "ConsistencyError")?;
     let q = points3(py, &dst, "dst_pts", "ConsistencyError")?;
     let endpoints = endpoints
@@ -76,12 +123,12 @@ pub fn distance_graph<'py>(
         weighting: sigma.map_or(Weighting::Binary, |sigma| Weighting::Gaussian { sigma }),
     };
     let inv = PairwiseDistance::new(&p, &q, &settings).map_err(|e| consistency_error(py, e))?;
-    build(py, inv, endpoints, sigma.is_some(), threads)
+    build(py, inv, endpoints, sigma.is_some(), run)
 }
 
 /// Point + normal consistency graph: `(graph, weights or None, sweep s, csr s)`.
 #[pyfunction]
-#[pyo3(signature = (src, src_normals, dst, dst_normals, epsilon, max_angle, min_distance, oriented, sigmas, endpoints, threads))]
+#[pyo3(signature = (src, src_normals, dst, dst_normals, epsilon, max_angle, min_distance, oriented, sigmas, endpoints, threads, time_limit=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn point_normal_graph<'py>(
     py: Python<'py>,
@@ -95,8 +142,11 @@ pub fn point_normal_graph<'py>(
     oriented: bool,
     sigmas: Option<(f64, f64)>,
     endpoints: Option<PyReadonlyArray2<'py, i64>>,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
+    time_limit: Option<f64>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<RawGraph<'py>> {
+    let run = Run::new(py, threads.as_ref(), time_limit, progress.as_ref())?;
     let p = points3(py, &src, "src_pts", "ConsistencyError")?;
     let n = points3(py, &src_normals, "src_normals", "ConsistencyError")?;
     let q = points3(py, &dst, "dst_pts", "ConsistencyError")?;
@@ -112,7 +162,7 @@ pub fn point_normal_graph<'py>(
         sigmas,
     };
     let inv = PointNormal::new(&p, &n, &q, &m, &settings).map_err(|e| consistency_error(py, e))?;
-    build(py, inv, endpoints, sigmas.is_some(), threads)
+    build(py, inv, endpoints, sigmas.is_some(), run)
 }
 
 /// Every `(s, t)` pair, source-major, as an `(n_src * n_dst, 2)` int64 array.

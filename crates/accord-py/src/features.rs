@@ -37,8 +37,9 @@ pub fn estimate_normals<'py>(
     k: Option<usize>,
     radius: Option<f64>,
     viewpoint: Option<[f64; 3]>,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let threads = crate::args::threads(py, threads.as_ref(), "FeatureError")?;
     let p = points3(py, &points, "points", "FeatureError")?;
     let neighborhood = match (radius, k) {
         (Some(radius), max_neighbors) => Neighborhood::Radius {
@@ -75,8 +76,9 @@ pub fn fpfh<'py>(
     radius: f64,
     max_neighbors: Option<usize>,
     squared_weights: bool,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let threads = crate::args::threads(py, threads.as_ref(), "FeatureError")?;
     let p = points3(py, &points, "points", "FeatureError")?;
     let n = points3(py, &normals, "normals", "FeatureError")?;
     let settings = FpfhSettings {
@@ -109,8 +111,9 @@ pub fn match_features<'py>(
     mutual: bool,
     ratio: Option<f64>,
     method: &str,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<RawMatches<'py>> {
+    let threads = crate::args::threads(py, threads.as_ref(), "FeatureError")?;
     let (ds, dt) = (src.shape()[1], dst.shape()[1]);
     if ds != dt || ds == 0 {
         return Err(feature_error(

@@ -175,8 +175,9 @@ pub fn refine_icp<'py>(
     max_iterations: usize,
     rotation_tolerance: f64,
     translation_tolerance: f64,
-    threads: Option<usize>,
+    threads: Option<Bound<'py, PyAny>>,
 ) -> PyResult<IcpRaw<'py>> {
+    let threads = crate::args::threads(py, threads.as_ref(), "GeometryError")?;
     let s = points_in(py, &source, "source")?;
     let t = points_in(py, &target, "target")?;
     let n = target_normals

@@ -14,6 +14,7 @@ mod errors;
 mod features;
 mod geometry;
 mod graph;
+mod interrupt;
 mod io;
 mod matching;
 mod pointcloud;

@@ -27,6 +27,7 @@ pub(crate) use continuous::SplitMix64;
 pub use control::Control;
 
 use crate::graph::Graph;
+use crate::monitor::Monitor;
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 use thiserror::Error;
@@ -428,6 +429,34 @@ pub fn max_clique(
     config: &SolverConfig,
     options: &SolveOptions,
 ) -> Result<Clique, CliqueError> {
+    max_clique_monitored(g, config, options, &Monitor::new())
+}
+
+/// [`max_clique`] that also stops when `monitor` is stopped (from another thread), as it
+/// does at its time limit: the best clique found so far, `stats.timed_out = true`, and
+/// `optimal` only if a bound proved it before the stop.
+///
+/// # Errors
+/// As [`max_clique`].
+///
+/// # Example
+/// ```
+/// use accord_core::graph::Graph;
+/// use accord_core::clique::{max_clique_monitored, Solver, SolverConfig, SolveOptions};
+/// use accord_core::monitor::Monitor;
+/// let g = Graph::from_edges(3, [(0, 1), (1, 2)]).unwrap();
+/// let m = Monitor::new();
+/// m.stop(); // e.g. from a Ctrl-C handler on another thread
+/// let r = max_clique_monitored(&g, &SolverConfig::default_for(Solver::Exact), &SolveOptions::default(), &m)
+///     .unwrap();
+/// assert!(r.stats.timed_out);
+/// ```
+pub fn max_clique_monitored(
+    g: &Graph,
+    config: &SolverConfig,
+    options: &SolveOptions,
+    monitor: &Monitor,
+) -> Result<Clique, CliqueError> {
     config.validate()?;
     if options.threads == Some(0) {
         return Err(CliqueError::InvalidSetting {
@@ -437,7 +466,7 @@ pub fn max_clique(
         });
     }
     let start = Instant::now();
-    let control = Control::new(options.time_limit);
+    let control = Control::with_monitor(options.time_limit, monitor.clone());
     let run = || -> Result<RawClique, CliqueError> {
         Ok(match config {
             SolverConfig::Exact(s) => exact::solve(g, s, &control),

@@ -11,8 +11,9 @@
 
 use super::{ConsistencyError, Invariant};
 use crate::graph::Graph;
+use crate::monitor::Monitor;
 use rayon::prelude::*;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Largest accepted thread count (a pool is created per call; more threads than this is a
 /// mistake, and creating them would take minutes).
@@ -134,6 +135,33 @@ pub fn build_graph<I: Invariant + ?Sized>(
     inv: &I,
     settings: &BuildSettings,
 ) -> Result<ConsistencyGraph, ConsistencyError> {
+    build_graph_monitored(inv, settings, None, &Monitor::new())
+}
+
+/// [`build_graph`] under a time limit and a caller's [`Monitor`]: the sweep checks both
+/// after each block of rows, and reports the pairs it has tested to `monitor` (its
+/// [`Monitor::fraction`] is the fraction of the `N (N − 1) / 2` pairs done).
+///
+/// # Errors
+/// As [`build_graph`], and [`ConsistencyError::TimeLimit`] when `time_limit` passes before
+/// the graph is built, [`ConsistencyError::Stopped`] when `monitor` is stopped.
+///
+/// # Example
+/// ```
+/// use accord_core::consistency::{build_graph_monitored, BuildSettings, DistanceSettings, PairwiseDistance};
+/// use accord_core::monitor::Monitor;
+/// let src = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]];
+/// let inv = PairwiseDistance::new(&src, &src, &DistanceSettings::binary(0.1)).unwrap();
+/// let m = Monitor::new();
+/// let cg = build_graph_monitored(&inv, &BuildSettings::default(), None, &m).unwrap();
+/// assert_eq!((cg.graph.m(), m.fraction()), (3, Some(1.0)));
+/// ```
+pub fn build_graph_monitored<I: Invariant + ?Sized>(
+    inv: &I,
+    settings: &BuildSettings,
+    time_limit: Option<Duration>,
+    monitor: &Monitor,
+) -> Result<ConsistencyGraph, ConsistencyError> {
     settings.validate()?;
     let n = inv.len();
     if n < 2 {
@@ -145,20 +173,60 @@ pub fn build_graph<I: Invariant + ?Sized>(
             max: crate::graph::MAX_VERTICES,
         });
     }
-    let run = || build_in_pool(inv, settings);
-    crate::parallel::with_threads(settings.threads, run).map_err(|e| ConsistencyError::ThreadPool {
-        threads: settings.threads.unwrap_or(0),
-        reason: e.to_string(),
+    let limits = Limits {
+        deadline: time_limit.map(|d| Instant::now() + d),
+        monitor,
+    };
+    let pairs = (n as u64) * (n as u64 - 1) / 2;
+    monitor.set_total(pairs);
+    let run = || build_in_pool(inv, settings, &limits);
+    let built = crate::parallel::with_threads(settings.threads, run).map_err(|e| {
+        ConsistencyError::ThreadPool {
+            threads: settings.threads.unwrap_or(0),
+            reason: e.to_string(),
+        }
+    })?;
+    built.ok_or_else(|| {
+        if monitor.is_stopped() {
+            ConsistencyError::Stopped
+        } else {
+            ConsistencyError::TimeLimit {
+                limit: time_limit.map_or(0.0, |d| d.as_secs_f64()),
+                fraction: monitor.fraction().unwrap_or(0.0),
+                pairs,
+            }
+        }
     })
 }
 
-fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> ConsistencyGraph {
+/// When a build must give up: a deadline and the caller's stop request.
+struct Limits<'a> {
+    deadline: Option<Instant>,
+    monitor: &'a Monitor,
+}
+
+impl Limits<'_> {
+    fn expired(&self) -> bool {
+        self.monitor.is_stopped() || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
+/// The graph, or `None` if `limits` expired first.
+fn build_in_pool<I: Invariant + ?Sized>(
+    inv: &I,
+    settings: &BuildSettings,
+    limits: &Limits<'_>,
+) -> Option<ConsistencyGraph> {
     let n = inv.len();
     let t0 = Instant::now();
     let chunks: Vec<Chunk> = row_chunks(n, 256)
         .into_par_iter()
-        .map(|(lo, hi)| sweep(inv, lo, hi, settings))
-        .collect();
+        .map(|(lo, hi)| sweep(inv, lo, hi, settings, limits))
+        .collect::<Option<Vec<Chunk>>>()?;
+    // Assembling the CSR graph is O(N + m) and not interruptible: start it only in time.
+    if limits.expired() {
+        return None;
+    }
     let seconds_pairs = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     // Flatten the chunks into one edge array in parallel: `Graph::from_edges` walks its input
@@ -189,12 +257,12 @@ fn build_in_pool<I: Invariant + ?Sized>(inv: &I, settings: &BuildSettings) -> Co
     let graph =
         Graph::from_edges(n, edges.iter().copied()).expect("edge ids are < n <= MAX_VERTICES");
     drop(edges);
-    ConsistencyGraph {
+    Some(ConsistencyGraph {
         graph,
         weights,
         seconds_pairs,
         seconds_graph: t1.elapsed().as_secs_f64(),
-    }
+    })
 }
 
 /// Splits rows `0..n` into about `target` ranges of about equal pair count (row `i` has
@@ -218,8 +286,16 @@ fn row_chunks(n: usize, target: usize) -> Vec<(usize, usize)> {
     out
 }
 
-/// Tests the pairs of rows `lo..hi` (tiled), returning their edges in `(i, j)` order.
-fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSettings) -> Chunk {
+/// Tests the pairs of rows `lo..hi` (tiled), returning their edges in `(i, j)` order, or
+/// `None` if `limits` expire first (checked after each block of rows: a block is at most
+/// `row_block · N` pairs, milliseconds even at N = 10⁶).
+fn sweep<I: Invariant + ?Sized>(
+    inv: &I,
+    lo: usize,
+    hi: usize,
+    st: &BuildSettings,
+    limits: &Limits<'_>,
+) -> Option<Chunk> {
     let n = inv.len();
     let (rb, ct) = (st.row_block, st.col_tile);
     let mut chunk = Chunk {
@@ -234,6 +310,9 @@ fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSetting
     let mut rows: Vec<(Vec<u32>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); rb];
     let mut b0 = lo;
     while b0 < hi {
+        if limits.expired() {
+            return None;
+        }
         let b1 = (b0 + rb).min(hi);
         let mut t0 = b0 + 1;
         while t0 < n {
@@ -266,9 +345,12 @@ fn sweep<I: Invariant + ?Sized>(inv: &I, lo: usize, hi: usize, st: &BuildSetting
             chunk.cols.append(cols);
             chunk.weights.append(ws);
         }
+        // Row i has n − 1 − i pairs: rows b0..b1 have (b1 − b0)(2n − 1 − b0 − b1) / 2.
+        let block = (b1 - b0) as u64 * (2 * n as u64 - 1 - b0 as u64 - b1 as u64) / 2;
+        limits.monitor.advance(block);
         b0 = b1;
     }
-    chunk
+    Some(chunk)
 }
 
 /// The naive reference: every pair `i < j` in order on one thread, `inv.score` directly.

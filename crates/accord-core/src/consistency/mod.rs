@@ -33,7 +33,10 @@ mod distance;
 mod distinct;
 mod normal;
 
-pub use builder::{build_graph, reference_graph, BuildSettings, ConsistencyGraph, MAX_THREADS};
+pub use builder::{
+    build_graph, build_graph_monitored, reference_graph, BuildSettings, ConsistencyGraph,
+    MAX_THREADS,
+};
 pub use candidates::{all_to_all, gather};
 pub use distance::{DistanceSettings, PairwiseDistance, Weighting};
 pub use distinct::Distinct;
@@ -104,6 +107,25 @@ pub enum ConsistencyError {
         /// The allowed range.
         reason: &'static str,
     },
+    /// The time limit passed before every pair was tested (no partial graph is returned:
+    /// a graph missing edges would give a wrong maximum clique).
+    #[error(
+        "the consistency graph was not finished within the time limit of {} s \
+         ({:.1} % of the {pairs} pairs tested)",
+        crate::fmt::Sig(*limit),
+        100.0 * fraction
+    )]
+    TimeLimit {
+        /// The limit, in seconds.
+        limit: f64,
+        /// Fraction of the pairs tested when it passed.
+        fraction: f64,
+        /// Number of pairs, `N (N − 1) / 2`.
+        pairs: u64,
+    },
+    /// The caller's [`crate::monitor::Monitor`] asked the build to stop.
+    #[error("the consistency graph build was stopped on request")]
+    Stopped,
     /// The rayon thread pool could not be created.
     #[error("could not create a pool of {threads} threads: {reason}")]
     ThreadPool {

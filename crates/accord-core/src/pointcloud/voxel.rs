@@ -2,6 +2,7 @@
 //! (as PCL's `VoxelGrid` and Open3D's `voxel_down_sample`).
 
 use super::{PointCloud, PointCloudError};
+use crate::fmt::Sig;
 use rayon::prelude::*;
 
 /// Below this many points the parallel passes cost more than they save.
@@ -33,7 +34,8 @@ const PARALLEL_MIN: usize = 1 << 14;
 pub fn voxel_downsample(cloud: &PointCloud, voxel: f64) -> Result<PointCloud, PointCloudError> {
     if !(voxel.is_finite() && voxel > 0.0) {
         return Err(PointCloudError::InvalidInput(format!(
-            "the voxel size must be finite and positive, got {voxel}"
+            "the voxel size must be finite and positive, got {}",
+            Sig(voxel)
         )));
     }
     let points = &cloud.points;
@@ -66,8 +68,9 @@ pub fn voxel_downsample(cloud: &PointCloud, voxel: f64) -> Result<PointCloud, Po
     for c in 0..3 {
         if (max[c] - min[c]) / voxel >= (1u64 << 62) as f64 {
             return Err(PointCloudError::InvalidInput(format!(
-                "voxel {voxel} is too small for the cloud's extent {} (more than 2^62 cells per axis)",
-                max[c] - min[c]
+                "voxel {} is too small for the cloud's extent {} (more than 2^62 cells per axis)",
+                Sig(voxel),
+                Sig(max[c] - min[c])
             )));
         }
     }
