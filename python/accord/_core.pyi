@@ -11,6 +11,7 @@ __all__ = [
     "Graph",
     "__version__",
     "all_to_all",
+    "check_threads",
     "core_decomposition",
     "delaunay_edges",
     "distance_graph",
@@ -140,6 +141,7 @@ def write_point_cloud(
 def voxel_downsample(
     points: _F64, normals: _F64 | None, voxel: float
 ) -> tuple[_F64, _F64 | None]: ...
+def check_threads(threads: int | None) -> int | None: ...
 def distance_graph(
     src: npt.NDArray[np.float64],
     dst: npt.NDArray[np.float64],

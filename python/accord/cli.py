@@ -1,7 +1,8 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure. With ``--json`` the only
+with a one-line message on stderr, 1 on an internal failure, 130 on Ctrl-C (one line,
+``accord: interrupted``). With ``--json`` the only
 thing on stdout is one JSON object; progress and warnings go to stderr.
 """
 
@@ -21,7 +22,7 @@ import accord.matching
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class _BadArgument(Exception):
@@ -45,6 +46,15 @@ def main(argv: list[str] | None = None) -> int:
     >>> main(["solvers"])  # doctest: +SKIP
     0
     """
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        # Ctrl-C anywhere in the command (start-up imports included): one line, no traceback.
+        print("accord: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
@@ -60,8 +70,6 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(e, EXIT_BAD_INPUT)
     except accord.AccordError as e:
         return _fail(e, EXIT_INTERNAL)
-    except KeyboardInterrupt:
-        return _fail(KeyboardInterrupt("interrupted"), 130)
 
 
 def _fail(e: BaseException, code: int) -> int:
@@ -94,7 +102,7 @@ def _parser() -> argparse.ArgumentParser:
     _graph_arguments(mc)
     mc.add_argument("--solver", default="exact", help="solver name (see `accord solvers`)")
     mc.add_argument("--time-limit", type=float, metavar="S", help="wall-clock limit in seconds")
-    mc.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all)")
+    mc.add_argument("--threads", type=_threads, metavar="N", help="worker threads (default: all)")
     mc.add_argument(
         "--set",
         action="append",
@@ -177,11 +185,20 @@ def _parser() -> argparse.ArgumentParser:
     rg.add_argument("--ratio", type=float, help="Lowe's ratio test threshold, e.g. 0.9")
     rg.add_argument("--solver", default="exact", help="clique solver (default exact)")
     rg.add_argument(
-        "--time-limit", type=float, default=10.0, metavar="S", help="clique time limit (10 s)"
+        "--time-limit",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="time limit of the graph and clique stages together (10 s)",
     )
     rg.add_argument("--icp", action="store_true", help="finish with point-to-plane ICP")
     rg.add_argument("--no-refine", action="store_true", help="skip the GNC-TLS refinement")
-    rg.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all)")
+    rg.add_argument("--threads", type=_threads, metavar="N", help="worker threads (default: all)")
+    rg.add_argument(
+        "--drop-invalid",
+        action="store_true",
+        help="skip points (or correspondences) with NaN/infinite coordinates",
+    )
     rg.add_argument("-o", "--output", metavar="T.txt", help="write the 4x4 transform here")
     rg.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     rg.add_argument("--json", action="store_true", help="print one JSON object")
@@ -200,6 +217,20 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("--json", action="store_true", help="print one JSON object")
     de.set_defaults(run=_demo)
     return p
+
+
+def _threads(text: str) -> int:
+    """``--threads N``, checked at parse time by the rule of every ``threads=`` argument."""
+    from accord import _core
+
+    try:
+        count = _core.check_threads(int(text))
+    except ValueError as e:  # not an integer, or out of range (SolverSettingError)
+        raise argparse.ArgumentTypeError(
+            str(e) if isinstance(e, accord.AccordError) else f"not an integer: {text!r}"
+        ) from None
+    assert count is not None
+    return count
 
 
 def _graph_arguments(p: argparse.ArgumentParser) -> None:
@@ -422,6 +453,7 @@ def _register(args: argparse.Namespace) -> int:
         "refine": not args.no_refine,
         "threads": args.threads,
         "progress": progress,
+        "drop_non_finite": args.drop_invalid,
     }
     if args.correspondences is not None:
         if args.source is not None or args.target is not None:

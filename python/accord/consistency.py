@@ -191,10 +191,10 @@ def consistency_graph(
         Seconds the build may take; when it passes, :class:`TimeLimitError` is raised (no
         partial graph: one missing edges would give a wrong maximum clique). Default: none.
     progress : callable, optional
-        Called as ``progress(fraction)`` with the fraction of the pairs tested, about 10
-        times a second while the build runs (on the calling thread, so it may print or
-        update a widget; an exception it raises stops the build and propagates). Ctrl-C
-        stops the build too (``KeyboardInterrupt``).
+        Called as ``progress(fraction)`` with the fraction of the pairs tested, at most 10
+        times a second while the build runs and with ``1.0`` when all pairs are tested (on
+        the calling thread, so it may print or update a widget; an exception it raises
+        stops the build and propagates). Ctrl-C stops the build too (``KeyboardInterrupt``).
 
     Returns
     -------

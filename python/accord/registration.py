@@ -37,7 +37,7 @@ from typing import Any, Callable, Union
 import numpy as np
 import numpy.typing as npt
 
-from .clique import CliqueResult, max_clique
+from .clique import CliqueResult, _time_limit, max_clique
 from .consistency import consistency_graph
 from .errors import AccordError, RegistrationError
 from .features import estimate_normals, fpfh, match_features
@@ -148,6 +148,22 @@ class _Stages:
         self.start = time.perf_counter()
         self.last = self.start
 
+    def running(self, stage: str, what: str) -> Callable[[float], None] | None:
+        """A progress callback for a long stage: reports ``stage`` with info ``"N % <what>
+        (running)"`` at most every 5 s (none when there is no progress callback)."""
+        report = self.progress
+        if report is None:
+            return None
+        last = [time.perf_counter()]
+
+        def tick(fraction: float) -> None:
+            now = time.perf_counter()
+            if now - last[0] >= 5.0:
+                last[0] = now
+                report(stage, now - self.last, f"{100 * fraction:.0f} % {what} (running)")
+
+        return tick
+
     def done(self, stage: str, info: str) -> None:
         now = time.perf_counter()
         self.timings[stage] = now - self.last
@@ -175,22 +191,35 @@ def _progress(progress: bool | Progress | None) -> Progress | None:
     return progress
 
 
-def _cloud(data: CloudLike, what: str) -> npt.NDArray[np.float64]:
+def _cloud(data: CloudLike, what: str, drop: bool = False) -> npt.NDArray[np.float64]:
+    """The points of ``data``; non-finite rows are an error, or dropped when ``drop``."""
     if isinstance(data, (str, os.PathLike)):
-        data = read_point_cloud(data)
+        data = read_point_cloud(data, drop_non_finite=drop)
     if isinstance(data, PointCloud):
         points = data.points
     else:
         points = as_points(data, what)
     if len(points) == 0:
         raise RegistrationError(f"{what} is empty")
-    bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
-    if len(bad):
-        raise RegistrationError(
-            f"{what} row {int(bad[0])} is not finite ({len(bad)} such rows; read files with "
-            "drop_non_finite=True or filter them)"
-        )
+    points = _finite_rows(points, what, drop)
+    if len(points) == 0:
+        raise RegistrationError(f"{what} has no finite point")
     return points
+
+
+def _finite_rows(points: npt.NDArray[np.float64], what: str, drop: bool) -> npt.NDArray[np.float64]:
+    """``points`` without its non-finite rows when ``drop``, else ``points`` if every row is
+    finite; raises naming the first bad row otherwise."""
+    ok = np.isfinite(points).all(axis=1)
+    if ok.all():
+        return points
+    if drop:
+        return points[ok]
+    bad = np.flatnonzero(~ok)
+    raise RegistrationError(
+        f"{what} row {int(bad[0])} is not finite ({len(bad)} such rows; pass "
+        "drop_non_finite=True, or --drop-invalid to `accord register`, to skip them)"
+    )
 
 
 def _positive(value: object, what: str, allow_none: bool = False) -> float | None:
@@ -274,11 +303,24 @@ def _solve(
     threads: int | None,
     stages: _Stages,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], CliqueResult, int]:
+    limit = _time_limit(time_limit)
+    start = time.perf_counter()
     g = consistency_graph(
-        src, dst, noise_bound, min_distance=min_distance, endpoints=pairs, threads=threads
+        src,
+        dst,
+        noise_bound,
+        min_distance=min_distance,
+        endpoints=pairs,
+        threads=threads,
+        time_limit=limit,
+        progress=stages.running("graph", "of the pairs tested"),
     )
     stages.done("graph", f"{g.n:,} associations, {g.m:,} edges (density {g.density:.4f})")
-    clique = max_clique(g, solver, time_limit=time_limit, threads=threads)
+    if limit is not None:
+        # One budget for both stages: the clique search gets what the graph left (a
+        # millisecond at least, so that a solver still returns its first clique).
+        limit = max(limit - (time.perf_counter() - start), 1e-3)
+    clique = max_clique(g, solver, time_limit=limit, threads=threads)
     status = "optimal" if clique.optimal else f"not proven (upper bound {clique.upper_bound})"
     stages.done("clique", f"{clique.size} associations, {clique.solver}, {status}")
     if clique.size < 3:
@@ -310,6 +352,7 @@ def register_correspondences(
     refine: bool = True,
     threads: int | None = None,
     progress: bool | Progress | None = None,
+    drop_non_finite: bool = False,
 ) -> Registration:
     """Register from putative correspondences ``src_pts[i] <-> dst_pts[i]`` (many outliers).
 
@@ -328,8 +371,9 @@ def register_correspondences(
     solver : str, default "exact"
         Any of :func:`accord.solvers`.
     time_limit : float or None, default 10.0
-        Seconds for the clique search; on time-out the best clique found is used and
-        ``clique.optimal`` is false.
+        Seconds for the consistency graph and the clique search together. The graph must be
+        complete within it (else :class:`TimeLimitError`); the clique search gets the rest,
+        and on time-out the best clique found is used and ``clique.optimal`` is false.
     refine : bool, default True
         GNC-TLS on all associations, started from the clique's transform, before the
         consensus refit.
@@ -337,7 +381,11 @@ def register_correspondences(
         Worker threads (default: all cores). The transform does not depend on it.
     progress : bool or callable, optional
         ``True`` prints one line per stage on stderr; a callable gets
-        ``(stage, seconds, info)``.
+        ``(stage, seconds, info)``. A long graph stage also reports every 5 s while it
+        runs, with ``info`` ending in ``"(running)"``.
+    drop_non_finite : bool, default False
+        Skip the correspondences with a NaN or infinite coordinate (on either side) instead
+        of raising; the rest keep their order (the CLI's ``--drop-invalid``).
 
     Returns
     -------
@@ -348,8 +396,10 @@ def register_correspondences(
     RegistrationError
         Fewer than 3 consistent associations, a degenerate (collinear) consistent set,
         empty input, NaN or infinite coordinates.
-    ConsistencyError, GeometryError
+    ConsistencyError, GeometryError, SolverSettingError
         Mismatched shapes or bad settings.
+    TimeLimitError
+        The consistency graph was not complete within ``time_limit``.
 
     Example
     -------
@@ -364,12 +414,19 @@ def register_correspondences(
     """
     progress_fn = _progress(progress)
     stages = _Stages(progress_fn)
-    p = _cloud(src_pts, "src_pts")
-    q = _cloud(dst_pts, "dst_pts")
+    p = src_pts.points if isinstance(src_pts, PointCloud) else as_points(src_pts, "src_pts")
+    q = dst_pts.points if isinstance(dst_pts, PointCloud) else as_points(dst_pts, "dst_pts")
     if p.shape != q.shape:
         raise RegistrationError(
             f"src_pts and dst_pts must have the same shape, got {p.shape} and {q.shape}"
         )
+    if len(p) == 0:
+        raise RegistrationError("src_pts is empty")
+    if drop_non_finite:
+        ok = np.isfinite(p).all(axis=1) & np.isfinite(q).all(axis=1)
+        p, q = p[ok], q[ok]
+    else:
+        p, q = _finite_rows(p, "src_pts", False), _finite_rows(q, "dst_pts", False)
     if len(p) < 3:
         raise RegistrationError(f"at least 3 correspondences are needed, got {len(p)}")
     beta = _positive(noise_bound, "noise_bound")
@@ -438,6 +495,7 @@ def register(
     icp: bool = False,
     threads: int | None = None,
     progress: bool | Progress | None = None,
+    drop_non_finite: bool = False,
 ) -> Registration:
     """Register two point clouds by FPFH correspondences and a maximum clique.
 
@@ -469,6 +527,10 @@ def register(
     icp : bool, default False
         Finish with point-to-plane ICP on the down-sampled clouds (correspondences within
         ``2 voxel``).
+    drop_non_finite : bool, default False
+        Skip points with a NaN or infinite coordinate (files are read with
+        ``drop_non_finite=True``, arrays filtered) instead of raising (the CLI's
+        ``--drop-invalid``).
 
     Returns
     -------
@@ -481,6 +543,8 @@ def register(
         voxel size, or no consistent set of 3 correspondences.
     PointCloudFormatError, OSError
         An unreadable file.
+    TimeLimitError
+        The consistency graph was not complete within ``time_limit``.
 
     Example
     -------
@@ -492,8 +556,8 @@ def register(
     """
     progress_fn = _progress(progress)
     stages = _Stages(progress_fn)
-    P = _cloud(source, "source")
-    Q = _cloud(target, "target")
+    P = _cloud(source, "source", bool(drop_non_finite))
+    Q = _cloud(target, "target", bool(drop_non_finite))
     stages.done("read", f"source {len(P):,} points, target {len(Q):,} points")
     v = auto_voxel(P if len(P) >= len(Q) else Q) if voxel is None else _positive(voxel, "voxel")
     assert v is not None

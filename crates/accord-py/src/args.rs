@@ -101,7 +101,7 @@ pub fn threads(
         raise(
             py,
             class,
-            format!("threads must be None or an integer in 1..={max}, got {shown}"),
+            format!("threads must be None (all cores) or an integer from 1 to {max}, got {shown}"),
         )
     };
     if value.is_instance_of::<PyBool>() {
@@ -135,4 +135,15 @@ fn bad_time_limit(py: Python<'_>, t: f64, class: &str) -> PyErr {
         class,
         format!("time_limit must be a positive finite number of seconds, got {t}"),
     )
+}
+
+/// `threads` checked as every binding checks it (`None` or `1..=max_threads()`), for front
+/// ends that want to reject a bad value before doing any work (the CLI's `--threads`).
+///
+/// # Errors
+/// `SolverSettingError` naming the allowed range.
+#[pyfunction]
+#[pyo3(signature = (threads))]
+pub fn check_threads(py: Python<'_>, threads: Option<Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    self::threads(py, threads.as_ref(), "SolverSettingError")
 }

@@ -41,8 +41,9 @@ where
 }
 
 /// [`run_interruptible`], also calling `progress(fraction)` (with the GIL, on the calling
-/// thread) at most every 100 ms while `monitor` reports a new fraction of work done. An
-/// exception raised by `progress` stops the call and is raised, as a signal's is.
+/// thread) at most every 100 ms while `monitor` reports a new fraction of work done, and
+/// with 1.0 at the end when all the work was done. An exception raised by `progress` stops
+/// the call and is raised, as a signal's is.
 ///
 /// # Errors
 /// As [`run_interruptible`], or the exception raised by `progress`.
@@ -91,6 +92,16 @@ where
                     }
                     // A Ctrl-C in the last slice: raise it now, not in the caller's numpy calls.
                     py.check_signals()?;
+                    // The numpy crate's first array runs Python code (numpy's version check)
+                    // and panics on any exception there, a signal's included; this fallible
+                    // call does that first run, so the arrays made next only read caches.
+                    numpy::get_array_module(py)?;
+                    // A last call at 1.0, so that a progress bar always closes.
+                    if let Some(cb) = progress {
+                        if last_fraction != Some(1.0) && monitor.fraction() == Some(1.0) {
+                            cb.call1((1.0,))?;
+                        }
+                    }
                     return Ok(value);
                 }
                 Err(mpsc::RecvTimeoutError::Disconnected) => {

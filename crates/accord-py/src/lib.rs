@@ -24,6 +24,7 @@ mod pointcloud;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<graph::PyGraph>()?;
+    m.add_function(wrap_pyfunction!(args::check_threads, m)?)?;
     m.add_function(wrap_pyfunction!(cores::core_decomposition, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solvers, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solver_is_exact, m)?)?;

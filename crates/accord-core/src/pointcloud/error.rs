@@ -70,7 +70,7 @@ pub enum PointCloudError {
     },
     /// A coordinate or normal component is NaN or infinite (read with
     /// [`NonFinite::Error`](super::NonFinite::Error), the default).
-    #[error("{file}:{at}: point {index} has a non-finite {what} {value:?} (pass the drop option to skip such points)")]
+    #[error("{file}:{at}: point {index} has a non-finite {what} {value:?} (to skip such points: drop_non_finite=True in Python, --drop-invalid for `accord register`)")]
     NonFinite {
         /// The file.
         file: String,
