@@ -185,7 +185,7 @@ def consistency_graph(
         or :func:`match_features`. When given, associations sharing a source or a target
         point are never edges (the distinctness constraint of a one-to-one matching).
     threads : int, optional
-        Worker threads, ``1 <= threads <= max(64, 4 × cores)`` (at most 1024); default all
+        Worker threads, ``1 <= threads <= max(64, 4 * cores)`` (at most 1024); default all
         cores.
     time_limit : float, optional
         Seconds the build may take; when it passes, :class:`TimeLimitError` is raised (no

@@ -149,8 +149,10 @@ class _Stages:
         self.last = self.start
 
     def running(self, stage: str, what: str) -> Callable[[float], None] | None:
-        """A progress callback for a long stage: reports ``stage`` with info ``"N % <what>
-        (running)"`` at most every 5 s (none when there is no progress callback)."""
+        """A progress callback for a long stage (``None`` without a progress callback).
+
+        It reports ``stage`` with info ``"N % <what> (running)"`` at most every 5 s.
+        """
         report = self.progress
         if report is None:
             return None
@@ -208,8 +210,11 @@ def _cloud(data: CloudLike, what: str, drop: bool = False) -> npt.NDArray[np.flo
 
 
 def _finite_rows(points: npt.NDArray[np.float64], what: str, drop: bool) -> npt.NDArray[np.float64]:
-    """``points`` without its non-finite rows when ``drop``, else ``points`` if every row is
-    finite; raises naming the first bad row otherwise."""
+    """``points`` without its non-finite rows when ``drop``.
+
+    Without ``drop``, ``points`` if every row is finite, else a ``RegistrationError`` naming
+    the first bad row.
+    """
     ok = np.isfinite(points).all(axis=1)
     if ok.all():
         return points

@@ -160,13 +160,18 @@ fn two_opt_repairs_a_scrambled_planted_permutation() {
 #[test]
 fn two_opt_rejects_bad_starts() {
     let k = DenseAffinity::new(2, 2, vec![0.0; 16]).unwrap();
-    for bad in [vec![Some(0)], vec![Some(0), Some(0)], vec![Some(2), None]] {
-        assert!(matches!(
-            two_opt::run(&k, &bad, &TwoOptSettings::default()),
-            Err(MatchingError::Shape {
-                what: "assignment",
-                ..
-            })
-        ));
+    // each message names the problem: the length, the repeated node, the node out of range
+    let cases = [
+        (vec![Some(0)], "1 entries, expected 2"),
+        (vec![Some(0), Some(0)], "node 0 of G2 is assigned twice, at entries 0 and 1"),
+        (vec![Some(2), None], "entry 0 is node 2, but G2 has 2 nodes"),
+    ];
+    for (bad, says) in cases {
+        match two_opt::run(&k, &bad, &TwoOptSettings::default()) {
+            Err(e @ MatchingError::BadAssignment(_)) => {
+                assert!(e.to_string().contains(says), "{e} (wanted {says:?})")
+            }
+            other => panic!("{bad:?}: {other:?}"),
+        }
     }
 }

@@ -23,6 +23,7 @@ pub fn matching_error(py: Python<'_>, e: MatchingError) -> PyErr {
         | MatchingError::NotSymmetric { .. }
         | MatchingError::BadEdge { .. }
         | MatchingError::BadSparse(_)
+        | MatchingError::BadAssignment(_)
         | MatchingError::Unsupported { .. } => "MatchingInputError",
     };
     raise(py, class, e.to_string())

@@ -252,9 +252,14 @@ def two_opt(
     if not isinstance(K, Affinity):
         raise MatchingInputError(f"K must be an accord.matching.Affinity, got {type(K).__name__}")
     a = np.asarray(assignment)
-    if a.ndim != 1 or not np.issubdtype(a.dtype, np.integer) or (a.size and a.min() < -1):
+    if a.ndim != 1 or not np.issubdtype(a.dtype, np.integer):
         raise MatchingInputError(
             f"assignment must be a 1-D int array of nodes of G2 or -1, got {a.dtype} {a.shape}"
+        )
+    if a.size and a.min() < -1:
+        i = int(np.argmin(a))
+        raise MatchingInputError(
+            f"invalid assignment: entry {i} is {int(a[i])} (a node of G2, or -1 for unmatched)"
         )
     if max_swaps is not None and (
         isinstance(max_swaps, bool) or not isinstance(max_swaps, numbers.Integral) or max_swaps < 0

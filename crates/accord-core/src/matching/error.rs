@@ -58,6 +58,10 @@ pub enum MatchingError {
     /// A CSR matrix whose index arrays are inconsistent.
     #[error("invalid sparse affinity matrix: {0}")]
     BadSparse(String),
+    /// An assignment (node of G₂ per node of G₁) of the wrong length, with a node out of
+    /// range, or with a node used twice.
+    #[error("invalid assignment: {0}")]
+    BadAssignment(String),
     /// `n1·n2` (or the number of non-zeros) is too large for this representation.
     #[error("the problem is too large: {what} = {size} exceeds {limit}")]
     TooLarge {

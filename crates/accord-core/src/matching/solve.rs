@@ -116,7 +116,7 @@ pub fn solve(k: &Affinity, config: &MethodConfig) -> Result<MatchResult, Matchin
 /// `vec(X)ᵀ K vec(X)` for the partial assignment (G₁ node `i` to `assignment[i]`).
 ///
 /// # Errors
-/// [`MatchingError::Shape`] for a wrong length, a node of G₂ out of range or used twice.
+/// [`MatchingError::BadAssignment`] for a wrong length, a node of G₂ out of range or used twice.
 pub fn objective<A: AffinityOp + ?Sized>(
     k: &A,
     assignment: &[Option<usize>],
@@ -130,21 +130,31 @@ pub(crate) fn indicator<A: AffinityOp + ?Sized>(
     assignment: &[Option<usize>],
 ) -> Result<Vec<f64>, MatchingError> {
     let (n1, n2) = (k.n1(), k.n2());
-    let bad = |got: String| MatchingError::Shape {
-        what: "assignment",
-        expected: format!("{n1} distinct nodes of G2 in 0..{n2} (or unmatched)"),
-        got,
-    };
+    let bad = |why: String| Err(MatchingError::BadAssignment(why));
     if assignment.len() != n1 {
-        return Err(bad(format!("{} entries", assignment.len())));
+        return bad(format!(
+            "{} entries, expected {n1} (one per node of G1)",
+            assignment.len()
+        ));
     }
     let mut x = vec![0.0; k.dim()];
-    let mut used = vec![false; n2];
+    // where each node of G₂ is used first, to name both positions of a repeat
+    let mut used = vec![usize::MAX; n2];
     for (i, a) in assignment.iter().enumerate() {
         if let Some(a) = *a {
-            if a >= n2 || std::mem::replace(&mut used[a], true) {
-                return Err(bad(format!("node {a} at position {i}")));
+            if a >= n2 {
+                return bad(format!(
+                    "entry {i} is node {a}, but G2 has {n2} nodes (0..{n2}; -1 for unmatched)"
+                ));
             }
+            if used[a] != usize::MAX {
+                return bad(format!(
+                    "node {a} of G2 is assigned twice, at entries {} and {i} (a matching is \
+                     one-to-one)",
+                    used[a]
+                ));
+            }
+            used[a] = i;
             x[a * n1 + i] = 1.0;
         }
     }

@@ -44,7 +44,7 @@ const PAR_SIDE: usize = 128;
 /// The 2-opt local search from `start` (see the module docs).
 ///
 /// # Errors
-/// [`MatchingError::Shape`] when `start` has not `n1` entries or repeats or exceeds a node
+/// [`MatchingError::BadAssignment`] when `start` has not `n1` entries or repeats or exceeds a node
 /// of G₂.
 ///
 /// # Complexity

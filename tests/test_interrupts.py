@@ -1,0 +1,160 @@
+"""Ctrl-C (SIGINT) stops long calls: ``KeyboardInterrupt`` in Python, exit 130 in the CLI.
+
+Each test runs the long call in a child process and signals it once the call has started.
+The calls would take minutes uninterrupted (an exact maximum clique of a dense random graph
+of 300 vertices, a consistency graph of 60,000 associations), so a child that reports the
+interrupt within the generous time-outs below was stopped by the signal, not by finishing.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import accord
+
+pytestmark = pytest.mark.skipif(os.name != "posix", reason="sends SIGINT to a child process")
+
+#: A graph no exact solver finishes in minutes: G(300, 0.9), seed 1 (ω is about 50).
+HARD_GRAPH = """
+import numpy as np, accord
+rng = np.random.default_rng(1)
+a = rng.random((300, 300)) < 0.9
+a = np.triu(a, 1)
+g = accord.Graph.from_dense(a | a.T)
+"""
+
+CHILD = (
+    HARD_GRAPH
+    + """
+import sys, time
+def attempt(what, call):
+    print("ready", what, flush=True)
+    try:
+        call()
+        print("finished", what, flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", what, flush=True)
+
+for solver in [s for s in accord.solvers() if accord.solver_is_exact(s)]:
+    attempt(solver, lambda: accord.max_clique(g, solver=solver))
+pts = np.random.default_rng(2).random((60000, 3))
+attempt("graph", lambda: accord.consistency_graph(pts, pts[::-1], 1e-4, threads=1))
+print("done", flush=True)
+"""
+)
+
+
+def _interrupt_each(p: subprocess.Popen[str], delay: float = 1.0) -> list[tuple[str, float]]:
+    """Sends SIGINT ``delay`` s after each "ready" line of ``p``; returns each outcome line
+    and the seconds from the signal to it."""
+    assert p.stdout is not None
+    outcomes = []
+    for line in p.stdout:
+        if line.startswith("ready"):
+            time.sleep(delay)
+            sent = time.perf_counter()
+            p.send_signal(signal.SIGINT)
+            outcome = p.stdout.readline().strip()
+            outcomes.append((outcome, time.perf_counter() - sent))
+        elif line.startswith("done"):
+            break
+    return outcomes
+
+
+def test_ctrl_c_stops_every_exact_solver_and_the_graph_build() -> None:
+    p = subprocess.Popen(
+        [sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    # a child that ignores the signals would block the reads below for minutes
+    watchdog = threading.Timer(120.0, p.kill)
+    watchdog.start()
+    try:
+        outcomes = _interrupt_each(p)
+        _, err = p.communicate(timeout=60)
+    finally:
+        watchdog.cancel()
+        p.kill()
+    assert p.returncode == 0, err
+    assert "PanicException" not in err and "Traceback" not in err, err
+    names = [s for s in accord.solvers() if accord.solver_is_exact(s)] + ["graph"]
+    assert [o for o, _ in outcomes] == [f"interrupted {n}" for n in names], outcomes
+    # hang detection only: the uninterrupted calls take minutes (measured latency: ~50 ms)
+    assert all(seconds < 10.0 for _, seconds in outcomes), outcomes
+
+
+def _wait_for_worker(pid: int, timeout: float = 60.0) -> None:
+    """Waits until process ``pid`` runs a core call: the binding's worker thread exists."""
+    tasks = Path(f"/proc/{pid}/task")
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        for comm in tasks.glob("*/comm"):
+            try:
+                if comm.read_text().strip() == "accord-call":
+                    return
+            except OSError:  # the thread ended meanwhile
+                pass
+        time.sleep(0.05)
+    raise AssertionError(f"no core call started in process {pid} within {timeout} s")
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux /proc")
+def test_ctrl_c_in_the_cli_is_exit_130_and_one_line(tmp_path: Path) -> None:
+    path = tmp_path / "hard.clq"
+    subprocess.run(
+        [sys.executable, "-c", HARD_GRAPH + f"accord.write_graph(g, {str(path)!r})"], check=True
+    )
+    p = subprocess.Popen(
+        [sys.executable, "-m", "accord", "maxclique", str(path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        _wait_for_worker(p.pid)
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+    assert (p.returncode, out, err) == (130, "", "accord: interrupted\n")
+
+
+START_UP = """
+import importlib.abc, sys
+
+class CtrlCOnImport(importlib.abc.MetaPathFinder):
+    # A Ctrl-C that lands while numpy is being imported (the slow part of the start-up).
+    def find_spec(self, name, path, target=None):
+        if name == "numpy":
+            raise KeyboardInterrupt
+        return None
+
+sys.meta_path.insert(0, CtrlCOnImport())
+# what the `accord` console script does
+from accord.cli import main
+sys.exit(main(["maxclique", "no-such-file.clq"]))
+"""
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="accord.cli imports numpy when it is imported; passes once the command's imports "
+    "are lazy (inside main), then remove this marker",
+)
+def test_ctrl_c_during_start_up_is_one_line() -> None:
+    p = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(START_UP)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert (p.returncode, p.stdout, p.stderr) == (130, "", "accord: interrupted\n")
