@@ -163,7 +163,10 @@ fn two_opt_rejects_bad_starts() {
     // each message names the problem: the length, the repeated node, the node out of range
     let cases = [
         (vec![Some(0)], "1 entries, expected 2"),
-        (vec![Some(0), Some(0)], "node 0 of G2 is assigned twice, at entries 0 and 1"),
+        (
+            vec![Some(0), Some(0)],
+            "node 0 of G2 is assigned twice, at entries 0 and 1",
+        ),
         (vec![Some(2), None], "entry 0 is node 2, but G2 has 2 nodes"),
     ];
     for (bad, says) in cases {

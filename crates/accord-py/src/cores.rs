@@ -16,16 +16,21 @@ fn to_i64(v: &[u32]) -> Vec<i64> {
     v.iter().map(|&x| x as i64).collect()
 }
 
-/// `(core, order, position, degeneracy, clique_tail)` of `g` (GIL released).
+/// `(core, order, position, degeneracy, clique_tail)` of `g` (GIL released; O(n + m), so a
+/// Ctrl-C raises when it returns).
 #[pyfunction]
-pub fn core_decomposition<'py>(py: Python<'py>, g: &Bound<'py, PyGraph>) -> CoreArrays<'py> {
+pub fn core_decomposition<'py>(
+    py: Python<'py>,
+    g: &Bound<'py, PyGraph>,
+) -> PyResult<CoreArrays<'py>> {
     let graph = &g.get().inner;
     let c = py.detach(|| cores::core_decomposition(graph));
-    (
+    crate::interrupt::settle(py)?;
+    Ok((
         PyArray1::from_vec(py, to_i64(&c.core)),
         PyArray1::from_vec(py, to_i64(&c.order)),
         PyArray1::from_vec(py, to_i64(&c.position)),
         c.degeneracy,
         c.clique_tail,
-    )
+    ))
 }

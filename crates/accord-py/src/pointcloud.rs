@@ -82,6 +82,7 @@ pub fn read_point_cloud<'py>(
     let read = py
         .detach(|| pointcloud::read_point_cloud(&path, &options))
         .map_err(|e| pointcloud_error(py, e))?;
+    crate::interrupt::settle(py)?;
     let (points, normals) = cloud_out(py, read.cloud)?;
     Ok((points, normals, read.format.name(), read.dropped))
 }
