@@ -158,3 +158,31 @@ def test_ctrl_c_during_start_up_is_one_line() -> None:
         timeout=60,
     )
     assert (p.returncode, p.stdout, p.stderr) == (130, "", "accord: interrupted\n")
+
+
+def _medium_graphs() -> list[accord.Graph]:
+    import numpy as np
+
+    out = []
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        a = np.triu(rng.random((60, 60)) < 0.5, 1)
+        out.append(accord.Graph.from_dense(a | a.T))
+    return out
+
+
+def test_calls_from_several_python_threads_at_once() -> None:
+    # each call runs on a worker thread of the binding; overlapping calls get their own
+    graphs = _medium_graphs()
+    serial = [accord.max_clique(g).vertices.tolist() for g in graphs]
+    results: dict[int, list[int]] = {}
+
+    def solve(i: int) -> None:
+        results[i] = accord.max_clique(graphs[i]).vertices.tolist()
+
+    threads = [threading.Thread(target=solve, args=(i,)) for i in range(len(graphs))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert [results[i] for i in range(len(graphs))] == serial
