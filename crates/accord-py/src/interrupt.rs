@@ -9,7 +9,7 @@
 //! core through the [`Monitor`], waits for it to return, drops its result and raises the
 //! exception (`KeyboardInterrupt`) before any numpy array is made.
 //!
-//! Starting a thread per call costs 0.1-0.3 ms, more than many calls take, so the workers are
+//! Starting a thread per call would cost more than many calls take, so the workers are
 //! kept: a few idle ones wait for their next call (see [`Worker`]).
 use accord_core::monitor::Monitor;
 use pyo3::prelude::*;
