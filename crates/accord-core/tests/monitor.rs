@@ -62,8 +62,8 @@ fn the_builder_reports_progress_and_honours_stop_and_time_limit() {
     let settings = BuildSettings::default();
 
     let monitor = Monitor::new();
-    let cg = build_graph_monitored(&inv, &settings, Some(Duration::from_secs(600)), &monitor)
-        .unwrap();
+    let cg =
+        build_graph_monitored(&inv, &settings, Some(Duration::from_secs(600)), &monitor).unwrap();
     assert_eq!(monitor.fraction(), Some(1.0));
     assert_eq!(cg.graph, build_graph(&inv, &settings).unwrap().graph);
 
@@ -74,7 +74,12 @@ fn the_builder_reports_progress_and_honours_stop_and_time_limit() {
         Err(ConsistencyError::Stopped)
     );
 
-    let e = build_graph_monitored(&inv, &settings, Some(Duration::from_nanos(1)), &Monitor::new());
+    let e = build_graph_monitored(
+        &inv,
+        &settings,
+        Some(Duration::from_nanos(1)),
+        &Monitor::new(),
+    );
     match e {
         Err(ConsistencyError::TimeLimit {
             fraction, pairs, ..

@@ -433,8 +433,8 @@ pub fn max_clique(
 }
 
 /// [`max_clique`] that also stops when `monitor` is stopped (from another thread), as it
-/// does at its time limit: the best clique found so far, `stats.timed_out = true`, and
-/// `optimal` only if a bound proved it before the stop.
+/// does at its time limit: the best clique found so far, `stats.timed_out = true` when the
+/// stop cut the search short, and `optimal` only if a bound proved it.
 ///
 /// # Errors
 /// As [`max_clique`].
@@ -449,7 +449,9 @@ pub fn max_clique(
 /// m.stop(); // e.g. from a Ctrl-C handler on another thread
 /// let r = max_clique_monitored(&g, &SolverConfig::default_for(Solver::Exact), &SolveOptions::default(), &m)
 ///     .unwrap();
-/// assert!(r.stats.timed_out);
+/// // stopped before it started: still a clique, and optimal only where a bound proved it
+/// assert!(accord_core::clique::is_clique(&g, &r.vertices));
+/// assert!(r.stats.timed_out || r.optimal);
 /// ```
 pub fn max_clique_monitored(
     g: &Graph,
