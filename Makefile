@@ -2,10 +2,15 @@
 PYTHON ?= python3
 export ACCORD_DATA ?= $(abspath ../shared/data)
 
-.PHONY: check fmt-check lint rust-test install py-test fmt bench
+.PHONY: check test-deps fmt-check lint rust-test install py-test fmt bench
 
-## The one test command: formatting, lints, Rust tests, Python package build and pytest.
-check: fmt-check lint rust-test install py-test
+## The one test command (README, .ci/run): installs the package with every extra and the test
+## tools, then runs the formatting checks, clippy, ruff, mypy, the Rust tests and pytest.
+check: test-deps fmt-check lint rust-test py-test
+
+## The package (release build) with every extra, pytest, ruff and mypy.
+test-deps:
+	$(PYTHON) -m pip install --quiet --disable-pip-version-check ".[test]"
 
 fmt-check:
 	cargo fmt --all --check
@@ -23,8 +28,10 @@ rust-test:
 install:
 	$(PYTHON) -m pip install --no-build-isolation --quiet .
 
+## Every optional package is installed by test-deps, so a test that needs one fails instead of
+## skipping when it is missing (ACCORD_REQUIRE_EXTRAS, tests/conftest.py).
 py-test:
-	$(PYTHON) -m pytest -q
+	ACCORD_REQUIRE_EXTRAS=1 $(PYTHON) -m pytest -q
 
 fmt:
 	cargo fmt --all

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import importlib
 import os
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pytest
@@ -27,6 +29,26 @@ def data_dir() -> Path:
             pytest.fail(message + "; ACCORD_REQUIRE_DATA=1 requires it")
         pytest.skip(message)
     return path
+
+
+# The extra of pyproject.toml that installs each optional package the tests use.
+EXTRAS = {"cvxpy": "sdp", "clarabel": "sdp", "scs": "sdp", "matplotlib": "plot", "mypy": "test"}
+
+
+def needs(module: str) -> ModuleType:
+    """Import an optional package a test needs, or skip the test with the extra to install.
+
+    The README's test command (``make check``) installs every extra and sets
+    ``ACCORD_REQUIRE_EXTRAS=1``, under which a missing package fails the test instead: no test
+    is silently skipped there.
+    """
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        message = f"{module} is not installed (pip install 'accord[{EXTRAS.get(module, 'all')}]')"
+        if os.environ.get("ACCORD_REQUIRE_EXTRAS") == "1":
+            pytest.fail(message + "; ACCORD_REQUIRE_EXTRAS=1 requires it", pytrace=False)
+        pytest.skip(message)
 
 
 def random_graph(n: int, p: float, seed: int) -> accord.Graph:

@@ -9,8 +9,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 from accord.bench import datasets
+from conftest import needs
 
 
 def test_consistency_edges_match_brute_force() -> None:
@@ -89,8 +91,7 @@ def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
 
 
 def test_joint_synthetic_sweep_runs_every_method() -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench.joint import synthetic_sweep
 
     res = synthetic_sweep(11, [0.0], 1, 2)
@@ -105,8 +106,7 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
 
 
 def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     import accord.matching as M
     from accord.bench.joint import cmu_rows
 
@@ -120,8 +120,7 @@ def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
 def test_joint_all_pairs_section_resumes_from_its_cache(
     data_dir: Path, tmp_path: Path, monkeypatch: Any
 ) -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench import joint as bench
 
     cache = tmp_path / "pairs.jsonl"
@@ -142,8 +141,7 @@ def test_joint_all_pairs_section_resumes_from_its_cache(
 
 
 def test_joint_kterms_section_has_a_row_per_k() -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench.joint import kterms_section
 
     out = kterms_section(11, [2, 3], [0.0], 1)

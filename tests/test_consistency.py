@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import accord
+from conftest import needs
 
 
 def random_rotation(rng: np.random.Generator) -> np.ndarray:
@@ -62,7 +63,7 @@ def test_weighted_graph() -> None:
     assert not w.weights.flags.writeable
     w2 = accord.consistency_graph(src, dst, beta, weighted=True, sigma=0.5 * beta)
     np.testing.assert_allclose(w2.weights, np.exp(-(c**2) / (2 * (0.5 * beta) ** 2)), rtol=1e-12)
-    pytest.importorskip("scipy")
+    needs("scipy")
     a = w.to_scipy()
     assert a.shape == (250, 250) and (a != a.T).nnz == 0
     assert a[expect[0, 0], expect[0, 1]] == w.weights[0]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -13,19 +12,16 @@ import pytest
 
 import accord.matching as M
 from accord.errors import MatchingInputError, ProblemTooLargeError, SolverSettingError
-
-if os.environ.get("CI") != "true":  # CI installs the joint extra, so there these always run
-    pytest.importorskip("cvxpy")
-    pytest.importorskip("clarabel")
-    pytest.importorskip("scs")
-
-import cvxpy as cp
-
 from accord.matching._conic import ConicProgram
 from accord.matching.hope import hope, hope_rank
 from accord.matching.kpsvd import kpsvd
 from accord.matching.maxcut import maxcut
 from accord.matching.pmsdp import add_registration, reduced_costs
+from conftest import needs
+
+cp = needs("cvxpy")
+needs("clarabel")
+needs("scs")
 
 J = sys.modules["accord.matching.joint"]
 

@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-import importlib.util
 import itertools
 import json
 import subprocess
@@ -12,6 +11,7 @@ import pytest
 
 import accord
 import accord.matching as M
+from conftest import needs
 
 
 def permuted(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -35,7 +35,7 @@ def test_index_convention() -> None:
 
 
 def test_dense_sparse_scipy_agree() -> None:
-    pytest.importorskip("scipy")
+    needs("scipy")
     rng = np.random.default_rng(1)
     g1, g2 = (
         accord.Graph(
@@ -288,8 +288,8 @@ def test_public_names_are_documented() -> None:
 def test_empty_and_tiny_problems() -> None:
     empty = np.zeros((0, 2))
     for method in M.methods():
-        if method == "schellewald" and importlib.util.find_spec("cvxpy") is None:
-            continue  # the SDP needs cvxpy (tested in test_matching_fgm.py)
+        if method == "schellewald":
+            needs("cvxpy")
         f = method.startswith("fgm")
         r = M.solve(M.delaunay_affinity(empty, empty, factorized=f), method=method)
         assert r.assignment.shape == (0,) and r.objective == 0.0

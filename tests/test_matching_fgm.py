@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-import importlib.util
 import itertools
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pytest
 
 import accord
 import accord.matching as M
+from conftest import needs
 
 
 def permuted(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -128,12 +129,12 @@ def test_fgm_bad_inputs() -> None:
     assert M.method_settings("fgm")["steps"] == 101
 
 
-needs_cvxpy = pytest.mark.skipif(
-    importlib.util.find_spec("cvxpy") is None, reason="the SDP needs cvxpy (accord[sdp])"
-)
+@pytest.fixture
+def cvxpy() -> ModuleType:
+    return needs("cvxpy")
 
 
-@needs_cvxpy
+@pytest.mark.usefixtures("cvxpy")
 def test_schellewald_equals_brute_force_on_tiny_instances() -> None:
     rng = np.random.default_rng(7)
     # noiseless permuted Delaunay graphs: the relaxation is tight
@@ -154,7 +155,7 @@ def test_schellewald_equals_brute_force_on_tiny_instances() -> None:
         assert isinstance(r, M.SdpMatchResult) and r.bound >= best - 1e-5
 
 
-@needs_cvxpy
+@pytest.mark.usefixtures("cvxpy")
 def test_schellewald_rectangular_and_solvers() -> None:
     P, _, _ = permuted(5, 8)
     K = M.delaunay_affinity(P[:3], P)
@@ -164,7 +165,7 @@ def test_schellewald_rectangular_and_solvers() -> None:
     assert (r2.assignment == -1).sum() == 2 and r2.assignment[:3].tolist() == [0, 1, 2]
 
 
-@needs_cvxpy
+@pytest.mark.usefixtures("cvxpy")
 def test_schellewald_bad_inputs() -> None:
     P, Q, _ = permuted(4, 9)
     K = M.delaunay_affinity(P, Q)

@@ -8,10 +8,12 @@ import shutil
 import subprocess
 import sys
 import types
+from pathlib import Path
 
 import pytest
 
 import accord
+from conftest import needs
 
 MODULES = ["accord", "accord.graph", "accord.cores", "accord.clique", "accord.errors"]
 MODULES += ["accord.generators", "accord.io", "accord.cli"]
@@ -38,7 +40,7 @@ def test_docstring_examples_run(module: str) -> None:
 
 
 def test_stubs_match_the_compiled_module() -> None:
-    pytest.importorskip("mypy")
+    needs("mypy")
     p = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "accord._core"],
         capture_output=True,
@@ -54,3 +56,35 @@ def test_console_script_is_installed() -> None:
         pytest.skip("the accord command is not on PATH (package not installed with pip)")
     p = subprocess.run([exe, "solvers"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and "greedy" in p.stdout
+
+
+def test_public_names_resolve_lazily() -> None:
+    # `import accord` loads no numpy; each public name imports its module on first use
+    code = (
+        "import sys, accord\n"
+        "assert 'numpy' not in sys.modules, 'import accord imported numpy'\n"
+        "missing = [n for n in accord.__all__ if not hasattr(accord, n)]\n"
+        "assert not missing, missing\n"
+        "assert set(accord.__all__) <= set(dir(accord))\n"
+        "import accord.matching\n"
+        "assert accord.matching.solve is not None\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    with pytest.raises(AttributeError, match="no attribute 'nonexistent'"):
+        _ = accord.nonexistent  # type: ignore[attr-defined]
+
+
+def test_maxclique_command_does_not_import_numpy(tmp_path: Path) -> None:
+    graph = tmp_path / "k4.clq"
+    graph.write_text("p edge 4 6\ne 1 2\ne 1 3\ne 1 4\ne 2 3\ne 2 4\ne 3 4\n")
+    code = (
+        "import sys\n"
+        "from accord.cli import main\n"
+        f"code = main(['maxclique', {str(graph)!r}, '--json', '--threads', '1'])\n"
+        "assert code == 0, code\n"
+        "assert 'numpy' not in sys.modules, 'accord maxclique imported numpy'\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert '"vertices": [0, 1, 2, 3]' in p.stdout

@@ -3,19 +3,31 @@
 from __future__ import annotations
 
 import operator
-from typing import Any
-
-import numpy as np
-import numpy.typing as npt
+import sys
+from typing import TYPE_CHECKING, Any
 
 from .errors import InvalidGraphError
 
-_I64_MAX = np.iinfo(np.int64).max
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
+# numpy is imported by the functions that need it, so that the numpy-free paths (reading a
+# graph and solving it from the command line) do not pay its import time.
+_I64_MAX = 2**63 - 1
+
+
+def is_bool(value: object) -> bool:
+    """Whether ``value`` is a Python or numpy bool (without importing numpy)."""
+    if isinstance(value, bool):
+        return True
+    np_module = sys.modules.get("numpy")
+    return np_module is not None and isinstance(value, np_module.bool_)
 
 
 def as_index(value: object, what: str) -> int:
     """``value`` as a Python int (bools and floats are rejected)."""
-    if isinstance(value, (bool, np.bool_)):
+    if is_bool(value):
         raise InvalidGraphError(f"{what} must be an integer, got a bool")
     try:
         return operator.index(value)  # type: ignore[arg-type]
@@ -25,6 +37,8 @@ def as_index(value: object, what: str) -> int:
 
 def as_array(data: object, what: str) -> npt.NDArray[Any]:
     """``np.asarray(data)``, reporting numpy's conversion failures as InvalidGraphError."""
+    import numpy as np
+
     try:
         return np.asarray(data)
     except (ValueError, TypeError) as e:
@@ -37,6 +51,8 @@ def int64_array(data: object, what: str, ndim: int) -> npt.NDArray[np.int64]:
     An empty input (``[]``) is accepted for any ``ndim`` and becomes an empty array of the
     right shape (``(0,)`` or ``(0, 2)``).
     """
+    import numpy as np
+
     a = as_array(data, what)
     if a.size == 0 and a.ndim <= ndim:
         return np.empty((0,) if ndim == 1 else (0, 2), dtype=np.int64)
@@ -52,6 +68,8 @@ def int64_array(data: object, what: str, ndim: int) -> npt.NDArray[np.int64]:
 
 def bool_matrix(data: object, what: str) -> npt.NDArray[np.bool_]:
     """A square bool or 0/1 numeric array-like as a C-contiguous bool array."""
+    import numpy as np
+
     a = as_array(data, what)
     if a.ndim != 2 or a.shape[0] != a.shape[1]:
         raise InvalidGraphError(f"{what} must be a square (n, n) matrix, got shape {a.shape}")

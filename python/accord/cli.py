@@ -17,7 +17,9 @@ from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
-import accord.matching
+
+# The commands import what they need inside their function (accord's own names load lazily),
+# so that `accord maxclique` and `accord cores` start without numpy, scipy or the matching layer.
 
 __all__ = ["main"]
 
@@ -227,24 +229,27 @@ def _parse_setting(item: str) -> tuple[str, accord.SettingValue]:
 
 
 def _maxclique(args: argparse.Namespace) -> int:
+    from accord.clique import solve_to_dict
+
     settings = dict(_parse_setting(item) for item in args.set)
     g = _read(args)
-    r = accord.max_clique(
-        g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings
-    )
+    # the numpy-free form of accord.max_clique: the same checks, errors and values
+    r = solve_to_dict(g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings)
     if args.json:
-        _print_json({"n": g.n, "m": g.m, **r.to_dict()})
+        _print_json({"n": g.n, "m": g.m, **r})
     else:
-        status = "optimal" if r.optimal else f"upper bound {r.upper_bound}"
-        if r.timed_out:
+        status = "optimal" if r["optimal"] else f"upper bound {r['upper_bound']}"
+        if r["timed_out"]:
             status += ", time limit reached"
         print(f"graph: n = {g.n}, m = {g.m}")
-        print(f"{r.solver}: clique of size {r.size} ({status}) in {r.seconds:.3f} s")
-        print("vertices (0-based):", " ".join(map(str, r.vertices.tolist())))
+        print(f"{r['solver']}: clique of size {r['size']} ({status}) in {r['seconds']:.3f} s")
+        print("vertices (0-based):", " ".join(map(str, r["vertices"])))
     return EXIT_OK
 
 
 def _match(args: argparse.Namespace) -> int:
+    import accord.matching
+
     if args.method in ("joint", "joint-match"):
         if args.two_opt:
             raise _BadArgument("--two-opt: the joint methods polish by default (refine=true)")
@@ -329,6 +334,8 @@ def _joint_settings(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _match_joint(args: argparse.Namespace) -> int:
+    import accord.matching
+
     kw = _joint_settings(args)
     p1 = accord.matching.load_points(args.points1, dims=(2, 3))
     p2 = accord.matching.load_points(args.points2, dims=(2, 3))

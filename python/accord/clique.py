@@ -5,15 +5,16 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
-from typing import Any, Union
-
-import numpy as np
-import numpy.typing as npt
+from typing import TYPE_CHECKING, Any, Union
 
 from . import _core
-from ._convert import int64_array
+from ._convert import int64_array, is_bool
 from .errors import SolverSettingError
 from .graph import ArrayLike, Graph, core_graph
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
 
 __all__ = [
     "CliqueResult",
@@ -199,6 +200,27 @@ def max_clique(
     >>> r.vertices.tolist(), r.size
     ([0, 1, 2], 3)
     """
+    import numpy as np
+
+    raw = solve_to_dict(g, solver, time_limit=time_limit, threads=threads, **settings)
+    vertices = np.array(raw.pop("vertices"), dtype=np.int64)
+    vertices.setflags(write=False)
+    return CliqueResult(vertices=vertices, **raw)
+
+
+def solve_to_dict(
+    g: Graph,
+    solver: str = "exact",
+    *,
+    time_limit: float | None = None,
+    threads: int | None = None,
+    **settings: SettingValue,
+) -> dict[str, Any]:
+    """:func:`max_clique` as :meth:`CliqueResult.to_dict` gives it, without importing numpy.
+
+    The command line uses it so that ``accord maxclique`` starts in a few tens of
+    milliseconds; arguments, errors and values are those of :func:`max_clique`.
+    """
     inner = core_graph(g)
     if not isinstance(solver, str):
         raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
@@ -210,17 +232,16 @@ def max_clique(
         {name: _setting(name, value) for name, value in settings.items()},
     )
     vertices, optimal, upper_bound, name, seconds, nodes, timed_out = raw
-    vertices.setflags(write=False)
-    return CliqueResult(
-        vertices=vertices,
-        size=len(vertices),
-        optimal=optimal,
-        upper_bound=upper_bound,
-        seconds=seconds,
-        solver=name,
-        nodes=nodes,
-        timed_out=timed_out,
-    )
+    return {
+        "solver": name,
+        "size": len(vertices),
+        "vertices": vertices,
+        "optimal": optimal,
+        "upper_bound": upper_bound,
+        "seconds": seconds,
+        "nodes": nodes,
+        "timed_out": timed_out,
+    }
 
 
 def is_clique(g: Graph, vertices: ArrayLike) -> bool:
@@ -250,7 +271,7 @@ def is_clique(g: Graph, vertices: ArrayLike) -> bool:
 def _time_limit(t: object) -> float | None:
     if t is None:
         return None
-    if isinstance(t, (bool, np.bool_)) or not isinstance(t, numbers.Real):
+    if is_bool(t) or not isinstance(t, numbers.Real):
         raise SolverSettingError(
             f"time_limit must be a number of seconds or None, got {type(t).__name__}"
         )
@@ -265,7 +286,7 @@ def _time_limit(t: object) -> float | None:
 def _threads(t: object) -> int | None:
     if t is None:
         return None
-    if isinstance(t, (bool, np.bool_)) or not isinstance(t, numbers.Integral):
+    if is_bool(t) or not isinstance(t, numbers.Integral):
         raise SolverSettingError(f"threads must be a positive integer or None, got {t!r}")
     count = int(t)
     if count < 1:
@@ -275,7 +296,7 @@ def _threads(t: object) -> int | None:
 
 def _setting(name: str, value: object) -> SettingValue:
     """A setting value as a plain bool/int/float (numpy scalars are unwrapped)."""
-    if isinstance(value, (bool, np.bool_)):
+    if is_bool(value):
         return bool(value)
     if isinstance(value, numbers.Integral):
         return int(value)

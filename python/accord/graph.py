@@ -2,19 +2,20 @@
 
 from __future__ import annotations
 
-from typing import Any, Union
-
-import numpy as np
-import numpy.typing as npt
+from typing import TYPE_CHECKING, Any, Union
 
 from . import _core
 from ._convert import as_index, bool_matrix, int64_array
 from .errors import InvalidGraphError
 
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
 __all__ = ["Graph"]
 
 _MAX_VERTICES = 2**32 - 1
-ArrayLike = Union[npt.ArrayLike, "list[Any]"]
+ArrayLike = Union["npt.ArrayLike", "list[Any]"]
 
 
 class Graph:
@@ -152,6 +153,7 @@ class Graph:
         >>> accord.Graph.from_scipy(sp.coo_array(([1.0, 2.0], ([0, 1], [1, 2])), shape=(3, 3))).m
         2
         """
+        import numpy as np
         import scipy.sparse as sp
 
         if not sp.issparse(mat):
@@ -298,6 +300,7 @@ class Graph:
         >>> a.shape, a.nnz
         ((3, 3), 2)
         """
+        import numpy as np
         import scipy.sparse as sp
 
         indptr, indices = self._g.csr()

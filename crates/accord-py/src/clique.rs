@@ -3,15 +3,16 @@ use crate::convert::vertex_list;
 use crate::errors::{clique_error, raise};
 use crate::graph::PyGraph;
 use accord_core::clique::{self, SettingValue, SolveOptions, Solver, SolverConfig};
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 use std::time::Duration;
 
 /// What `max_clique` hands to the Python layer, which builds `accord.CliqueResult` from it:
-/// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`.
-type RawResult<'py> = (
-    Bound<'py, PyArray1<i64>>,
+/// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`. The vertices are a
+/// list, not an array, so that the command line never needs numpy (a clique is small).
+type RawResult = (
+    Vec<i64>,
     bool,
     usize,
     &'static str,
@@ -95,7 +96,7 @@ pub fn max_clique<'py>(
     time_limit: Option<f64>,
     threads: Option<i64>,
     settings: &Bound<'py, PyDict>,
-) -> PyResult<RawResult<'py>> {
+) -> PyResult<RawResult> {
     let mut config = SolverConfig::default_for(parse_solver(py, solver)?);
     for (key, value) in settings.iter() {
         let name: String = key.extract()?;
@@ -143,7 +144,7 @@ pub fn max_clique<'py>(
         .map_err(|e| clique_error(py, e))?;
     let vertices: Vec<i64> = r.vertices.iter().map(|&v| v as i64).collect();
     Ok((
-        PyArray1::from_vec(py, vertices),
+        vertices,
         r.optimal,
         r.upper_bound,
         r.solver.name(),
