@@ -11,3 +11,26 @@ def test_readme_python_blocks_run() -> None:
     assert blocks, "README has no python block"
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
+
+
+def _first_block(section: str) -> list[str]:
+    """The lines of the first fenced block under the README heading ``## section``."""
+    text = README.read_text()
+    start = text.index(f"\n## {section}\n")
+    block = re.search(r"```\n(.*?)```", text[start:], flags=re.S)
+    assert block, f"README section {section} has no command block"
+    return [line for line in block.group(1).splitlines() if line.strip()]
+
+
+def test_ci_runs_the_readme_commands_as_written() -> None:
+    # .ci/run is a newcomer: the install command, `accord demo`, then the test command
+    ci = (README.parent / ".ci" / "run").read_text().splitlines()
+    commands = [line for line in ci if line.strip() and not line.lstrip().startswith("#")]
+    install, tests = _first_block("Install"), _first_block("Tests")
+    assert install == ["pip install ."] and tests == ["make check"]
+    expected = [*install, "accord demo", *tests]
+    assert commands[-len(expected) :] == expected, commands
+    # and it installs nothing else: the only other commands set up the venv and the data path
+    others = commands[: -len(expected)]
+    installers = re.compile(r"\b(pip|pip3|apt|apt-get|cargo|rustup|conda)\b")
+    assert not [c for c in others if installers.search(c)], others

@@ -1,7 +1,8 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure. With ``--json`` the only
+with a one-line message on stderr, and 1 on an internal failure (and for `accord demo`, a failed
+registration). With ``--json`` the only
 thing on stdout is one JSON object; progress and warnings go to stderr.
 """
 
@@ -511,7 +512,7 @@ def _demo(args: argparse.Namespace) -> int:
                 "solvers": rows,
             }
         )
-        return EXIT_OK
+        return EXIT_OK if ok else EXIT_INTERNAL
     print(
         f"scene: two scans of a random terrain, {len(source):,} and {len(target):,} points, "
         f"{args.outlier_ratio:.0%} clutter, a random rigid motion (seed {args.seed}, "
@@ -534,7 +535,8 @@ def _demo(args: argparse.Namespace) -> int:
             f"{row['solver']:<16} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
             f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}"
         )
-    return EXIT_OK
+    # the demo is the newcomer's check that the install works: a failed registration fails it
+    return EXIT_OK if ok else EXIT_INTERNAL
 
 
 def _print_json(obj: dict[str, Any]) -> None:
