@@ -1,9 +1,9 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure (and for `accord demo`, a failed
-registration). With ``--json`` the only
-thing on stdout is one JSON object; progress and warnings go to stderr.
+with a one-line message on stderr, and 1 on an internal failure (and for ``accord demo``, a
+failed registration). With ``--json`` the only thing on stdout is one JSON object; progress
+and warnings go to stderr.
 """
 
 from __future__ import annotations
