@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import accord.matching as M
+from accord.cli import main as cli_main
 from accord.errors import MatchingInputError, ProblemTooLargeError, SolverSettingError
 from accord.matching._conic import ConicProgram
 from accord.matching.hope import hope, hope_rank
@@ -403,7 +404,7 @@ def test_verbose_shows_the_solver_log(capfd: pytest.CaptureFixture[str]) -> None
     assert "Clarabel" in capfd.readouterr().out
 
 
-def test_cli_joint(tmp_path: Path) -> None:
+def test_cli_joint(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     rng = np.random.default_rng(12)
     P = np.vstack([rng.uniform(0, 100, (5, 3)), rng.uniform(400, 500, (5, 3))])  # 3-D
     perm = rng.permutation(10)
@@ -436,11 +437,14 @@ def test_cli_joint(tmp_path: Path) -> None:
         ("coupling=sometimes", "coupling"),
         ("relaxation=lifted", "relaxation"),
     )
+    # bad settings in process: the same parser and exit codes, without a process per case
+    a, b = str(tmp_path / "a.txt"), str(tmp_path / "b.npy")
     for bad, words in bad_items:
-        p = run("--method", "joint", "--set", bad)
-        assert p.returncode == 2 and words in p.stderr and p.stdout == "", (bad, p.stderr)
-    p = run("--method", "joint-match", "--set", "coupling=none")
-    assert p.returncode == 2 and "not a setting of joint-match" in p.stderr
+        code = cli_main(["match", a, b, "--method", "joint", "--set", bad])
+        err = capsys.readouterr()
+        assert code == 2 and words in err.err and err.out == "", (bad, err.err)
+    code = cli_main(["match", a, b, "--method", "joint-match", "--set", "coupling=none"])
+    assert code == 2 and "not a setting of joint-match" in capsys.readouterr().err
 
 
 def test_joint_bad_input() -> None:
