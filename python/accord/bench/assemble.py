@@ -20,6 +20,7 @@ __all__ = ["PARTS", "assemble", "main"]
 #: (file in bench-results/, the command that regenerates it)
 PARTS = [
     ("maxclique.md", "python -m accord.bench maxclique --out bench-results/maxclique.md"),
+    ("startup.md", "python -m accord.bench.startup --out bench-results/startup.md"),
     ("dense.md", "cargo run --release --example solve (commands in the section)"),
     ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
     (
