@@ -152,3 +152,20 @@ def test_joint_kterms_section_has_a_row_per_k() -> None:
     for cells in rows:
         polished, rounded, c_acc = (float(v) for v in cells[1:4])
         assert 0.0 <= rounded <= 1.0 and 0.0 <= polished <= 1.0 and c_acc == 1.0
+
+
+def test_startup_section_measures_every_process(data_dir: Path, tmp_path: Path) -> None:
+    from accord.bench import startup
+
+    out = tmp_path / "startup.md"
+    assert startup.main(["--runs", "1", "--data", str(data_dir), "--out", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    for name in ("python -c pass", "import accord", "accord maxclique keller4"):
+        row = next(line for line in text.splitlines() if line.startswith(f"| `{name}"))
+        cpu = float(row.split("|")[2])
+        assert 0 < cpu < 30, row
+    assert "Quoted, not measured in this run" in text and "2026-12-17" in text
+    cpu, wall = startup.measure([sys.executable, "-c", "pass"])
+    assert cpu >= 0 and wall > 0
+    with pytest.raises(RuntimeError, match="exited with 3"):
+        startup.measure([sys.executable, "-c", "raise SystemExit(3)"])
