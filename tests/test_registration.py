@@ -206,3 +206,24 @@ def test_real_3dmatch_correspondences(data_dir: Path) -> None:
     assert r.clique.size == 149 and r.clique.optimal
     assert accord.rotation_error_deg(r.T_target_source, T) < 6.0
     assert accord.registration_success(r.T_target_source, T, "3dmatch")
+
+
+def test_consensus_refit_reports_rounds_and_fixed_point() -> None:
+    from accord.registration import _consensus
+
+    rng = np.random.default_rng(4)
+    src = rng.uniform(-1, 1, (60, 3))
+    dst = src + np.array([0.2, 0.0, -0.1])
+    dst[40:] = rng.uniform(-1, 1, (20, 3))
+    T0 = np.eye(4)
+    T0[:3, 3] = [0.19, 0.01, -0.1]  # close to the truth: the refit converges
+    r = _consensus(src, dst, T0, 0.05)
+    assert r.converged and r.rounds >= 2 and set(range(40)) <= set(r.inliers.tolist())
+    np.testing.assert_allclose(r.T[:3, 3], [0.2, 0.0, -0.1], atol=1e-9)
+    # a round limit too small to reach the fixed point is reported as not converged
+    short = _consensus(src, dst, T0, 0.05, max_rounds=1)
+    assert not short.converged and short.rounds == 1
+    # and the Registration carries both
+    reg = accord.register_correspondences(src, dst, noise_bound=0.05)
+    assert reg.refit_converged and reg.refit_rounds >= 1
+    assert reg.to_dict()["refit"] == {"rounds": reg.refit_rounds, "converged": True}

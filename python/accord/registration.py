@@ -88,6 +88,12 @@ class Registration:
         Seconds per stage, in pipeline order, and ``"total"``.
     icp : IcpResult or None
         The ICP outcome, when ICP ran.
+    refit_rounds : int
+        Rounds of the consensus refit (select the inliers of the transform, refit on them).
+    refit_converged : bool
+        Whether the refit reached a fixed point (a round selected the set it was fitted on).
+        When false (a cycle, or the round limit), the largest set met was refitted, and
+        another maximum clique of the same graph may lead to another transform.
     """
 
     T_target_source: npt.NDArray[np.float64]
@@ -101,6 +107,8 @@ class Registration:
     voxel: float | None
     timings: dict[str, float] = field(default_factory=dict)
     icp: IcpResult | None = None
+    refit_rounds: int = 0
+    refit_converged: bool = True
 
     def __repr__(self) -> str:
         return (
@@ -127,6 +135,7 @@ class Registration:
                 "seconds": self.clique.seconds,
             },
             "inliers": len(self.inliers),
+            "refit": {"rounds": self.refit_rounds, "converged": self.refit_converged},
             "icp": None
             if self.icp is None
             else {
@@ -238,27 +247,51 @@ def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) ->
     return float(round(v, digits))
 
 
+@dataclass(frozen=True)
+class _Refit:
+    """The consensus refit's outcome: transform, inliers, rounds, whether a fixed point held."""
+
+    T: npt.NDArray[np.float64]
+    inliers: npt.NDArray[np.int64]
+    rounds: int
+    converged: bool
+
+
 def _consensus(
     src: npt.NDArray[np.float64],
     dst: npt.NDArray[np.float64],
     T: npt.NDArray[np.float64],
     bound: float,
     max_rounds: int = 30,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
-    """Refit on the associations within ``bound`` of ``T`` until that set is stable."""
+) -> _Refit:
+    """Refit on the associations within ``bound`` of ``T`` until that set is stable.
+
+    Each round selects the inliers of the current transform and refits on them; the refit
+    has converged when a round selects the set it was fitted on (a fixed point). A sequence
+    that returns to an earlier set (a cycle) or runs out of rounds has not: then the largest
+    set met (the first of equal size) is refitted and returned, and ``converged`` is false.
+    """
+    seen: list[npt.NDArray[np.int64]] = []
+    fits: list[npt.NDArray[np.float64]] = []
     prev: npt.NDArray[np.int64] | None = None
-    inl = np.zeros(0, dtype=np.int64)
-    for _ in range(max_rounds):
+    for rounds in range(1, max_rounds + 1):
         r = np.linalg.norm(src @ T[:3, :3].T + T[:3, 3] - dst, axis=1)
         inl = np.flatnonzero(r <= bound).astype(np.int64)
-        if len(inl) < 3 or (prev is not None and np.array_equal(inl, prev)):
+        if prev is not None and np.array_equal(inl, prev):
+            return _Refit(T, inl, rounds, True)
+        if len(inl) < 3 or any(np.array_equal(inl, s) for s in seen):
             break
         try:
-            T = estimate_rigid(src[inl], dst[inl])
+            T_next = estimate_rigid(src[inl], dst[inl])
         except AccordError:
             break
-        prev = inl
-    return T, inl
+        seen.append(inl)
+        fits.append(T_next)
+        prev, T = inl, T_next
+    if not seen:
+        return _Refit(T, inl, rounds, False)
+    best = max(range(len(seen)), key=lambda i: (len(seen[i]), -i))
+    return _Refit(fits[best], seen[best], rounds, False)
 
 
 def _solve(
@@ -273,7 +306,7 @@ def _solve(
     refine: bool,
     threads: int | None,
     stages: _Stages,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], CliqueResult, int]:
+) -> tuple[_Refit, CliqueResult, int]:
     g = consistency_graph(
         src, dst, noise_bound, min_distance=min_distance, endpoints=pairs, threads=threads
     )
@@ -294,9 +327,14 @@ def _solve(
         raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
     if refine:
         T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
-    T, inliers = _consensus(src, dst, T, noise_bound)
-    stages.done("estimate", f"{len(inliers)} inliers within {noise_bound:g}")
-    return T, inliers, clique, g.m
+    refit = _consensus(src, dst, T, noise_bound)
+    status = "fixed point" if refit.converged else "no fixed point"
+    stages.done(
+        "estimate",
+        f"{len(refit.inliers)} inliers within {noise_bound:g} "
+        f"(refit: {refit.rounds} rounds, {status})",
+    )
+    return refit, clique, g.m
 
 
 def register_correspondences(
@@ -374,7 +412,7 @@ def register_correspondences(
         raise RegistrationError(f"at least 3 correspondences are needed, got {len(p)}")
     beta = _positive(noise_bound, "noise_bound")
     assert beta is not None
-    T, inliers, clique, m = _solve(
+    refit, clique, m = _solve(
         p,
         q,
         None,
@@ -388,16 +426,18 @@ def register_correspondences(
     )
     idx = np.arange(len(p), dtype=np.int64)
     return Registration(
-        T_target_source=T,
+        T_target_source=refit.T,
         correspondences=np.stack([idx, idx], axis=1),
         source_points=p,
         target_points=q,
-        inliers=inliers,
+        inliers=refit.inliers,
         clique=clique,
         graph_edges=m,
         noise_bound=beta,
         voxel=None,
         timings=stages.finish(),
+        refit_rounds=refit.rounds,
+        refit_converged=refit.converged,
     )
 
 
@@ -525,7 +565,7 @@ def register(
             "mutual=False, or another voxel size"
         )
     src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
-    T, inliers, clique, m = _solve(
+    refit, clique, m = _solve(
         src,
         dst,
         pairs,
@@ -537,6 +577,7 @@ def register(
         threads=threads,
         stages=stages,
     )
+    T = refit.T
     icp_result = None
     if icp:
         icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
@@ -551,11 +592,13 @@ def register(
         correspondences=pairs,
         source_points=ps,
         target_points=pt,
-        inliers=inliers,
+        inliers=refit.inliers,
         clique=clique,
         graph_edges=m,
         noise_bound=beta,
         voxel=v,
         timings=stages.finish(),
         icp=icp_result,
+        refit_rounds=refit.rounds,
+        refit_converged=refit.converged,
     )
