@@ -11,15 +11,7 @@ use std::time::Duration;
 /// What `max_clique` hands to the Python layer, which builds `accord.CliqueResult` from it:
 /// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`. The vertices are a
 /// list, not an array, so that the command line never needs numpy (a clique is small).
-type RawResult = (
-    Vec<i64>,
-    bool,
-    usize,
-    &'static str,
-    f64,
-    u64,
-    bool,
-);
+type RawResult = (Vec<i64>, bool, usize, &'static str, f64, u64, bool);
 
 fn parse_solver(py: Python<'_>, name: &str) -> PyResult<Solver> {
     name.parse::<Solver>().map_err(|e| clique_error(py, e))
