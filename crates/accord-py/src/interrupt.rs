@@ -7,7 +7,8 @@
 //! slices of [`POLL`], taking the GIL between slices to run the signal handlers
 //! (`py.check_signals()`) and the progress callback. On a pending exception it stops the
 //! core through the [`Monitor`], waits for it to return, drops its result and raises the
-//! exception (`KeyboardInterrupt`) before any numpy array is made.
+//! exception (`KeyboardInterrupt`) before any numpy array is made. Nothing here imports
+//! numpy (the command line runs without it); see [`settle`] for calls that make arrays.
 //!
 //! Starting a thread per call would cost more than many calls take, so the workers are
 //! kept: a few idle ones wait for their next call (see [`Worker`]).
@@ -232,11 +233,9 @@ where
     if let Some(e) = failure {
         return Err(e);
     }
-    // A Ctrl-C in the last slice: raise it now, not in the caller's numpy calls. And the
-    // numpy crate's first array runs Python code (numpy's version check) and panics on any
-    // exception there, a signal's included: `settle` does that first run fallibly, so the
-    // arrays made next only read caches.
-    settle(py)?;
+    // A Ctrl-C in the last slice: raise it now, not in the caller's conversions (a caller
+    // that makes the first numpy arrays of the process calls `settle` too).
+    py.check_signals()?;
     // A last call at 1.0, so that a progress bar always closes.
     if let Some(cb) = progress {
         if last_fraction != Some(1.0) && monitor.fraction() == Some(1.0) {
@@ -246,10 +245,11 @@ where
     Ok(value)
 }
 
-/// For a core call run with a plain `py.detach` (no stop flag to poll, or too short to
-/// need one) whose result becomes numpy arrays: raises a Ctrl-C that came during the call
-/// (dropping its result, as Python would at its next bytecode), then readies numpy's API so
-/// that making the arrays cannot panic (see the end of [`run_watched`]).
+/// For a core call whose result becomes numpy arrays and whose arguments were none (so
+/// numpy's C API may not be loaded yet): raises a Ctrl-C that came during the call (dropping
+/// its result, as Python would at its next bytecode), then loads numpy's API fallibly. The
+/// numpy crate loads it on the first array by running Python code (numpy's version check)
+/// and panics on any exception there, a pending signal's included.
 ///
 /// # Errors
 /// The pending Python exception, or numpy's import error.
