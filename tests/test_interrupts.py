@@ -1,9 +1,10 @@
 """Ctrl-C (SIGINT) stops long calls: ``KeyboardInterrupt`` in Python, exit 130 in the CLI.
 
 Each test runs the long call in a child process and signals it once the call has started.
-The calls would take minutes uninterrupted (an exact maximum clique of a dense random graph
-of 300 vertices, a consistency graph of 60,000 associations), so a child that reports the
-interrupt within the generous time-outs below was stopped by the signal, not by finishing.
+The calls would take many seconds to minutes uninterrupted (an exact maximum clique of a
+dense random graph of 300 vertices, a consistency graph of 60,000 associations, normals and
+FPFH of 400,000 points on one thread), so a child that reports the interrupt was stopped by
+the signal, not by finishing.
 """
 
 from __future__ import annotations
@@ -48,6 +49,10 @@ for solver in [s for s in accord.solvers() if accord.solver_is_exact(s)]:
     attempt(solver, lambda: accord.max_clique(g, solver=solver))
 pts = np.random.default_rng(2).random((60000, 3))
 attempt("graph", lambda: accord.consistency_graph(pts, pts[::-1], 1e-4, threads=1))
+cloud = np.random.default_rng(3).random((400000, 3))
+attempt("normals", lambda: accord.estimate_normals(cloud, k=30, threads=1))
+up = np.tile([0.0, 0.0, 1.0], (len(cloud), 1))
+attempt("fpfh", lambda: accord.fpfh(cloud, up, radius=0.03, threads=1))
 print("done", flush=True)
 """
 )
@@ -70,7 +75,7 @@ def _interrupt_each(p: subprocess.Popen[str], delay: float = 1.0) -> list[tuple[
     return outcomes
 
 
-def test_ctrl_c_stops_every_exact_solver_and_the_graph_build() -> None:
+def test_ctrl_c_stops_every_exact_solver_the_graph_build_and_the_features() -> None:
     p = subprocess.Popen(
         [sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -85,7 +90,8 @@ def test_ctrl_c_stops_every_exact_solver_and_the_graph_build() -> None:
         p.kill()
     assert p.returncode == 0, err
     assert "PanicException" not in err and "Traceback" not in err, err
-    names = [s for s in accord.solvers() if accord.solver_is_exact(s)] + ["graph"]
+    names = [s for s in accord.solvers() if accord.solver_is_exact(s)]
+    names += ["graph", "normals", "fpfh"]
     assert [o for o, _ in outcomes] == [f"interrupted {n}" for n in names], outcomes
     # hang detection only: the uninterrupted calls take minutes (measured latency: ~50 ms)
     assert all(seconds < 10.0 for _, seconds in outcomes), outcomes

@@ -90,3 +90,24 @@ fn the_builder_reports_progress_and_honours_stop_and_time_limit() {
         other => panic!("expected a time-limit error, got {other:?}"),
     }
 }
+
+#[test]
+fn a_stop_request_ends_normals_and_fpfh() {
+    use accord_core::features::{
+        estimate_normals_monitored, fpfh_monitored, FeatureError, FpfhSettings, NormalSettings,
+    };
+    let p = cloud(2000, 3);
+    let up = vec![[0.0, 0.0, 1.0]; p.len()];
+    let stopped = Monitor::new();
+    stopped.stop();
+    let normals = estimate_normals_monitored(&p, &NormalSettings::default(), &stopped);
+    assert_eq!(normals, Err(FeatureError::Stopped));
+    let f = fpfh_monitored(&p, &up, &FpfhSettings::with_radius(0.1), &stopped);
+    assert_eq!(f.map(|_| ()), Err(FeatureError::Stopped));
+    // not stopped: the same as the plain calls
+    let live = Monitor::new();
+    assert_eq!(
+        estimate_normals_monitored(&p, &NormalSettings::default(), &live).unwrap(),
+        accord_core::features::estimate_normals(&p, &NormalSettings::default()).unwrap()
+    );
+}

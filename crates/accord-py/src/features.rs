@@ -1,18 +1,21 @@
 //! Binding of `accord_core::features`: normals, FPFH, descriptor matching.
 use crate::args::points3;
 use crate::errors::raise;
+use crate::interrupt::run_interruptible;
 use accord_core::features::{
     self, FeatureError, FpfhSettings, FpfhWeight, MatchMethod, MatchSettings, Neighborhood,
     NormalSettings, Orientation, FPFH_BINS,
 };
+use accord_core::monitor::Monitor;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-/// `FeatureError` -> `accord.FeatureError`, or `InternalError` for a thread failure.
+/// `FeatureError` -> `accord.FeatureError`, or `InternalError` for a thread failure (or a
+/// stop nobody requested: the binding raises the `KeyboardInterrupt` that asked for it).
 pub fn feature_error(py: Python<'_>, e: FeatureError) -> PyErr {
     let class = match e {
-        FeatureError::ThreadPool { .. } => "InternalError",
+        FeatureError::ThreadPool { .. } | FeatureError::Stopped => "InternalError",
         _ => "FeatureError",
     };
     raise(py, class, e.to_string())
@@ -60,9 +63,11 @@ pub fn estimate_normals<'py>(
         orientation: viewpoint.map_or(Orientation::Unoriented, Orientation::TowardsViewpoint),
         threads,
     };
-    let n = py
-        .detach(|| features::estimate_normals(&p, &settings))
-        .map_err(|e| feature_error(py, e))?;
+    let monitor = Monitor::new();
+    let n = run_interruptible(py, &monitor, || {
+        features::estimate_normals_monitored(&p, &settings, &monitor)
+    })?
+    .map_err(|e| feature_error(py, e))?;
     to_array(py, &n)
 }
 
@@ -91,9 +96,11 @@ pub fn fpfh<'py>(
         },
         threads,
     };
-    let f = py
-        .detach(|| features::fpfh(&p, &n, &settings))
-        .map_err(|e| feature_error(py, e))?;
+    let monitor = Monitor::new();
+    let f = run_interruptible(py, &monitor, || {
+        features::fpfh_monitored(&p, &n, &settings, &monitor)
+    })?
+    .map_err(|e| feature_error(py, e))?;
     to_array::<FPFH_BINS>(py, &f)
 }
 

@@ -3,6 +3,7 @@
 
 use super::kdtree::Tree3;
 use super::{check_points, in_pool, invalid, FeatureError};
+use crate::monitor::Monitor;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -155,6 +156,20 @@ pub fn fpfh(
     normals: &[[f64; 3]],
     settings: &FpfhSettings,
 ) -> Result<Vec<[f64; FPFH_BINS]>, FeatureError> {
+    fpfh_monitored(points, normals, settings, &Monitor::new())
+}
+
+/// [`fpfh`] that gives up when `monitor` is stopped (checked before each point's radius
+/// query and histogram).
+///
+/// # Errors
+/// As [`fpfh`], and [`FeatureError::Stopped`].
+pub fn fpfh_monitored(
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    settings: &FpfhSettings,
+    monitor: &Monitor,
+) -> Result<Vec<[f64; FPFH_BINS]>, FeatureError> {
     settings.validate()?;
     check_points("points", points)?;
     if normals.len() != points.len() {
@@ -166,24 +181,33 @@ pub fn fpfh(
     }
     check_points("normals", normals)?;
     let tree = Tree3::new(points);
-    let neighbours = |i: usize| -> Vec<(u32, f64)> {
+    let neighbours = |i: usize| -> Option<Vec<(u32, f64)>> {
+        if monitor.is_stopped() {
+            return None;
+        }
         let mut nb = tree.radius(&points[i], settings.radius, settings.max_neighbors);
         nb.retain(|&(j, _)| j as usize != i);
         if let Some(m) = settings.max_neighbors {
             nb.truncate(m - 1);
         }
-        nb
+        Some(nb)
     };
     in_pool(settings.threads, || {
         // one radius query per point, shared by both passes
-        let nbs: Vec<Vec<(u32, f64)>> = (0..points.len()).into_par_iter().map(neighbours).collect();
+        let nbs: Vec<Vec<(u32, f64)>> = (0..points.len())
+            .into_par_iter()
+            .map(neighbours)
+            .collect::<Option<_>>()?;
         let spfh: Vec<[f64; FPFH_BINS]> = nbs
             .par_iter()
             .enumerate()
             .map(|(i, nb)| {
+                if monitor.is_stopped() {
+                    return None;
+                }
                 let mut h = [0.0; FPFH_BINS];
                 if nb.is_empty() {
-                    return h;
+                    return Some(h);
                 }
                 let inc = 100.0 / nb.len() as f64;
                 for &(j, _) in nb {
@@ -193,10 +217,11 @@ pub fn fpfh(
                     h[11 + bin(f[1], -1.0, 1.0)] += inc;
                     h[22 + bin(f[2], -1.0, 1.0)] += inc;
                 }
-                h
+                Some(h)
             })
-            .collect();
-        nbs.par_iter()
+            .collect::<Option<_>>()?;
+        let out = nbs
+            .par_iter()
             .enumerate()
             .map(|(i, nb)| {
                 let mut h = [0.0; FPFH_BINS];
@@ -224,8 +249,10 @@ pub fn fpfh(
                 }
                 h
             })
-            .collect()
-    })
+            .collect::<Vec<_>>();
+        Some(out)
+    })?
+    .ok_or(FeatureError::Stopped)
 }
 
 #[inline]

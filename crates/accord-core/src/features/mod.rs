@@ -16,9 +16,11 @@ mod kdtree;
 mod matching;
 mod normals;
 
-pub use fpfh::{fpfh, pair_features, FpfhSettings, FpfhWeight, FPFH_BINS};
+pub use fpfh::{fpfh, fpfh_monitored, pair_features, FpfhSettings, FpfhWeight, FPFH_BINS};
 pub use matching::{match_descriptors, MatchMethod, MatchSettings, Matches};
-pub use normals::{estimate_normals, Neighborhood, NormalSettings, Orientation};
+pub use normals::{
+    estimate_normals, estimate_normals_monitored, Neighborhood, NormalSettings, Orientation,
+};
 
 use thiserror::Error;
 
@@ -80,6 +82,9 @@ pub enum FeatureError {
         /// Largest supported number.
         max: usize,
     },
+    /// The caller's [`crate::monitor::Monitor`] asked the computation to stop.
+    #[error("stopped on request")]
+    Stopped,
     /// The rayon thread pool could not be created.
     #[error("could not create a pool of {threads} threads: {reason}")]
     ThreadPool {

@@ -2,6 +2,7 @@
 
 use super::kdtree::Tree3;
 use super::{check_points, in_pool, invalid, FeatureError};
+use crate::monitor::Monitor;
 use rayon::prelude::*;
 
 /// Which neighbours of a point enter its covariance.
@@ -112,6 +113,18 @@ pub fn estimate_normals(
     points: &[[f64; 3]],
     settings: &NormalSettings,
 ) -> Result<Vec<[f64; 3]>, FeatureError> {
+    estimate_normals_monitored(points, settings, &Monitor::new())
+}
+
+/// [`estimate_normals`] that gives up when `monitor` is stopped (checked before each point).
+///
+/// # Errors
+/// As [`estimate_normals`], and [`FeatureError::Stopped`].
+pub fn estimate_normals_monitored(
+    points: &[[f64; 3]],
+    settings: &NormalSettings,
+    monitor: &Monitor,
+) -> Result<Vec<[f64; 3]>, FeatureError> {
     settings.validate()?;
     check_points("points", points)?;
     let need = match settings.neighborhood {
@@ -130,6 +143,9 @@ pub fn estimate_normals(
         points
             .par_iter()
             .map(|p| {
+                if monitor.is_stopped() {
+                    return None;
+                }
                 let nb = match settings.neighborhood {
                     Neighborhood::Knn(k) => tree.knn(p, k),
                     Neighborhood::Radius {
@@ -138,10 +154,10 @@ pub fn estimate_normals(
                     } => tree.radius(p, radius, max_neighbors),
                 };
                 if nb.len() < 3 {
-                    return [f64::NAN; 3];
+                    return Some([f64::NAN; 3]);
                 }
                 let n = plane_normal(points, &nb);
-                match settings.orientation {
+                Some(match settings.orientation {
                     Orientation::TowardsViewpoint(v) => {
                         let s = n[0] * (v[0] - p[0]) + n[1] * (v[1] - p[1]) + n[2] * (v[2] - p[2]);
                         if s < 0.0 {
@@ -151,10 +167,11 @@ pub fn estimate_normals(
                         }
                     }
                     Orientation::Unoriented => n,
-                }
+                })
             })
-            .collect()
-    })
+            .collect::<Option<Vec<_>>>()
+    })?
+    .ok_or(FeatureError::Stopped)
 }
 
 /// Normal of the least-squares plane through the neighbours.
