@@ -5,6 +5,7 @@
 //! [`BitGraph`] holds dense subproblems as bitset rows.
 
 pub mod bitgraph;
+pub(crate) mod build;
 pub mod io;
 
 pub use bitgraph::{BitGraph, BitSet};
@@ -46,6 +47,15 @@ pub enum GraphError {
         /// Side length expected.
         n: usize,
     },
+    /// An array of the graph cannot be allocated (the allocator refused): a graph this large
+    /// does not fit in memory.
+    #[error("not enough memory for {what} ({bytes} bytes)")]
+    TooLarge {
+        /// Which array.
+        what: &'static str,
+        /// Bytes requested.
+        bytes: u128,
+    },
     /// A vertex list handed to [`Graph::induced_subgraph`] is invalid.
     #[error("vertex {v} is out of range or repeated in the vertex list (n = {n})")]
     BadVertexList {
@@ -78,10 +88,14 @@ pub struct Graph {
 
 impl Graph {
     /// The graph with `n` vertices and no edges.
+    ///
+    /// # Errors
+    /// [`GraphError::TooManyVertices`] if `n` exceeds [`MAX_VERTICES`];
+    /// [`GraphError::TooLarge`] if the `n + 1` offsets cannot be allocated.
     pub fn empty(n: usize) -> Result<Graph, GraphError> {
         check_n(n)?;
         Ok(Graph {
-            offsets: vec![0; n + 1],
+            offsets: build::try_zeroed(n + 1, "the vertex offsets")?,
             adj: Vec::new(),
         })
     }
@@ -92,10 +106,13 @@ impl Graph {
     ///
     /// # Errors
     /// [`GraphError::VertexOutOfRange`] if an endpoint is `>= n`;
-    /// [`GraphError::TooManyVertices`] if `n` exceeds [`MAX_VERTICES`].
+    /// [`GraphError::TooManyVertices`] if `n` exceeds [`MAX_VERTICES`];
+    /// [`GraphError::TooLarge`] if the arrays cannot be allocated (e.g. `n` in the billions):
+    /// an error, never an abort.
     ///
     /// # Complexity
-    /// O(n + m log d) time (counting sort, then one sort per neighbour list), O(n + m) memory.
+    /// O(n + m) time and memory (a counting sort of the endpoints) when the edges come sorted
+    /// by `(u, v)` with `u < v`; otherwise each row that is out of order is sorted, O(d log d).
     pub fn from_edges<I>(n: usize, edges: I) -> Result<Graph, GraphError>
     where
         I: IntoIterator<Item = (u32, u32)>,
@@ -103,7 +120,6 @@ impl Graph {
     {
         check_n(n)?;
         let edges = edges.into_iter();
-        let mut degree = vec![0usize; n + 1];
         for (index, (u, v)) in edges.clone().enumerate() {
             if u as usize >= n || v as usize >= n {
                 return Err(GraphError::VertexOutOfRange {
@@ -113,26 +129,8 @@ impl Graph {
                     n,
                 });
             }
-            if u != v {
-                degree[u as usize] += 1;
-                degree[v as usize] += 1;
-            }
         }
-        let mut offsets = vec![0usize; n + 1];
-        for v in 0..n {
-            offsets[v + 1] = offsets[v] + degree[v];
-        }
-        let mut fill = offsets.clone();
-        let mut adj = vec![0u32; offsets[n]];
-        for (u, v) in edges {
-            if u != v {
-                adj[fill[u as usize]] = v;
-                fill[u as usize] += 1;
-                adj[fill[v as usize]] = u;
-                fill[v as usize] += 1;
-            }
-        }
-        Ok(Self::from_unsorted_csr(offsets, adj))
+        build::csr(n, &build::IterSource(edges))
     }
 
     /// Builds a graph from a row-major dense `n x n` 0/1 matrix; entry `(i, j)` or `(j, i)`
@@ -160,34 +158,6 @@ impl Graph {
             offsets.push(adj.len());
         }
         Ok(Graph { offsets, adj })
-    }
-
-    /// Sorts and deduplicates each row of a CSR whose rows may be unsorted or repeated.
-    /// Rows must already be symmetric and loop-free.
-    fn from_unsorted_csr(offsets: Vec<usize>, mut adj: Vec<u32>) -> Graph {
-        let n = offsets.len() - 1;
-        let mut new_offsets = vec![0usize; n + 1];
-        let mut write = 0usize;
-        for v in 0..n {
-            let (lo, hi) = (offsets[v], offsets[v + 1]);
-            adj[lo..hi].sort_unstable();
-            let mut last = u32::MAX;
-            for k in lo..hi {
-                let w = adj[k];
-                if w != last {
-                    adj[write] = w;
-                    write += 1;
-                    last = w;
-                }
-            }
-            new_offsets[v + 1] = write;
-        }
-        adj.truncate(write);
-        adj.shrink_to_fit();
-        Graph {
-            offsets: new_offsets,
-            adj,
-        }
     }
 
     /// Number of vertices.

@@ -1,8 +1,12 @@
 //! Whitespace edge lists with `#`/`%` comments and an optional `n m` header (SNAP format).
 
-use super::lines::{parse_int, show, Int, LineReader, Tokens};
+use super::body::{self, line_end, number, skip_line, skip_space, Body, Piece};
+use super::lines::{is_space, parse_int, show, Int, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{build, not_number, unless_binary, vertex_count, vertex_id, ReadError};
+use super::{
+    build, check_declared, not_number, unless_binary, vertex_count, vertex_id, ReadError,
+};
+use crate::graph::build::EdgeBuffer;
 use crate::graph::{Graph, MAX_VERTICES};
 use std::io::{self, Read, Write};
 
@@ -25,91 +29,55 @@ pub(super) fn read<R: Read>(
 ) -> Result<Graph, ReadError> {
     // Ids beyond this would need more than MAX_VERTICES vertices.
     let hi = MAX_VERTICES as u64 - 1;
-    let mut first: Option<FirstLine> = None;
-    let mut edges: Vec<(u32, u32)> = Vec::new();
-    let mut max_id: Option<u32> = None;
-    let mut self_loops = 0usize;
-    // The first line with an id >= the first line's first number, which rules out the header.
-    let mut beyond: Option<usize> = None;
-    while let Some((ln, text)) = lines.next_line(file)? {
+    // The first data line, one line at a time.
+    let first = loop {
+        let Some((ln, text)) = lines.next_line(file)? else {
+            return Err(ReadError::Empty {
+                file: file.to_owned(),
+            });
+        };
         let mut tokens = Tokens::new(text);
         let Some(a) = tokens.next() else { continue };
         if a[0] == b'#' || a[0] == b'%' {
             continue;
         }
-        let Some(b) = tokens.next() else {
-            return Err(unless_binary(
-                text,
-                ReadError::PartialLine {
-                    file: file.to_owned(),
-                    line: ln,
-                    expected: 2,
-                    found: 1,
-                },
-            ));
-        };
-        if tokens.next().is_some() {
-            return Err(unless_binary(
-                text,
-                ReadError::BadLine {
-                    file: file.to_owned(),
-                    line: ln,
-                    problem: format!(
-                        "expected 2 vertex ids, found {} fields",
-                        Tokens::new(text).count()
-                    ),
-                },
-            ));
-        }
-        let Some(FirstLine { x: bound, .. }) = first else {
-            let number = |tok: &[u8]| match parse_int(tok) {
-                Int::Value(x) => Ok(x),
-                Int::Overflow => Ok(u64::MAX),
-                Int::NotNumber => Err(not_number(file, ln, text, tok, "a vertex id")),
-                Int::Negative => Err(ReadError::VertexOutOfRange {
-                    file: file.to_owned(),
-                    line: ln,
-                    vertex: show(tok),
-                    lo: 0,
-                    hi,
-                }),
-            };
-            let (x, y) = (number(a)?, number(b)?);
-            first = Some(FirstLine {
+        let (a, b) = two_ids(file, ln, text, a, tokens)?;
+        let number = |tok: &[u8]| match parse_int(tok) {
+            Int::Value(x) => Ok(x),
+            Int::Overflow => Ok(u64::MAX),
+            Int::NotNumber => Err(not_number(file, ln, text, tok, "a vertex id")),
+            Int::Negative => Err(ReadError::VertexOutOfRange {
+                file: file.to_owned(),
                 line: ln,
-                a: a.to_vec(),
-                b: b.to_vec(),
-                x,
-                y,
-            });
-            edges.reserve(super::reserve_hint(y));
-            continue;
+                vertex: show(tok),
+                lo: 0,
+                hi,
+            }),
         };
-        let u = vertex_id(a, 0, hi, file, ln, text)?;
-        let v = vertex_id(b, 0, hi, file, ln, text)?;
-        let larger = u.max(v);
-        if max_id.is_none_or(|m| larger > m) {
-            max_id = Some(larger);
-        }
-        if larger as u64 >= bound && beyond.is_none() {
-            beyond = Some(ln);
-        }
-        self_loops += (u == v) as usize;
-        edges.push((u, v));
-    }
-    let Some(FirstLine {
+        let (x, y) = (number(a)?, number(b)?);
+        break FirstLine {
+            line: ln,
+            a: a.to_vec(),
+            b: b.to_vec(),
+            x,
+            y,
+        };
+    };
+    let rules = EdgeListBody {
+        file,
+        bound: first.x,
+    };
+    let mut edges = EdgeBuffer::new();
+    let mut body = body::read(lines, file, &rules, &mut edges, u64::MAX)?;
+    let FirstLine {
         line: first_line,
         a,
         b,
         x,
         y,
-    }) = first
-    else {
-        return Err(ReadError::Empty {
-            file: file.to_owned(),
-        });
-    };
-    let following = edges.len() as u64;
+    } = first;
+    let following = body.edges;
+    let beyond = body.beyond;
     let is_header = beyond.is_none() && (following > 0 || y == 0);
     let n = if is_header {
         let n = vertex_count(&a, file, first_line, "vertex count")?;
@@ -120,6 +88,7 @@ pub(super) fn read<R: Read>(
                  this reading is wrong)"
             ));
         }
+        check_declared(file, first_line, n, &body)?;
         n
     } else {
         let u = vertex_id(&a, 0, hi, file, first_line, &a)?;
@@ -131,15 +100,130 @@ pub(super) fn read<R: Read>(
                 beyond.unwrap_or(first_line)
             ));
         }
-        let larger = u.max(v);
-        if max_id.is_none_or(|m| larger > m) {
-            max_id = Some(larger);
-        }
-        self_loops += (u == v) as usize;
-        edges.push((u, v));
-        max_id.map_or(0, |m| m as usize + 1)
+        edges.reserve(1).map_err(|e| body::oom(file, e))?;
+        body.pairs = std::mem::take(&mut edges.recent);
+        body.edge(u, v);
+        edges.recent = std::mem::take(&mut body.pairs);
+        body.top as usize
     };
-    Ok(build(file, n, edges, self_loops, true, warnings))
+    build(file, n, edges, &body, true, warnings)
+}
+
+/// The two tokens of an edge line, or the error for a line with fewer or more.
+fn two_ids<'a>(
+    file: &str,
+    ln: usize,
+    text: &[u8],
+    a: &'a [u8],
+    mut tokens: Tokens<'a>,
+) -> Result<(&'a [u8], &'a [u8]), ReadError> {
+    let Some(b) = tokens.next() else {
+        return Err(unless_binary(
+            text,
+            ReadError::PartialLine {
+                file: file.to_owned(),
+                line: ln,
+                expected: 2,
+                found: 1,
+            },
+        ));
+    };
+    if tokens.next().is_some() {
+        return Err(unless_binary(
+            text,
+            ReadError::BadLine {
+                file: file.to_owned(),
+                line: ln,
+                problem: format!(
+                    "expected 2 vertex ids, found {} fields",
+                    Tokens::new(text).count()
+                ),
+            },
+        ));
+    }
+    Ok((a, b))
+}
+
+/// The lines after the first data line.
+struct EdgeListBody<'a> {
+    file: &'a str,
+    /// The first line's first number: a line naming an id this large rules out the header.
+    bound: u64,
+}
+
+/// Largest vertex id of an edge list.
+const HI: u64 = MAX_VERTICES as u64 - 1;
+
+impl EdgeListBody<'_> {
+    #[inline(always)]
+    fn record(&self, u: u32, v: u32, out: &mut Piece) {
+        if out.beyond.is_none() && u.max(v) as u64 >= self.bound {
+            out.beyond = Some(out.lines);
+        }
+        out.edge(u, v);
+    }
+}
+
+impl Body for EdgeListBody<'_> {
+    #[inline]
+    fn fast(&self, t: &[u8], out: &mut Piece, _budget: u64) -> Option<usize> {
+        let mut i = 0;
+        while i < t.len() {
+            let j = skip_space(t, i);
+            if j == t.len() {
+                out.lines += 1;
+                return None;
+            }
+            match t[j] {
+                b'\n' => {
+                    out.lines += 1;
+                    i = j + 1;
+                    continue;
+                }
+                b'#' | b'%' => {
+                    out.lines += 1;
+                    i = skip_line(t, j);
+                    continue;
+                }
+                _ => {}
+            }
+            let Some((u, k)) = number(t, j) else {
+                return Some(i);
+            };
+            if k == t.len() || !is_space(t[k]) {
+                return Some(i);
+            }
+            let Some((v, k)) = number(t, skip_space(t, k)) else {
+                return Some(i);
+            };
+            let Some(next) = line_end(t, k) else {
+                return Some(i);
+            };
+            if u > HI || v > HI {
+                return Some(i);
+            }
+            self.record(u as u32, v as u32, out);
+            out.lines += 1;
+            i = next;
+        }
+        None
+    }
+
+    fn slow(&self, ln: usize, text: &[u8], out: &mut Piece, _budget: u64) -> Result<(), ReadError> {
+        let file = self.file;
+        let mut tokens = Tokens::new(text);
+        let Some(a) = tokens.next() else {
+            return Ok(());
+        };
+        if a[0] == b'#' || a[0] == b'%' {
+            return Ok(());
+        }
+        let (a, b) = two_ids(file, ln, text, a, tokens)?;
+        let u = vertex_id(a, 0, HI, file, ln, text)?;
+        let v = vertex_id(b, 0, HI, file, ln, text)?;
+        self.record(u, v, out);
+        Ok(())
+    }
 }
 
 /// Writes a `#` comment, the header `n m` and one `u v` line per edge (0-based, `u < v`).

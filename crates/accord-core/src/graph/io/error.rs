@@ -1,6 +1,6 @@
 //! [`ReadError`] and [`WriteError`].
 
-use crate::graph::MAX_VERTICES;
+use crate::graph::{GraphError, MAX_VERTICES};
 use std::io;
 use thiserror::Error;
 
@@ -103,6 +103,34 @@ pub enum ReadError {
         /// The declared count, as written.
         count: String,
     },
+    /// A header declares far more vertices than the file's edges can account for: more than
+    /// the largest id named plus [`ISOLATED_ALLOWANCE`](super::ISOLATED_ALLOWANCE) plus two
+    /// per edge line. Such a claim would cost memory out of all proportion to the file (8
+    /// bytes per vertex) without any data to back it.
+    #[error("{file}:{line}: header declares {declared} vertices; the file holds {edges} edge(s) (accepted: at most {limit} vertices, the largest id named, {top}, plus 2 per edge plus 1048576)")]
+    HeaderExceedsData {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: usize,
+        /// The declared vertex count.
+        declared: u64,
+        /// Edge lines (entries) in the file.
+        edges: u64,
+        /// The number of vertices the ids of the file name (largest 0-based id + 1).
+        top: u64,
+        /// The largest count accepted for this file.
+        limit: u64,
+    },
+    /// The graph (or the edges read so far) does not fit in memory: an allocation failed.
+    #[error("{file}: {source}")]
+    OutOfMemory {
+        /// The file.
+        file: String,
+        /// What could not be allocated.
+        #[source]
+        source: GraphError,
+    },
     /// A line ends before all its fields (e.g. `e 5` or a lone id).
     #[error("{file}:{line}: incomplete line: expected {expected} fields, found {found}")]
     PartialLine {
@@ -165,14 +193,16 @@ impl ReadError {
             | ReadError::PartialLine { file, .. }
             | ReadError::BadLine { file, .. }
             | ReadError::Truncated { file, .. }
-            | ReadError::TooManyEntries { file, .. } => file,
+            | ReadError::TooManyEntries { file, .. }
+            | ReadError::HeaderExceedsData { file, .. }
+            | ReadError::OutOfMemory { file, .. } => file,
         }
     }
 
     /// The 1-based line the error refers to, if it refers to one.
     pub fn line(&self) -> Option<usize> {
         match self {
-            ReadError::Io { .. } | ReadError::Empty { .. } => None,
+            ReadError::Io { .. } | ReadError::Empty { .. } | ReadError::OutOfMemory { .. } => None,
             ReadError::Stream { line, .. }
             | ReadError::Binary { line, .. }
             | ReadError::MissingHeader { line, .. }
@@ -183,7 +213,8 @@ impl ReadError {
             | ReadError::PartialLine { line, .. }
             | ReadError::BadLine { line, .. }
             | ReadError::Truncated { line, .. }
-            | ReadError::TooManyEntries { line, .. } => Some(*line),
+            | ReadError::TooManyEntries { line, .. }
+            | ReadError::HeaderExceedsData { line, .. } => Some(*line),
         }
     }
 }

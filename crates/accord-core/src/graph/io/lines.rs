@@ -101,6 +101,72 @@ impl<R: Read> LineReader<R> {
         }
     }
 
+    /// Grows the buffer to at least `size` bytes: the body readers parse large blocks.
+    pub(crate) fn set_block_size(&mut self, size: usize) {
+        if self.buf.len() < size {
+            self.buf.resize(size, 0);
+        }
+    }
+
+    /// The next run of whole lines: everything buffered up to and including the last `\n`
+    /// (or the rest of the input at its end), after filling the buffer. `None` at the end.
+    /// The line counter is not advanced: the caller counts the lines of the block and reports
+    /// them with [`LineReader::add_lines`] before asking for the next one.
+    ///
+    /// # Errors
+    /// As [`LineReader::next_line`]; a read error is reported after the whole lines read
+    /// before it have been handed out, so that it carries the right line number.
+    pub(crate) fn next_block(&mut self, file: &str) -> Result<Option<&[u8]>, ReadError> {
+        loop {
+            if self.start > 0 {
+                self.buf.copy_within(self.start..self.end, 0);
+                self.end -= self.start;
+                self.start = 0;
+            }
+            while !self.eof && self.deferred.is_none() && self.end < self.buf.len() {
+                match self.inner.read(&mut self.buf[self.end..]) {
+                    Ok(0) => self.eof = true,
+                    Ok(k) => self.end += k,
+                    Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                    Err(e) => self.deferred = Some(e),
+                }
+            }
+            let s = self.start;
+            let pending = &self.buf[s..self.end];
+            if let Some(p) = pending.iter().rposition(|&b| b == b'\n') {
+                self.start = s + p + 1;
+                return Ok(Some(&self.buf[s..s + p + 1]));
+            }
+            if self.eof {
+                if s == self.end {
+                    return Ok(None);
+                }
+                self.start = self.end;
+                return Ok(Some(&self.buf[s..self.end]));
+            }
+            if self.deferred.is_some() {
+                return self.fill(file).map(|()| None);
+            }
+            if pending.len() >= MAX_LINE {
+                return Err(ReadError::Stream {
+                    file: file.to_owned(),
+                    line: self.line + 1,
+                    source: io::Error::new(
+                        io::ErrorKind::InvalidData,
+                        format!("line longer than {} MiB (binary data?)", MAX_LINE >> 20),
+                    ),
+                });
+            }
+            let len = self.buf.len();
+            self.buf.resize(len * 2, 0);
+        }
+    }
+
+    /// Counts `k` more lines as read (the lines of a block from [`LineReader::next_block`]).
+    pub(crate) fn add_lines(&mut self, k: usize) {
+        self.line += k;
+    }
+
     /// Number of the last line returned (0 before the first).
     pub(crate) fn line_number(&self) -> usize {
         self.line
@@ -159,7 +225,7 @@ impl<'a> Tokens<'a> {
 }
 
 #[inline]
-fn is_space(b: u8) -> bool {
+pub(crate) fn is_space(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c)
 }
 

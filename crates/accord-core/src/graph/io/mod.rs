@@ -42,6 +42,7 @@
 //! Reading a 10 M edge list (1 M vertices, 138 MB) takes 1-2 s on a shared 2-core machine,
 //! CSR construction included (measure with `examples/read_bench.rs`).
 
+mod body;
 mod dimacs;
 mod edgelist;
 mod error;
@@ -53,6 +54,7 @@ mod write;
 pub use error::{ReadError, WriteError};
 pub use format::{GraphFormat, UnknownFormat};
 
+use super::build::EdgeBuffer;
 use super::{Graph, MAX_VERTICES};
 use flate2::read::MultiGzDecoder;
 use lines::LineReader;
@@ -349,10 +351,27 @@ fn edge_count(tok: &[u8], file: &str, line: usize, what: &str) -> Result<u64, Re
     }
 }
 
-/// Capacity to reserve for a declared edge count: trusting a header blindly would let a
-/// bogus count allocate gigabytes before the first edge is read.
-fn reserve_hint(declared: u64) -> usize {
-    declared.min(1 << 24) as usize
+/// Isolated vertices a header may declare beyond the largest id its file names, on top of
+/// two per edge line (see [`ReadError::HeaderExceedsData`]).
+pub const ISOLATED_ALLOWANCE: u64 = 1 << 20;
+
+/// Checks a header's vertex count against the data (the rule of the [module docs](self)).
+fn check_declared(file: &str, line: usize, n: usize, body: &body::Piece) -> Result<(), ReadError> {
+    let limit = body
+        .top
+        .saturating_add(ISOLATED_ALLOWANCE)
+        .saturating_add(body.edges.saturating_mul(2));
+    if n as u64 > limit {
+        return Err(ReadError::HeaderExceedsData {
+            file: file.to_owned(),
+            line,
+            declared: n as u64,
+            edges: body.edges,
+            top: body.top,
+            limit,
+        });
+    }
+    Ok(())
 }
 
 /// Builds the graph from range-checked edges and, when `report` is set, adds one warning
@@ -360,22 +379,20 @@ fn reserve_hint(declared: u64) -> usize {
 fn build(
     file: &str,
     n: usize,
-    edges: Vec<(u32, u32)>,
-    self_loops: usize,
+    edges: EdgeBuffer,
+    body: &body::Piece,
     report: bool,
     warnings: &mut Vec<String>,
-) -> Graph {
-    let lines = edges.len();
-    let graph = Graph::from_edges(n, edges.iter().copied())
-        .expect("the readers range-check every id against n <= MAX_VERTICES");
-    drop(edges);
-    let duplicates = lines - self_loops - graph.m();
+) -> Result<Graph, ReadError> {
+    let graph = edges.finish(n).map_err(|e| body::oom(file, e))?;
+    let self_loops = body.self_loops;
+    let duplicates = body.edges - self_loops - graph.m() as u64;
     if report && (self_loops > 0 || duplicates > 0) {
         warnings.push(format!(
             "{file}: dropped {self_loops} self-loop(s) and merged {duplicates} duplicate edge(s)"
         ));
     }
-    graph
+    Ok(graph)
 }
 
 /// `err`, or [`ReadError::Binary`] when the line it is about is binary data rather than text.

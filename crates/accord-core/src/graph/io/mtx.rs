@@ -1,10 +1,13 @@
 //! MatrixMarket coordinate format, read as the graph of the matrix's nonzero pattern.
 
-use super::lines::{is_binary, is_real, parse_int, show, Int, LineReader, Tokens};
+use super::body::{self, line_end, number, skip_line, skip_space, Body, Piece};
+use super::lines::{is_binary, is_real, is_space, parse_int, show, Int, LineReader, Tokens};
 use super::write::{write_edges, Layout};
 use super::{
-    build, edge_count, not_number, reserve_hint, unless_binary, vertex_count, vertex_id, ReadError,
+    build, check_declared, edge_count, not_number, unless_binary, vertex_count, vertex_id,
+    ReadError,
 };
+use crate::graph::build::EdgeBuffer;
 use crate::graph::Graph;
 use std::io::{self, Read, Write};
 
@@ -64,21 +67,151 @@ pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Gra
             }
         }
     };
-    let width = if field == Field::Pattern { 2 } else { 3 };
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(reserve_hint(nnz));
-    let mut self_loops = 0usize;
-    let mut found = 0u64;
-    while let Some((ln, text)) = lines.next_line(file)? {
-        let mut tokens = Tokens::new(text);
-        let Some(a) = tokens.next() else { continue };
-        if a[0] == b'%' {
-            continue;
+    let size_line = lines.line_number();
+    let rules = MtxBody {
+        file,
+        n: n as u64,
+        nnz,
+        field,
+    };
+    let mut edges = EdgeBuffer::new();
+    let body = body::read(lines, file, &rules, &mut edges, nnz)?;
+    if body.edges < nnz {
+        return Err(ReadError::Truncated {
+            file: file.to_owned(),
+            line: lines.line_number() + 1,
+            expected: nnz,
+            found: body.edges,
+        });
+    }
+    check_declared(file, size_line, n, &body)?;
+    // The diagonal is dropped silently: a matrix's diagonal is not a graph's self-loop.
+    build(file, n, edges, &body, false, &mut Vec::new())
+}
+
+/// The entry lines after the size line.
+struct MtxBody<'a> {
+    file: &'a str,
+    n: u64,
+    nnz: u64,
+    field: Field,
+}
+
+/// Whether `tok` is a number in the plainest decimal notation (`-12`, `3.25`, `1.5e-3`),
+/// which [`is_real`] certainly accepts; other spellings go to the slow path.
+#[inline]
+fn plain_real(tok: &[u8]) -> bool {
+    let mut i = usize::from(matches!(tok.first(), Some(b'+' | b'-')));
+    let digits = |i: &mut usize| {
+        let s = *i;
+        while *i < tok.len() && tok[*i].is_ascii_digit() {
+            *i += 1;
         }
-        if found == nnz {
+        *i > s
+    };
+    if !digits(&mut i) {
+        return false;
+    }
+    if i < tok.len() && tok[i] == b'.' {
+        i += 1;
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    if i < tok.len() && matches!(tok[i], b'e' | b'E') {
+        i += 1;
+        if i < tok.len() && matches!(tok[i], b'+' | b'-') {
+            i += 1;
+        }
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    i == tok.len()
+}
+
+impl Body for MtxBody<'_> {
+    #[inline]
+    fn fast(&self, t: &[u8], out: &mut Piece, budget: u64) -> Option<usize> {
+        let mut i = 0;
+        while i < t.len() {
+            let j = skip_space(t, i);
+            if j == t.len() {
+                out.lines += 1;
+                return None;
+            }
+            match t[j] {
+                b'\n' => {
+                    out.lines += 1;
+                    i = j + 1;
+                    continue;
+                }
+                b'%' => {
+                    out.lines += 1;
+                    i = skip_line(t, j);
+                    continue;
+                }
+                _ => {}
+            }
+            if out.edges >= budget {
+                return Some(i);
+            }
+            let Some((u, k)) = number(t, j) else {
+                return Some(i);
+            };
+            if k == t.len() || !is_space(t[k]) {
+                return Some(i);
+            }
+            let Some((v, mut k)) = number(t, skip_space(t, k)) else {
+                return Some(i);
+            };
+            if self.field != Field::Pattern {
+                if k == t.len() || !is_space(t[k]) {
+                    return Some(i);
+                }
+                let s = skip_space(t, k);
+                let mut e = s;
+                while e < t.len() && !is_space(t[e]) && t[e] != b'\n' {
+                    e += 1;
+                }
+                let tok = &t[s..e];
+                let ok = match self.field {
+                    Field::Integer => parse_int(tok) != Int::NotNumber,
+                    _ => plain_real(tok),
+                };
+                if !ok {
+                    return Some(i);
+                }
+                k = e;
+            }
+            let Some(next) = line_end(t, k) else {
+                return Some(i);
+            };
+            if u == 0 || v == 0 || u > self.n || v > self.n {
+                return Some(i);
+            }
+            out.edge((u - 1) as u32, (v - 1) as u32);
+            out.lines += 1;
+            i = next;
+        }
+        None
+    }
+
+    fn slow(&self, ln: usize, text: &[u8], out: &mut Piece, budget: u64) -> Result<(), ReadError> {
+        let (file, field) = (self.file, self.field);
+        let width = if field == Field::Pattern { 2 } else { 3 };
+        let mut tokens = Tokens::new(text);
+        let Some(a) = tokens.next() else {
+            return Ok(());
+        };
+        if a[0] == b'%' {
+            return Ok(());
+        }
+        if budget == 0 {
             return Err(ReadError::TooManyEntries {
                 file: file.to_owned(),
                 line: ln,
-                expected: nnz,
+                expected: self.nnz,
             });
         }
         let b = tokens.next();
@@ -107,25 +240,14 @@ pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Gra
                 },
             ));
         }
-        let u = vertex_id(a, 1, n as u64, file, ln, text)?;
-        let v = vertex_id(b, 1, n as u64, file, ln, text)?;
+        let u = vertex_id(a, 1, self.n, file, ln, text)?;
+        let v = vertex_id(b, 1, self.n, file, ln, text)?;
         if let Some(value) = value {
             check_value(value, field, file, ln, text)?;
         }
-        found += 1;
-        // The diagonal is dropped silently: a matrix's diagonal is not a graph's self-loop.
-        self_loops += (u == v) as usize;
-        edges.push((u, v));
+        out.edge(u, v);
+        Ok(())
     }
-    if found < nnz {
-        return Err(ReadError::Truncated {
-            file: file.to_owned(),
-            line: lines.line_number() + 1,
-            expected: nnz,
-            found,
-        });
-    }
-    Ok(build(file, n, edges, self_loops, false, &mut Vec::new()))
 }
 
 /// Parses the banner line `%%MatrixMarket matrix coordinate <field> <symmetry>`.

@@ -1,0 +1,273 @@
+//! CSR construction: a counting sort of edge endpoints, fallible allocation, and the edge
+//! buffer the file readers stream into (which merges duplicates as it goes).
+//!
+//! The counting sort places the neighbours of each vertex in input order, so when the edges
+//! arrive sorted by `(u, v)` with `u < v` (the SNAP files, and every file accord writes)
+//! every row comes out sorted and nothing is sorted at all; a row that is not strictly
+//! increasing is sorted and deduplicated on its own. Correct for any input, cheap for
+//! sorted input.
+
+use super::{Graph, GraphError};
+use rayon::prelude::*;
+
+/// A zero-filled vector of `len` elements, or [`GraphError::TooLarge`] naming `what` when
+/// the allocator refuses (instead of aborting the process).
+pub(crate) fn try_zeroed<T: Copy + Default>(
+    len: usize,
+    what: &'static str,
+) -> Result<Vec<T>, GraphError> {
+    let mut v = Vec::new();
+    try_grow(&mut v, len, what)?;
+    v.resize(len, T::default());
+    Ok(v)
+}
+
+/// Reserves room for `additional` more elements, or [`GraphError::TooLarge`].
+pub(crate) fn try_grow<T>(
+    v: &mut Vec<T>,
+    additional: usize,
+    what: &'static str,
+) -> Result<(), GraphError> {
+    v.try_reserve(additional).map_err(|_| GraphError::TooLarge {
+        what,
+        bytes: (v.len() as u128 + additional as u128) * std::mem::size_of::<T>() as u128,
+    })
+}
+
+/// Something that can list its edges (more than once): the two passes of the counting sort
+/// call [`EdgeSource::visit`] twice.
+pub(crate) trait EdgeSource {
+    /// Calls `f(u, v)` for every edge, in a fixed order.
+    fn visit<F: FnMut(u32, u32)>(&self, f: F);
+}
+
+impl EdgeSource for [(u32, u32)] {
+    #[inline]
+    fn visit<F: FnMut(u32, u32)>(&self, mut f: F) {
+        for &(u, v) in self {
+            f(u, v);
+        }
+    }
+}
+
+/// Two slices, one after the other.
+pub(crate) struct Chain<'a>(pub &'a [(u32, u32)], pub &'a [(u32, u32)]);
+
+impl EdgeSource for Chain<'_> {
+    #[inline]
+    fn visit<F: FnMut(u32, u32)>(&self, mut f: F) {
+        self.0.visit(&mut f);
+        self.1.visit(&mut f);
+    }
+}
+
+/// A cloneable iterator, walked once per pass.
+pub(crate) struct IterSource<I>(pub I);
+
+impl<I: Iterator<Item = (u32, u32)> + Clone> EdgeSource for IterSource<I> {
+    #[inline]
+    fn visit<F: FnMut(u32, u32)>(&self, mut f: F) {
+        for (u, v) in self.0.clone() {
+            f(u, v);
+        }
+    }
+}
+
+/// Builds the CSR graph on `n` vertices from edges whose endpoints are all `< n` (checked by
+/// the caller). Self-loops are dropped, duplicates merged, either direction accepted.
+///
+/// # Errors
+/// [`GraphError::TooLarge`] when an array cannot be allocated.
+pub(crate) fn csr<S: EdgeSource + ?Sized>(n: usize, edges: &S) -> Result<Graph, GraphError> {
+    // count[x + 2] = degree of x; after the prefix sum count[x + 1] is where row x starts,
+    // and after the scatter (which advances it) where it ends, i.e. where row x + 1 starts.
+    let mut count: Vec<usize> = try_zeroed(n + 2, "the vertex offsets")?;
+    let mut total = 0usize;
+    edges.visit(|u, v| {
+        if u != v {
+            count[u as usize + 2] += 1;
+            count[v as usize + 2] += 1;
+            total += 2;
+        }
+    });
+    for i in 2..n + 2 {
+        count[i] += count[i - 1];
+    }
+    let mut adj: Vec<u32> = try_zeroed(total, "the adjacency lists")?;
+    edges.visit(|u, v| {
+        if u != v {
+            let (a, b) = (u as usize + 1, v as usize + 1);
+            adj[count[a]] = v;
+            count[a] += 1;
+            adj[count[b]] = u;
+            count[b] += 1;
+        }
+    });
+    count.truncate(n + 1);
+    Ok(finish_rows(count, adj))
+}
+
+/// Sorts the rows that are not strictly increasing and, if any had duplicates, compacts.
+fn finish_rows(mut offsets: Vec<usize>, mut adj: Vec<u32>) -> Graph {
+    let n = offsets.len() - 1;
+    let mut duplicates = false;
+    for v in 0..n {
+        let row = &mut adj[offsets[v]..offsets[v + 1]];
+        if !row.windows(2).all(|w| w[0] < w[1]) {
+            row.sort_unstable();
+            duplicates |= row.windows(2).any(|w| w[0] == w[1]);
+        }
+    }
+    if duplicates {
+        let mut write = 0usize;
+        let mut lo = 0usize;
+        for v in 0..n {
+            let hi = offsets[v + 1];
+            let mut last = u32::MAX;
+            for k in lo..hi {
+                let w = adj[k];
+                if w != last {
+                    adj[write] = w;
+                    write += 1;
+                    last = w;
+                }
+            }
+            offsets[v + 1] = write;
+            lo = hi;
+        }
+        adj.truncate(write);
+        adj.shrink_to_fit();
+    }
+    Graph { offsets, adj }
+}
+
+/// Where a reader puts edges as it parses them. Self-loops are never stored (the reader
+/// counts them). When the buffer has grown past a threshold it is compacted: pairs are put
+/// in `(min, max)` order, sorted and merged into the sorted distinct set kept so far, so that
+/// memory follows the number of distinct edges, not the number of lines (a file repeating
+/// one edge a billion times costs what one edge costs, plus the threshold).
+pub(crate) struct EdgeBuffer {
+    /// Sorted, distinct, `u < v`.
+    distinct: Vec<(u32, u32)>,
+    /// As read (either direction, maybe repeated), since the last compaction.
+    pub(crate) recent: Vec<(u32, u32)>,
+    compact_at: usize,
+}
+
+/// Pairs held before the first compaction (128 MiB): files with fewer edge lines are never
+/// compacted, so the common case pays nothing for it.
+const COMPACT_AT: usize = 1 << 24;
+
+impl EdgeBuffer {
+    pub(crate) fn new() -> EdgeBuffer {
+        EdgeBuffer::with_threshold(COMPACT_AT)
+    }
+
+    /// A buffer compacting at `threshold` pairs (small in tests, to exercise compaction).
+    pub(crate) fn with_threshold(threshold: usize) -> EdgeBuffer {
+        EdgeBuffer {
+            distinct: Vec::new(),
+            recent: Vec::new(),
+            compact_at: threshold.max(1),
+        }
+    }
+
+    /// Makes room for `additional` more pairs in [`EdgeBuffer::recent`].
+    pub(crate) fn reserve(&mut self, additional: usize) -> Result<(), GraphError> {
+        try_grow(&mut self.recent, additional, "the edges read so far")
+    }
+
+    /// Appends pairs parsed elsewhere.
+    pub(crate) fn extend(&mut self, pairs: &[(u32, u32)]) -> Result<(), GraphError> {
+        self.reserve(pairs.len())?;
+        self.recent.extend_from_slice(pairs);
+        Ok(())
+    }
+
+    /// Compacts if the buffer has passed its threshold; call between blocks.
+    pub(crate) fn maybe_compact(&mut self) -> Result<(), GraphError> {
+        if self.recent.len() < self.compact_at {
+            return Ok(());
+        }
+        let mut recent = std::mem::take(&mut self.recent);
+        for p in recent.iter_mut() {
+            if p.0 > p.1 {
+                *p = (p.1, p.0);
+            }
+        }
+        recent.par_sort_unstable();
+        recent.dedup();
+        let mut merged = Vec::new();
+        try_grow(
+            &mut merged,
+            self.distinct.len() + recent.len(),
+            "the distinct edges",
+        )?;
+        let (a, b) = (&self.distinct, &recent);
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            let next = if a[i] <= b[j] {
+                i += 1;
+                a[i - 1]
+            } else {
+                j += 1;
+                b[j - 1]
+            };
+            if merged.last() != Some(&next) {
+                merged.push(next);
+            }
+        }
+        for &p in a[i..].iter().chain(&b[j..]) {
+            if merged.last() != Some(&p) {
+                merged.push(p);
+            }
+        }
+        self.distinct = merged;
+        self.compact_at = self.compact_at.max(2 * self.distinct.len());
+        // keep the buffer's capacity for the next blocks
+        recent.clear();
+        self.recent = recent;
+        Ok(())
+    }
+
+    /// The graph on `n` vertices (every stored id is `< n`).
+    pub(crate) fn finish(self, n: usize) -> Result<Graph, GraphError> {
+        let EdgeBuffer {
+            distinct, recent, ..
+        } = self;
+        if distinct.is_empty() {
+            csr(n, &recent[..])
+        } else {
+            csr(n, &Chain(&distinct, &recent))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compaction_merges_repeats_and_keeps_the_graph() {
+        let mut edges = Vec::new();
+        for k in 0..500u32 {
+            edges.push((k % 7, (k * 3) % 11));
+            edges.push((1, 2));
+        }
+        let want = Graph::from_edges(11, edges.iter().copied()).unwrap();
+        let mut buf = EdgeBuffer::with_threshold(16);
+        for chunk in edges.chunks(10) {
+            buf.extend(&chunk.iter().copied().filter(|p| p.0 != p.1).collect::<Vec<_>>())
+                .unwrap();
+            buf.maybe_compact().unwrap();
+            assert!(buf.recent.len() + buf.distinct.len() <= 2 * 77 + 32);
+        }
+        assert_eq!(buf.finish(11).unwrap(), want);
+    }
+
+    #[test]
+    fn allocation_failure_is_an_error() {
+        let err = try_zeroed::<u64>(usize::MAX / 4, "x").unwrap_err();
+        assert!(matches!(err, GraphError::TooLarge { what: "x", .. }), "{err}");
+    }
+}
