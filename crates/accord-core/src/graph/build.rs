@@ -94,17 +94,68 @@ pub(crate) fn csr<S: EdgeSource + ?Sized>(n: usize, edges: &S) -> Result<Graph, 
         count[i] += count[i - 1];
     }
     let mut adj: Vec<u32> = try_zeroed(total, "the adjacency lists")?;
-    edges.visit(|u, v| {
-        if u != v {
-            let (a, b) = (u as usize + 1, v as usize + 1);
-            adj[count[a]] = v;
-            count[a] += 1;
-            adj[count[b]] = u;
-            count[b] += 1;
-        }
-    });
+    if total <= DIRECT {
+        edges.visit(|u, v| {
+            if u != v {
+                let (a, b) = (u as usize + 1, v as usize + 1);
+                adj[count[a]] = v;
+                count[a] += 1;
+                adj[count[b]] = u;
+                count[b] += 1;
+            }
+        });
+    } else {
+        scatter_in_buckets(n, edges, &mut count, &mut adj, total)?;
+    }
     count.truncate(n + 1);
     Ok(finish_rows(count, adj))
+}
+
+/// Adjacency entries up to which the rows are filled straight from the edges: the array is
+/// then small enough (1 MiB) for its random writes to stay in cache.
+const DIRECT: usize = 1 << 18;
+
+/// Fills the rows of a large graph in two cache-friendly passes instead of one pass of
+/// random writes over the whole adjacency array: the entries `(x, y)` are first grouped by
+/// ranges of `x` (some hundred groups, each written sequentially), then each group is placed
+/// into its rows, which lie together in a region that fits in cache. Order within a row is
+/// the input order, as with the direct fill.
+fn scatter_in_buckets<S: EdgeSource + ?Sized>(
+    n: usize,
+    edges: &S,
+    count: &mut [usize],
+    adj: &mut [u32],
+    total: usize,
+) -> Result<(), GraphError> {
+    // About 128 groups of consecutive vertices.
+    let shift = (usize::BITS - (n / 128).leading_zeros()) as usize;
+    let groups = (n >> shift) + 1;
+    let mut cursor = vec![0usize; groups + 1];
+    for (x, window) in count[1..n + 2].windows(2).enumerate() {
+        cursor[(x >> shift) + 1] += window[1] - window[0];
+    }
+    for g in 1..=groups {
+        cursor[g] += cursor[g - 1];
+    }
+    let bounds = cursor.clone();
+    let mut grouped: Vec<(u32, u32)> = try_zeroed(total, "the adjacency lists (grouping)")?;
+    edges.visit(|u, v| {
+        if u != v {
+            let (a, b) = ((u as usize) >> shift, (v as usize) >> shift);
+            grouped[cursor[a]] = (u, v);
+            cursor[a] += 1;
+            grouped[cursor[b]] = (v, u);
+            cursor[b] += 1;
+        }
+    });
+    for g in 0..groups {
+        for &(x, y) in &grouped[bounds[g]..bounds[g + 1]] {
+            let slot = &mut count[x as usize + 1];
+            adj[*slot] = y;
+            *slot += 1;
+        }
+    }
+    Ok(())
 }
 
 /// Sorts the rows that are not strictly increasing and, if any had duplicates, compacts.
@@ -263,6 +314,33 @@ mod tests {
             assert!(buf.recent.len() + buf.distinct.len() <= 2 * 77 + 32);
         }
         assert_eq!(buf.finish(11).unwrap(), want);
+    }
+
+    #[test]
+    fn grouped_fill_equals_direct_fill() {
+        // large enough for the grouped path, with repeats, loops, both directions, and a
+        // prefix sorted like a SNAP file
+        let n = 70_000u32;
+        let mut edges: Vec<(u32, u32)> = (0..n - 1).map(|v| (v, v + 1)).collect();
+        let mut x = 12345u64;
+        for _ in 0..300_000 {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let (u, v) = ((x >> 33) as u32 % n, (x >> 13) as u32 % n);
+            edges.push((u, v));
+        }
+        let g = csr(n as usize, &edges[..]).unwrap();
+        let mut want: Vec<(u32, u32)> = edges
+            .iter()
+            .filter(|e| e.0 != e.1)
+            .map(|&(u, v)| (u.min(v), u.max(v)))
+            .collect();
+        want.sort_unstable();
+        want.dedup();
+        assert!(2 * edges.len() > DIRECT);
+        assert_eq!(g.edges().collect::<Vec<_>>(), want);
+        for v in 0..n {
+            assert!(g.neighbors(v).windows(2).all(|w| w[0] < w[1]));
+        }
     }
 
     #[test]

@@ -240,6 +240,27 @@ pub(super) fn skip_space(t: &[u8], mut i: usize) -> usize {
 /// many that the slow path must judge it).
 #[inline(always)]
 pub(super) fn number(t: &[u8], i: usize) -> Option<(u64, usize)> {
+    // Up to 7 digits followed by a non-digit, eight bytes at a time (SWAR): the usual case.
+    if let Some(bytes) = t.get(i..i + 8) {
+        let word = u64::from_le_bytes(bytes.try_into().unwrap());
+        let sub = word.wrapping_sub(0x3030_3030_3030_3030);
+        // A byte's high bit is set where it is not a digit. Borrows of the subtraction only
+        // travel from a non-digit byte to later bytes, past the digit run that matters.
+        let non_digit = (sub.wrapping_add(0x7676_7676_7676_7676) | sub) & 0x8080_8080_8080_8080;
+        let len = (non_digit.trailing_zeros() / 8) as usize;
+        if (1..8).contains(&len) {
+            // The digits to the top bytes (the bytes below become leading zeros), then
+            // combined pairwise: 2 digits, 4 digits, 8 digits.
+            let mut v = sub << (8 * (8 - len));
+            v = (v & 0x0f0f_0f0f_0f0f_0f0f).wrapping_mul(2561) >> 8;
+            v = (v & 0x00ff_00ff_00ff_00ff).wrapping_mul(6_553_601) >> 16;
+            v = (v & 0x0000_ffff_0000_ffff).wrapping_mul(42_949_672_960_001) >> 32;
+            return Some((v, i + len));
+        }
+        if len == 0 {
+            return None;
+        }
+    }
     let mut v = 0u64;
     let mut j = i;
     while j < t.len() {
@@ -297,6 +318,19 @@ mod tests {
             assert_eq!(pieces.len() == 1, threads == 1);
         }
         assert_eq!(number(b"0012 ", 0), Some((12, 4)));
+        // every length on both paths (SWAR needs 8 readable bytes), every terminator
+        for len in 1..=19usize {
+            let digits: String = (0..len).map(|k| char::from(b'1' + (k % 9) as u8)).collect();
+            let want: u64 = digits.parse().unwrap();
+            for end in [" ", "\n", "\t", "x", "/", ":", "\u{ff}", ""] {
+                for pad in ["", "        "] {
+                    let text = format!("{digits}{end}{pad}");
+                    assert_eq!(number(text.as_bytes(), 0), Some((want, len)), "{text:?}");
+                }
+            }
+        }
+        assert_eq!(number(b"/1234567", 0), None);
+        assert_eq!(number(b"12345678", 0), Some((12345678, 8)));
         assert_eq!(number(b"x", 0), None);
         assert_eq!(number(b"12345678901234567890", 0), None);
         assert_eq!(line_end(b"  \r\nx", 0), Some(4));
