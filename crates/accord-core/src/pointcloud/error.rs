@@ -83,6 +83,16 @@ pub enum PointCloudError {
         /// The offending triple.
         value: [f64; 3],
     },
+    /// The points of the file do not fit in memory: an allocation failed.
+    #[error("{file}: not enough memory for {what} ({bytes} bytes)")]
+    OutOfMemory {
+        /// The file.
+        file: String,
+        /// What could not be allocated.
+        what: &'static str,
+        /// Bytes requested.
+        bytes: u128,
+    },
     /// The cloud cannot be stored in the requested format (e.g. normals in `.xyz`).
     #[error("{file}: {problem}")]
     CannotStore {
@@ -106,7 +116,8 @@ impl PointCloudError {
             | PointCloudError::Malformed { file, .. }
             | PointCloudError::Unsupported { file, .. }
             | PointCloudError::NonFinite { file, .. }
-            | PointCloudError::CannotStore { file, .. } => Some(file),
+            | PointCloudError::CannotStore { file, .. }
+            | PointCloudError::OutOfMemory { file, .. } => Some(file),
             PointCloudError::InvalidInput(_) => None,
         }
     }

@@ -14,7 +14,7 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<(), PointCloudEr
             format!("file truncated: {} bytes is not a whole number of 16-byte x y z intensity records (the last one has {} bytes)", bytes.len(), bytes.len() % RECORD),
         ));
     }
-    sink.start(bytes.len() / RECORD, false);
+    sink.start(bytes.len() / RECORD, bytes.len() / RECORD, false)?;
     for (k, record) in bytes.chunks_exact(RECORD).enumerate() {
         let f = |i: usize| f32::from_le_bytes(record[4 * i..4 * i + 4].try_into().unwrap()) as f64;
         sink.push(

@@ -389,12 +389,37 @@ impl<'a> Sink<'a> {
         }
     }
 
-    /// Declares the number of points to come and whether they have normals.
-    pub fn start(&mut self, capacity: usize, with_normals: bool) {
-        // A header can lie about its count; cap the reservation by what the file can hold.
-        let capacity = capacity.min(1 << 22);
-        self.points.reserve(capacity);
-        self.normals = with_normals.then(|| Vec::with_capacity(capacity));
+    /// Declares the number of points to come and whether they have normals. `declared` is
+    /// the header's claim and `data_bound` the most points the rest of the file can hold;
+    /// the buffers are sized by the smaller, so a header cannot allocate beyond the data.
+    ///
+    /// # Errors
+    /// [`PointCloudError::OutOfMemory`] if even that cannot be allocated.
+    pub fn start(
+        &mut self,
+        declared: usize,
+        data_bound: usize,
+        with_normals: bool,
+    ) -> Result<(), PointCloudError> {
+        let capacity = declared.min(data_bound);
+        let oom = |what: &'static str| PointCloudError::OutOfMemory {
+            file: self.file.to_string(),
+            what,
+            bytes: capacity as u128 * 24,
+        };
+        self.points
+            .try_reserve(capacity)
+            .map_err(|_| oom("the points"))?;
+        if with_normals {
+            let mut normals = Vec::new();
+            normals
+                .try_reserve(capacity)
+                .map_err(|_| oom("the normals"))?;
+            self.normals = Some(normals);
+        } else {
+            self.normals = None;
+        }
+        Ok(())
     }
 
     /// One point (and its normal, if the cloud has normals) stored at `at`.

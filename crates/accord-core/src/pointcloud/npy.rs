@@ -80,8 +80,18 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<(), PointCloudEr
     let need = n
         .checked_mul(3 * size)
         .and_then(|b| b.checked_add(data_start));
-    if need.is_none_or(|need| need > bytes.len()) {
-        return Err(sink.malformed(Location::Byte(bytes.len() as u64), format!("file truncated: shape {shape} needs {} data bytes after the header at byte {data_start}, the file has {}", n.saturating_mul(3 * size), bytes.len() - data_start)));
+    let need = match need {
+        Some(need) if need <= bytes.len() => need,
+        _ => return Err(sink.malformed(Location::Byte(bytes.len() as u64), format!("file truncated: shape {shape} needs {} data bytes after the header at byte {data_start}, the file has {}", n.saturating_mul(3 * size), bytes.len() - data_start))),
+    };
+    if need < bytes.len() {
+        return Err(sink.malformed(
+            Location::Byte(need as u64),
+            format!(
+                "{} extra bytes after the data of shape {shape} (which ends at byte {need})",
+                bytes.len() - need
+            ),
+        ));
     }
     let value = |i: usize| -> f64 {
         let b = &bytes[data_start + i * size..];
@@ -92,7 +102,7 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<(), PointCloudEr
             (_, true) => f32::from_be_bytes(b[..4].try_into().unwrap()) as f64,
         }
     };
-    sink.start(n, false);
+    sink.start(n, n, false)?;
     for k in 0..n {
         // Element (k, c) is at k*3 + c in C order, c*n + k in Fortran order.
         let idx = |c: usize| if fortran { c * n + k } else { k * 3 + c };

@@ -45,6 +45,8 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
     let mut counts: Option<(usize, Vec<usize>)> = None;
     let (mut width, mut height, mut points) = (None, None, None);
     let mut data = None;
+    // The line of each keyword seen: a keyword given twice is an error, not a silent override.
+    let mut seen: Vec<(String, usize)> = Vec::new();
     for (line, raw, next) in header_lines(bytes) {
         let at = Location::Line(line);
         // Lossy: comments written in Latin-1 must not fail the read; keywords are ASCII.
@@ -63,7 +65,15 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
                 })
                 .collect()
         };
-        match key.to_ascii_uppercase().as_str() {
+        let upper = key.to_ascii_uppercase();
+        if let Some((_, first)) = seen.iter().find(|(k, _)| *k == upper) {
+            return Err(sink.malformed(
+                at,
+                format!("second {upper} line (the first is on line {first})"),
+            ));
+        }
+        seen.push((upper.clone(), line));
+        match upper.as_str() {
             "VERSION" | "VIEWPOINT" => {}
             "FIELDS" => names = Some((line, rest.iter().map(|s| s.to_string()).collect())),
             "SIZE" => sizes = Some((line, ints("SIZE")?)),
@@ -124,6 +134,14 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
     let (names_line, names) =
         names.ok_or_else(|| sink.malformed(at, "no FIELDS line before DATA"))?;
     let n_fields = names.len();
+    for (i, name) in names.iter().enumerate() {
+        if names[..i].contains(name) {
+            return Err(sink.malformed(
+                Location::Line(names_line),
+                format!("field {name} appears twice in FIELDS"),
+            ));
+        }
+    }
     let check_len = |what: &str, line: usize, len: usize| {
         if len != n_fields {
             Err(sink.malformed(
@@ -140,15 +158,21 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
     let (types_line, types) =
         types.ok_or_else(|| sink.malformed(at, "no TYPE line before DATA"))?;
     check_len("TYPE", types_line, types.len())?;
-    let counts = match counts {
+    let (counts_line, counts) = match counts {
         Some((line, c)) => {
             check_len("COUNT", line, c.len())?;
-            c
+            (line, c)
         }
-        None => vec![1; n_fields],
+        None => (data_line, vec![1; n_fields]),
     };
     let mut fields = Vec::with_capacity(n_fields);
     for i in 0..n_fields {
+        if counts[i] == 0 {
+            return Err(sink.malformed(
+                Location::Line(counts_line),
+                format!("field {}: COUNT 0 (every field has at least one value)", names[i]),
+            ));
+        }
         let ok = matches!(
             (types[i], sizes[i]),
             (b'F', 4 | 8) | (b'I' | b'U', 1 | 2 | 4 | 8)
@@ -200,18 +224,54 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
     let mut first_value = Vec::with_capacity(n_fields);
     let mut byte_offset = Vec::with_capacity(n_fields);
     let (mut values, mut bytes_per_point) = (0usize, 0usize);
+    let too_wide = || {
+        sink.malformed(
+            Location::Line(counts_line),
+            "COUNT x SIZE overflows: a point would be larger than any file",
+        )
+    };
     for f in &fields {
         first_value.push(values);
         byte_offset.push(bytes_per_point);
-        values += f.count;
-        bytes_per_point += f.size * f.count;
+        values = values.checked_add(f.count).ok_or_else(too_wide)?;
+        bytes_per_point = f
+            .size
+            .checked_mul(f.count)
+            .and_then(|b| b.checked_add(bytes_per_point))
+            .ok_or_else(too_wide)?;
     }
-    sink.start(n, normal.is_some());
+    let body = bytes.len() - offset.min(bytes.len());
+    // Sizes the file itself bounds: an ascii point is `values` numbers, each a byte and a
+    // separator at least; a binary point is `bytes_per_point` bytes.
+    let data_bound = match encoding {
+        PcdEncoding::Ascii => {
+            if n > 0 && values > body / 2 + 1 {
+                return Err(sink.malformed(
+                    Location::Line(counts_line),
+                    format!(
+                        "a point has {values} values (COUNT), more than the {body} bytes of data can hold"
+                    ),
+                ));
+            }
+            body / (2 * values).max(1)
+        }
+        PcdEncoding::Binary => n,
+    };
+    if encoding == PcdEncoding::Binary {
+        let need = n
+            .checked_mul(bytes_per_point)
+            .and_then(|b| b.checked_add(offset));
+        if need.is_none_or(|need| need > bytes.len()) {
+            let whole = body / bytes_per_point.max(1);
+            return Err(sink.malformed(Location::Byte((offset + whole * bytes_per_point) as u64), format!("file truncated: point {whole} of {n} ends past the end of the file ({} bytes)", bytes.len())));
+        }
+    }
+    sink.start(n, data_bound, normal.is_some())?;
     match encoding {
         PcdEncoding::Ascii => {
             let mut lines = lines_from(bytes, offset, data_line + 1)
                 .filter(|(_, l)| l.iter().any(|b| !b.is_ascii_whitespace()));
-            let mut row = vec![0.0; values];
+            let mut row = vec![0.0; if n > 0 { values } else { 0 }];
             let mut last = data_line;
             for k in 0..n {
                 let Some((line, text)) = lines.next() else {
@@ -247,21 +307,30 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
                 let get = |idx: [usize; 3]| idx.map(|i| row[first_value[i]]);
                 sink.push(get(xyz), normal.map(get), at)?;
             }
+            if let Some((line, _)) = lines.next() {
+                return Err(sink.malformed(
+                    Location::Line(line),
+                    format!("more points than the {n} declared in the header (POINTS, WIDTH x HEIGHT)"),
+                ));
+            }
         }
         PcdEncoding::Binary => {
-            let need = n
-                .checked_mul(bytes_per_point)
-                .and_then(|b| b.checked_add(offset));
-            if need.is_none_or(|need| need > bytes.len()) {
-                let whole = (bytes.len() - offset) / bytes_per_point.max(1);
-                return Err(sink.malformed(Location::Byte((offset + whole * bytes_per_point) as u64), format!("file truncated: point {whole} of {n} ends past the end of the file ({} bytes)", bytes.len())));
-            }
             for k in 0..n {
                 let record = offset + k * bytes_per_point;
                 let get = |idx: [usize; 3]| {
                     idx.map(|i| fields[i].decode(&bytes[record + byte_offset[i]..]))
                 };
                 sink.push(get(xyz), normal.map(get), Location::Byte(record as u64))?;
+            }
+            let end = offset + n * bytes_per_point;
+            if end < bytes.len() {
+                return Err(sink.malformed(
+                    Location::Byte(end as u64),
+                    format!(
+                        "{} bytes after the {n} points declared in the header (POINTS, WIDTH x HEIGHT)",
+                        bytes.len() - end
+                    ),
+                ));
             }
         }
     }

@@ -137,6 +137,9 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
         match words.first().copied() {
             None | Some("comment") | Some("obj_info") => {}
             Some("format") => {
+                if encoding.is_some() {
+                    return Err(bad(line, "a second format line".into()));
+                }
                 encoding = Some(match words.get(1).copied() {
                     Some("ascii") => PlyEncoding::Ascii,
                     Some("binary_little_endian") => PlyEncoding::BinaryLittleEndian,
@@ -145,6 +148,22 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
                         return Err(bad(line, format!("unknown PLY format {:?} (expected ascii, binary_little_endian or binary_big_endian)", other.unwrap_or(""))));
                     }
                 });
+                // Only version 1.0 exists; another number is a format accord cannot know.
+                match &words[2..] {
+                    ["1.0"] => {}
+                    [version] => {
+                        return Err(bad(
+                            line,
+                            format!("unsupported PLY version {version:?} (expected 1.0)"),
+                        ))
+                    }
+                    _ => {
+                        return Err(bad(
+                            line,
+                            "expected \"format <encoding> 1.0\"".into(),
+                        ))
+                    }
+                }
             }
             Some("element") => {
                 let (Some(name), Some(count), None) = (words.get(1), words.get(2), words.get(3))
@@ -157,6 +176,12 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
                         format!("element count {count:?} is not a non-negative integer"),
                     )
                 })?;
+                if let Some(e) = elements.iter().find(|e| e.name == *name) {
+                    return Err(bad(
+                        line,
+                        format!("a second element {name:?} (the first is on line {})", e.line),
+                    ));
+                }
                 elements.push(Element {
                     name: name.to_string(),
                     count,
@@ -190,6 +215,15 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
                         return Err(bad(line, "expected \"property <type> <name>\" or \"property list <count type> <item type> <name>\"".into()));
                     }
                 };
+                if element.index(name).is_some() {
+                    return Err(bad(
+                        line,
+                        format!(
+                            "property {name:?} appears twice in element {:?}",
+                            element.name
+                        ),
+                    ));
+                }
                 element.properties.push((name.to_string(), property));
             }
             Some("end_header") => {
@@ -252,7 +286,20 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PlyEncoding, Poi
         ));
     };
     let layout = vertex_layout(&header.elements[vi], sink)?;
-    sink.start(header.elements[vi].count, layout.normal.is_some());
+    let vertex = &header.elements[vi];
+    // Every property of a vertex takes a token (ascii: a byte and a separator at least) or
+    // its bytes (binary), so the body bounds how many vertices can be there.
+    let body = bytes.len() - header.body;
+    let min_bytes: usize = vertex
+        .properties
+        .iter()
+        .map(|(_, p)| match (header.encoding, p) {
+            (PlyEncoding::Ascii, _) => 2,
+            (_, Property::Scalar(s)) => s.size(),
+            (_, Property::List(count, _)) => count.size(),
+        })
+        .sum();
+    sink.start(vertex.count, body / min_bytes.max(1), layout.normal.is_some())?;
     match header.encoding {
         PlyEncoding::Ascii => read_ascii(bytes, &header, vi, &layout, sink)?,
         e => read_binary(
@@ -271,6 +318,32 @@ fn pick(values: &[f64], idx: [usize; 3]) -> [f64; 3] {
     idx.map(|i| values[i])
 }
 
+/// Skips the lines of `elements` (one line per instance), keeping `last_line` current.
+fn skip_lines<'a>(
+    lines: &mut impl Iterator<Item = (usize, &'a [u8])>,
+    elements: &[Element],
+    last_line: &mut usize,
+    sink: &Sink<'_>,
+) -> Result<(), PointCloudError> {
+    for element in elements {
+        for k in 0..element.count {
+            match lines.next() {
+                Some((line, _)) => *last_line = line,
+                None => {
+                    return Err(sink.malformed(
+                        Location::Line(*last_line + 1),
+                        format!(
+                            "file ends after {k} of the {} {} lines",
+                            element.count, element.name
+                        ),
+                    ))
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 fn read_ascii(
     bytes: &[u8],
     header: &Header,
@@ -282,19 +355,7 @@ fn read_ascii(
     let mut lines = lines_from(bytes, header.body, header.body_line)
         .filter(|(_, l)| l.iter().any(|b| !b.is_ascii_whitespace()));
     let mut last_line = header.body_line;
-    for element in &header.elements[..vi] {
-        for k in 0..element.count {
-            if lines.next().is_none() {
-                return Err(sink.malformed(
-                    Location::Line(last_line),
-                    format!(
-                        "file ends after {k} of the {} {} lines",
-                        element.count, element.name
-                    ),
-                ));
-            }
-        }
-    }
+    skip_lines(&mut lines, &header.elements[..vi], &mut last_line, sink)?;
     let vertex = &header.elements[vi];
     let mut values = vec![0.0; vertex.properties.len()];
     for k in 0..vertex.count {
@@ -356,6 +417,15 @@ fn read_ascii(
             at,
         )?;
     }
+    skip_lines(&mut lines, &header.elements[vi + 1..], &mut last_line, sink)?;
+    if let Some((line, _)) = lines.next() {
+        return Err(sink.malformed(
+            Location::Line(line),
+            format!(
+                "more data than the header declares (its elements end on line {last_line})"
+            ),
+        ));
+    }
     Ok(())
 }
 
@@ -378,7 +448,7 @@ fn read_binary(
         )
     };
     // Skips one instance of `element` starting at `pos`; returns the position after it.
-    let skip = |element: &Element, mut pos: usize, k: usize| -> Result<usize, PointCloudError> {
+    let skip = |sink: &Sink<'_>, element: &Element, mut pos: usize, k: usize| -> Result<usize, PointCloudError> {
         for (name, property) in &element.properties {
             let size = match property {
                 Property::Scalar(s) => s.size(),
@@ -407,31 +477,36 @@ fn read_binary(
         }
         Ok(pos)
     };
-    for element in &header.elements[..vi] {
-        match element.fixed_size() {
-            Some(size) => {
-                let end = element
-                    .count
-                    .checked_mul(size)
-                    .and_then(|n| n.checked_add(pos));
-                match end {
-                    Some(end) if end <= bytes.len() => pos = end,
-                    _ => {
-                        return Err(truncated(
-                            sink,
-                            pos,
-                            format!("the {} {} elements", element.count, element.name),
-                        ))
+    // Skips whole elements starting at `pos`; returns the position after them.
+    let skip_elements = |sink: &Sink<'_>, elements: &[Element], mut pos: usize| {
+        for element in elements {
+            match element.fixed_size() {
+                Some(size) => {
+                    let end = element
+                        .count
+                        .checked_mul(size)
+                        .and_then(|n| n.checked_add(pos));
+                    match end {
+                        Some(end) if end <= bytes.len() => pos = end,
+                        _ => {
+                            return Err(truncated(
+                                sink,
+                                pos,
+                                format!("the {} {} elements", element.count, element.name),
+                            ))
+                        }
+                    }
+                }
+                None => {
+                    for k in 0..element.count {
+                        pos = skip(sink, element, pos, k)?;
                     }
                 }
             }
-            None => {
-                for k in 0..element.count {
-                    pos = skip(element, pos, k)?;
-                }
-            }
         }
-    }
+        Ok(pos)
+    };
+    pos = skip_elements(sink, &header.elements[..vi], pos)?;
     let vertex = &header.elements[vi];
     // Byte offsets of the wanted properties within a vertex (when it has no lists).
     let fixed = vertex.fixed_size();
@@ -484,8 +559,14 @@ fn read_binary(
                             if p + count.size() > bytes.len() {
                                 return Err(truncated(sink, p, format!("vertex {k}")));
                             }
-                            p + count.size()
-                                + count.decode(&bytes[p..], big).max(0.0) as usize * item.size()
+                            let n = count.decode(&bytes[p..], big);
+                            if n < 0.0 {
+                                return Err(sink.malformed(
+                                    Location::Byte(p as u64),
+                                    format!("list of vertex {k} has a negative count {n}"),
+                                ));
+                            }
+                            p + count.size() + n as usize * item.size()
                         }
                     };
                 }
@@ -501,6 +582,16 @@ fn read_binary(
         let p = get(layout.xyz, xyz_types);
         let n = layout.normal.zip(normal_types).map(|(i, t)| get(i, t));
         sink.push(p, n, Location::Byte(record as u64))?;
+    }
+    let end = skip_elements(sink, &header.elements[vi + 1..], pos)?;
+    if end < bytes.len() {
+        return Err(sink.malformed(
+            Location::Byte(end as u64),
+            format!(
+                "{} bytes after the last element the header declares",
+                bytes.len() - end
+            ),
+        ));
     }
     Ok(())
 }

@@ -11,7 +11,8 @@ pub(crate) fn read(
     normals: bool,
 ) -> Result<(), PointCloudError> {
     let need = if normals { 6 } else { 3 };
-    sink.start(bytes.len() / 16, normals);
+    // A point takes at least `2 need` bytes (`need` one-digit values, separators, newline).
+    sink.start(bytes.len() / 16, bytes.len() / (2 * need), normals)?;
     // Every data line must have the column count of the first one: a ragged file is corrupt.
     let mut columns = None;
     let mut values = [0.0f64; 6];
