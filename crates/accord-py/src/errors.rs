@@ -28,9 +28,13 @@ pub fn invalid_graph(py: Python<'_>, message: String) -> PyErr {
     raise(py, "InvalidGraphError", message)
 }
 
-/// `GraphError` -> `InvalidGraphError`.
+/// `GraphError` -> `InvalidGraphError`, or `ProblemTooLargeError` when the graph does not
+/// fit in memory.
 pub fn graph_error(py: Python<'_>, e: GraphError) -> PyErr {
-    invalid_graph(py, e.to_string())
+    match e {
+        GraphError::TooLarge { .. } => raise(py, "ProblemTooLargeError", e.to_string()),
+        _ => invalid_graph(py, e.to_string()),
+    }
 }
 
 /// `CliqueError` -> `SolverSettingError` (the caller's fault) or `InternalError` (a bug or

@@ -27,6 +27,9 @@ pub(crate) fn os_error(file: &str, source: &std::io::Error) -> PyErr {
 fn read_error(py: Python<'_>, e: ReadError) -> PyErr {
     match &e {
         ReadError::Io { file, source } => os_error(file, source),
+        ReadError::OutOfMemory { .. }
+        | ReadError::HeaderExceedsData { .. }
+        | ReadError::IdsExceedData { .. } => raise(py, "ProblemTooLargeError", e.to_string()),
         _ => raise(py, "GraphFormatError", e.to_string()),
     }
 }

@@ -15,6 +15,7 @@ pub fn pointcloud_error(py: Python<'_>, e: PointCloudError) -> PyErr {
     match &e {
         PointCloudError::Io { file, source } => os_error(file, source),
         PointCloudError::InvalidInput(_) => raise(py, "GeometryError", e.to_string()),
+        PointCloudError::OutOfMemory { .. } => raise(py, "ProblemTooLargeError", e.to_string()),
         _ => raise(py, "PointCloudFormatError", e.to_string()),
     }
 }

@@ -203,23 +203,22 @@ pub(crate) struct EdgeBuffer {
     /// As read (either direction, maybe repeated), since the last compaction.
     pub(crate) recent: Vec<(u32, u32)>,
     compact_at: usize,
+    /// The most pairs held at once, as seen between blocks (for tests).
+    pub(crate) peak: usize,
 }
 
 /// Pairs held before the first compaction (128 MiB): files with fewer edge lines are never
 /// compacted, so the common case pays nothing for it.
-const COMPACT_AT: usize = 1 << 24;
+pub(crate) const COMPACT_AT: usize = 1 << 24;
 
 impl EdgeBuffer {
-    pub(crate) fn new() -> EdgeBuffer {
-        EdgeBuffer::with_threshold(COMPACT_AT)
-    }
-
     /// A buffer compacting at `threshold` pairs (small in tests, to exercise compaction).
     pub(crate) fn with_threshold(threshold: usize) -> EdgeBuffer {
         EdgeBuffer {
             distinct: Vec::new(),
             recent: Vec::new(),
             compact_at: threshold.max(1),
+            peak: 0,
         }
     }
 
@@ -237,6 +236,7 @@ impl EdgeBuffer {
 
     /// Compacts if the buffer has passed its threshold; call between blocks.
     pub(crate) fn maybe_compact(&mut self) -> Result<(), GraphError> {
+        self.peak = self.peak.max(self.distinct.len() + self.recent.len());
         if self.recent.len() < self.compact_at {
             return Ok(());
         }
@@ -308,8 +308,14 @@ mod tests {
         let want = Graph::from_edges(11, edges.iter().copied()).unwrap();
         let mut buf = EdgeBuffer::with_threshold(16);
         for chunk in edges.chunks(10) {
-            buf.extend(&chunk.iter().copied().filter(|p| p.0 != p.1).collect::<Vec<_>>())
-                .unwrap();
+            buf.extend(
+                &chunk
+                    .iter()
+                    .copied()
+                    .filter(|p| p.0 != p.1)
+                    .collect::<Vec<_>>(),
+            )
+            .unwrap();
             buf.maybe_compact().unwrap();
             assert!(buf.recent.len() + buf.distinct.len() <= 2 * 77 + 32);
         }
@@ -324,7 +330,9 @@ mod tests {
         let mut edges: Vec<(u32, u32)> = (0..n - 1).map(|v| (v, v + 1)).collect();
         let mut x = 12345u64;
         for _ in 0..300_000 {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let (u, v) = ((x >> 33) as u32 % n, (x >> 13) as u32 % n);
             edges.push((u, v));
         }
@@ -346,6 +354,9 @@ mod tests {
     #[test]
     fn allocation_failure_is_an_error() {
         let err = try_zeroed::<u64>(usize::MAX / 4, "x").unwrap_err();
-        assert!(matches!(err, GraphError::TooLarge { what: "x", .. }), "{err}");
+        assert!(
+            matches!(err, GraphError::TooLarge { what: "x", .. }),
+            "{err}"
+        );
     }
 }

@@ -170,7 +170,10 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
         if counts[i] == 0 {
             return Err(sink.malformed(
                 Location::Line(counts_line),
-                format!("field {}: COUNT 0 (every field has at least one value)", names[i]),
+                format!(
+                    "field {}: COUNT 0 (every field has at least one value)",
+                    names[i]
+                ),
             ));
         }
         let ok = matches!(
@@ -263,7 +266,13 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
             .and_then(|b| b.checked_add(offset));
         if need.is_none_or(|need| need > bytes.len()) {
             let whole = body / bytes_per_point.max(1);
-            return Err(sink.malformed(Location::Byte((offset + whole * bytes_per_point) as u64), format!("file truncated: point {whole} of {n} ends past the end of the file ({} bytes)", bytes.len())));
+            return Err(sink.malformed(
+                Location::Byte((offset + whole * bytes_per_point) as u64),
+                format!(
+                    "file truncated: point {whole} of {n} ends past the end of the file ({} bytes)",
+                    bytes.len()
+                ),
+            ));
         }
     }
     sink.start(n, data_bound, normal.is_some())?;
@@ -310,7 +319,9 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PcdEncoding, Poi
             if let Some((line, _)) = lines.next() {
                 return Err(sink.malformed(
                     Location::Line(line),
-                    format!("more points than the {n} declared in the header (POINTS, WIDTH x HEIGHT)"),
+                    format!(
+                        "more points than the {n} declared in the header (POINTS, WIDTH x HEIGHT)"
+                    ),
                 ));
             }
         }

@@ -157,12 +157,7 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
                             format!("unsupported PLY version {version:?} (expected 1.0)"),
                         ))
                     }
-                    _ => {
-                        return Err(bad(
-                            line,
-                            "expected \"format <encoding> 1.0\"".into(),
-                        ))
-                    }
+                    _ => return Err(bad(line, "expected \"format <encoding> 1.0\"".into())),
                 }
             }
             Some("element") => {
@@ -179,7 +174,10 @@ fn parse_header(bytes: &[u8], sink: &Sink<'_>) -> Result<Header, PointCloudError
                 if let Some(e) = elements.iter().find(|e| e.name == *name) {
                     return Err(bad(
                         line,
-                        format!("a second element {name:?} (the first is on line {})", e.line),
+                        format!(
+                            "a second element {name:?} (the first is on line {})",
+                            e.line
+                        ),
                     ));
                 }
                 elements.push(Element {
@@ -299,7 +297,11 @@ pub(crate) fn read(bytes: &[u8], sink: &mut Sink<'_>) -> Result<PlyEncoding, Poi
             (_, Property::List(count, _)) => count.size(),
         })
         .sum();
-    sink.start(vertex.count, body / min_bytes.max(1), layout.normal.is_some())?;
+    sink.start(
+        vertex.count,
+        body / min_bytes.max(1),
+        layout.normal.is_some(),
+    )?;
     match header.encoding {
         PlyEncoding::Ascii => read_ascii(bytes, &header, vi, &layout, sink)?,
         e => read_binary(
@@ -421,9 +423,7 @@ fn read_ascii(
     if let Some((line, _)) = lines.next() {
         return Err(sink.malformed(
             Location::Line(line),
-            format!(
-                "more data than the header declares (its elements end on line {last_line})"
-            ),
+            format!("more data than the header declares (its elements end on line {last_line})"),
         ));
     }
     Ok(())
@@ -448,7 +448,11 @@ fn read_binary(
         )
     };
     // Skips one instance of `element` starting at `pos`; returns the position after it.
-    let skip = |sink: &Sink<'_>, element: &Element, mut pos: usize, k: usize| -> Result<usize, PointCloudError> {
+    let skip = |sink: &Sink<'_>,
+                element: &Element,
+                mut pos: usize,
+                k: usize|
+     -> Result<usize, PointCloudError> {
         for (name, property) in &element.properties {
             let size = match property {
                 Property::Scalar(s) => s.size(),

@@ -85,6 +85,7 @@ pub(super) fn read<R: Read, B: Body>(
     lines.set_block_size(BLOCK);
     let mut total = Piece::default();
     let threads = rayon::current_num_threads();
+    let line_by_line = lines.tuning.line_by_line;
     loop {
         let first_line = lines.line_number() + 1;
         let Some(block) = lines.next_block(file)? else {
@@ -94,14 +95,18 @@ pub(super) fn read<R: Read, B: Body>(
         // Every edge line takes 4 bytes or more ("0 1\n"), so this reservation is an upper
         // bound and the parsers never reallocate.
         let reserve = block.len() / 4 + 1;
-        let pieces = split(block, threads);
+        let pieces = split(block, if line_by_line { 1 } else { threads });
         let block_lines = if pieces.len() == 1 {
             edges.reserve(reserve).map_err(|e| oom(file, e))?;
             let mut piece = Piece {
                 pairs: std::mem::take(&mut edges.recent),
                 ..Piece::default()
             };
-            let run = parse(body, block, first_line, &mut piece, left);
+            let run = if line_by_line {
+                parse_lines(body, block, first_line, &mut piece, left)
+            } else {
+                parse(body, block, first_line, &mut piece, left)
+            };
             edges.recent = std::mem::take(&mut piece.pairs);
             run?;
             add(&mut total, &piece, first_line);
@@ -111,18 +116,15 @@ pub(super) fn read<R: Read, B: Body>(
                 .par_iter()
                 .map(|text| {
                     let mut piece = Piece::default();
-                    piece
-                        .pairs
-                        .try_reserve(text.len() / 4 + 1)
-                        .map_err(|_| {
-                            oom(
-                                file,
-                                crate::graph::GraphError::TooLarge {
-                                    what: "the edges read so far",
-                                    bytes: (text.len() as u128 / 4 + 1) * 8,
-                                },
-                            )
-                        })?;
+                    piece.pairs.try_reserve(text.len() / 4 + 1).map_err(|_| {
+                        oom(
+                            file,
+                            crate::graph::GraphError::TooLarge {
+                                what: "the edges read so far",
+                                bytes: (text.len() as u128 / 4 + 1) * 8,
+                            },
+                        )
+                    })?;
                     // Line numbers are unknown here; a piece that fails is parsed again below.
                     parse(body, text, 0, &mut piece, left).map(|()| piece)
                 })
@@ -220,6 +222,32 @@ fn parse<B: Body>(
         )?;
         out.lines += 1;
         pos = (end + 1).min(text.len());
+    }
+    Ok(())
+}
+
+/// Parses one piece with the per-line rules only (the reference the fast path must match).
+fn parse_lines<B: Body>(
+    body: &B,
+    text: &[u8],
+    first_line: usize,
+    out: &mut Piece,
+    budget: u64,
+) -> Result<(), ReadError> {
+    let mut pos = 0;
+    while pos < text.len() {
+        let end = text[pos..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(text.len(), |p| pos + p);
+        body.slow(
+            first_line + out.lines,
+            &text[pos..end],
+            out,
+            budget - out.edges,
+        )?;
+        out.lines += 1;
+        pos = end + 1;
     }
     Ok(())
 }

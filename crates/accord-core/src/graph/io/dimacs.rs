@@ -3,9 +3,7 @@
 use super::body::{self, line_end, number, skip_line, skip_space, Body, Piece};
 use super::lines::{is_binary, is_space, show, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{
-    build, check_declared, edge_count, unless_binary, vertex_count, vertex_id, ReadError,
-};
+use super::{build, check_declared, edge_count, unless_binary, vertex_count, vertex_id, ReadError};
 use crate::graph::build::EdgeBuffer;
 use crate::graph::Graph;
 use std::io::{self, Read, Write};
@@ -17,6 +15,7 @@ pub(super) fn read<R: Read>(
     lines: &mut LineReader<R>,
     file: &str,
     warnings: &mut Vec<String>,
+    peak: &mut usize,
 ) -> Result<Graph, ReadError> {
     // The lines before the header, one at a time.
     let mut content = false;
@@ -54,7 +53,7 @@ pub(super) fn read<R: Read>(
         n: n as u64,
         header_line,
     };
-    let mut edges = EdgeBuffer::new();
+    let mut edges = EdgeBuffer::with_threshold(lines.tuning.compact_at);
     let body = body::read(lines, file, &rules, &mut edges, u64::MAX)?;
     if m != body.edges {
         warnings.push(format!(
@@ -63,6 +62,7 @@ pub(super) fn read<R: Read>(
         ));
     }
     check_declared(file, header_line, n, &body)?;
+    *peak = edges.peak;
     build(file, n, edges, &body, true, warnings)
 }
 
@@ -190,7 +190,10 @@ impl Body for DimacsBody<'_> {
             b"p" => Err(ReadError::BadHeader {
                 file: file.to_owned(),
                 line: ln,
-                problem: format!("second 'p' line (the first is on line {})", self.header_line),
+                problem: format!(
+                    "second 'p' line (the first is on line {})",
+                    self.header_line
+                ),
             }),
             _ => Err(unknown_line(file, ln, text, kind)),
         }

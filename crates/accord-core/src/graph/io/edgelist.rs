@@ -3,9 +3,7 @@
 use super::body::{self, line_end, number, skip_line, skip_space, Body, Piece};
 use super::lines::{is_space, parse_int, show, Int, LineReader, Tokens};
 use super::write::{write_edges, Layout};
-use super::{
-    build, check_declared, not_number, unless_binary, vertex_count, vertex_id, ReadError,
-};
+use super::{build, check_declared, not_number, unless_binary, vertex_count, vertex_id, ReadError};
 use crate::graph::build::EdgeBuffer;
 use crate::graph::{Graph, MAX_VERTICES};
 use std::io::{self, Read, Write};
@@ -26,6 +24,7 @@ pub(super) fn read<R: Read>(
     lines: &mut LineReader<R>,
     file: &str,
     warnings: &mut Vec<String>,
+    peak: &mut usize,
 ) -> Result<Graph, ReadError> {
     // Ids beyond this would need more than MAX_VERTICES vertices.
     let hi = MAX_VERTICES as u64 - 1;
@@ -67,7 +66,7 @@ pub(super) fn read<R: Read>(
         file,
         bound: first.x,
     };
-    let mut edges = EdgeBuffer::new();
+    let mut edges = EdgeBuffer::with_threshold(lines.tuning.compact_at);
     let mut body = body::read(lines, file, &rules, &mut edges, u64::MAX)?;
     let FirstLine {
         line: first_line,
@@ -104,8 +103,18 @@ pub(super) fn read<R: Read>(
         body.pairs = std::mem::take(&mut edges.recent);
         body.edge(u, v);
         edges.recent = std::mem::take(&mut body.pairs);
+        let limit = super::vertex_limit(body.edges);
+        if body.top > limit {
+            return Err(ReadError::IdsExceedData {
+                file: file.to_owned(),
+                needed: body.top,
+                edges: body.edges,
+                limit,
+            });
+        }
         body.top as usize
     };
+    *peak = edges.peak;
     build(file, n, edges, &body, true, warnings)
 }
 

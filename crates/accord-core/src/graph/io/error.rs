@@ -104,10 +104,10 @@ pub enum ReadError {
         count: String,
     },
     /// A header declares far more vertices than the file's edges can account for: more than
-    /// the largest id named plus [`ISOLATED_ALLOWANCE`](super::ISOLATED_ALLOWANCE) plus two
-    /// per edge line. Such a claim would cost memory out of all proportion to the file (8
-    /// bytes per vertex) without any data to back it.
-    #[error("{file}:{line}: header declares {declared} vertices; the file holds {edges} edge(s) (accepted: at most {limit} vertices, the largest id named, {top}, plus 2 per edge plus 1048576)")]
+    /// two per edge line plus [`ISOLATED_ALLOWANCE`](super::ISOLATED_ALLOWANCE). Such a claim
+    /// would cost memory out of all proportion to the file (8 bytes per vertex) without any
+    /// data to back it.
+    #[error("{file}:{line}: header declares {declared} vertices; the file holds {edges} edge(s) (accepted: at most 2 x edges + {allowance} = {limit} vertices)", allowance = super::ISOLATED_ALLOWANCE)]
     HeaderExceedsData {
         /// The file.
         file: String,
@@ -117,8 +117,20 @@ pub enum ReadError {
         declared: u64,
         /// Edge lines (entries) in the file.
         edges: u64,
-        /// The number of vertices the ids of the file name (largest 0-based id + 1).
-        top: u64,
+        /// The largest count accepted for this file.
+        limit: u64,
+    },
+    /// A headerless edge list names a vertex id far beyond what its edges can account for
+    /// (the same bound as [`ReadError::HeaderExceedsData`]): ids must be numbered densely
+    /// enough that the graph's `n` follows the data.
+    #[error("{file}: vertex ids up to {largest} need {needed} vertices; the file holds {edges} edge(s) (accepted: at most 2 x edges + {allowance} = {limit} vertices; renumber the vertices)", allowance = super::ISOLATED_ALLOWANCE, largest = needed - 1)]
+    IdsExceedData {
+        /// The file.
+        file: String,
+        /// Vertices the ids need (largest id + 1).
+        needed: u64,
+        /// Edge lines in the file.
+        edges: u64,
         /// The largest count accepted for this file.
         limit: u64,
     },
@@ -195,6 +207,7 @@ impl ReadError {
             | ReadError::Truncated { file, .. }
             | ReadError::TooManyEntries { file, .. }
             | ReadError::HeaderExceedsData { file, .. }
+            | ReadError::IdsExceedData { file, .. }
             | ReadError::OutOfMemory { file, .. } => file,
         }
     }
@@ -202,7 +215,10 @@ impl ReadError {
     /// The 1-based line the error refers to, if it refers to one.
     pub fn line(&self) -> Option<usize> {
         match self {
-            ReadError::Io { .. } | ReadError::Empty { .. } | ReadError::OutOfMemory { .. } => None,
+            ReadError::Io { .. }
+            | ReadError::Empty { .. }
+            | ReadError::OutOfMemory { .. }
+            | ReadError::IdsExceedData { .. } => None,
             ReadError::Stream { line, .. }
             | ReadError::Binary { line, .. }
             | ReadError::MissingHeader { line, .. }

@@ -27,6 +27,8 @@ pub(crate) struct LineReader<R> {
     line: usize,
     /// A read error met while peeking, reported when the lines before it have been read.
     deferred: Option<io::Error>,
+    /// How the body is read (tests compare the fast path with the line-by-line rules).
+    pub(crate) tuning: super::Tuning,
 }
 
 impl<R: Read> LineReader<R> {
@@ -39,6 +41,7 @@ impl<R: Read> LineReader<R> {
             eof: false,
             line: 0,
             deferred: None,
+            tuning: super::Tuning::default(),
         }
     }
 

@@ -36,11 +36,28 @@
 //! is exact by definition of the format, so a short file is an error
 //! ([`ReadError::Truncated`]).
 //!
+//! # Sizes follow the data
+//! A header's counts never size an allocation on their own. The vertex count `n` of the graph
+//! (declared by a header, or the largest id plus one) must satisfy `n <= 2 * E + 4194304`
+//! ([`ISOLATED_ALLOWANCE`]), where `E` is the number of edge lines (entries) in the file: a
+//! graph cannot have more non-isolated vertices than twice its edges, and the allowance
+//! keeps room for 4 M isolated vertices (32 MB of offsets). A larger claim is
+//! [`ReadError::HeaderExceedsData`] (e.g. `p edge 100000000 1` on a one-edge file) or, for an
+//! edge list whose ids are that sparse, [`ReadError::IdsExceedData`] (renumber the vertices).
+//! Duplicate edges are merged while the file is streamed (once the buffer holds 16 M
+//! pairs), so memory follows the distinct edges, not the lines (a gzip file repeating one
+//! edge a billion times costs what one edge does). Every large allocation is fallible: when
+//! the graph does not fit in memory the error is [`ReadError::OutOfMemory`], not an abort.
+//!
 //! # Speed
-//! Lines are parsed as bytes straight from a 1 MiB buffer, with no per-token allocation;
-//! edges are held once as `(u32, u32)` pairs and then turned into the CSR [`Graph`].
-//! Reading a 10 M edge list (1 M vertices, 138 MB) takes 1-2 s on a shared 2-core machine,
-//! CSR construction included (measure with `examples/read_bench.rs`).
+//! The body of a file (after its header) is read in 4 MiB blocks of whole lines, each split
+//! at newlines into pieces parsed in parallel on rayon's current pool (one piece when it has
+//! one thread). A byte-level fast path (SWAR digit parsing) handles the usual lines and
+//! hands any other line to the format's complete per-line rules, which give the error, so
+//! messages and line numbers are those of a line-by-line reader. The CSR is built by a
+//! counting sort of the endpoints that sorts nothing when the edges come sorted (`u < v`
+//! in increasing order, as in the SNAP files and every file accord writes). Measure with
+//! `examples/read_bench.rs` (`--file PATH` for a given file, `--threads T`).
 
 mod body;
 mod dimacs;
@@ -156,10 +173,42 @@ pub fn read_graph_from_reader<R: Read>(
 
 /// Detects gzip by its magic bytes, then parses.
 fn read_any<R: Read>(
-    mut reader: R,
+    reader: R,
     format: Option<GraphFormat>,
     file: &str,
 ) -> Result<ReadGraph, ReadError> {
+    read_tuned(reader, format, file, Tuning::default()).map(|(g, _)| g)
+}
+
+/// How a reader reads (for tests: a fast path checked against the per-line rules, and the
+/// compaction of duplicate edges observed at a small threshold).
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug)]
+pub struct Tuning {
+    /// Every body line through the complete per-line rules, none through the fast path.
+    pub line_by_line: bool,
+    /// Buffered edge pairs at which duplicates are merged.
+    pub compact_at: usize,
+}
+
+impl Default for Tuning {
+    fn default() -> Tuning {
+        Tuning {
+            line_by_line: false,
+            compact_at: super::build::COMPACT_AT,
+        }
+    }
+}
+
+/// [`read_graph_from_reader`] with a [`Tuning`]; also returns the most edge pairs the reader
+/// held at once (between blocks). For tests.
+#[doc(hidden)]
+pub fn read_tuned<R: Read>(
+    mut reader: R,
+    format: Option<GraphFormat>,
+    file: &str,
+    tuning: Tuning,
+) -> Result<(ReadGraph, usize), ReadError> {
     let mut magic = [0u8; 2];
     let mut got = 0;
     while got < 2 {
@@ -178,9 +227,13 @@ fn read_any<R: Read>(
     }
     let whole = io::Cursor::new(magic).take(got as u64).chain(reader);
     if magic[..got] == [0x1f, 0x8b] {
-        parse(LineReader::new(MultiGzDecoder::new(whole)), format, file)
+        let mut lines = LineReader::new(MultiGzDecoder::new(whole));
+        lines.tuning = tuning;
+        parse(lines, format, file)
     } else {
-        parse(LineReader::new(whole), format, file)
+        let mut lines = LineReader::new(whole);
+        lines.tuning = tuning;
+        parse(lines, format, file)
     }
 }
 
@@ -188,22 +241,26 @@ fn parse<R: Read>(
     mut lines: LineReader<R>,
     format: Option<GraphFormat>,
     file: &str,
-) -> Result<ReadGraph, ReadError> {
+) -> Result<(ReadGraph, usize), ReadError> {
     let format = match format {
         Some(f) => f,
         None => GraphFormat::sniff(lines.peek(SNIFF_BYTES)),
     };
     let mut warnings = Vec::new();
+    let mut peak = 0;
     let graph = match format {
-        GraphFormat::Dimacs => dimacs::read(&mut lines, file, &mut warnings)?,
-        GraphFormat::MatrixMarket => mtx::read(&mut lines, file)?,
-        GraphFormat::EdgeList => edgelist::read(&mut lines, file, &mut warnings)?,
+        GraphFormat::Dimacs => dimacs::read(&mut lines, file, &mut warnings, &mut peak)?,
+        GraphFormat::MatrixMarket => mtx::read(&mut lines, file, &mut peak)?,
+        GraphFormat::EdgeList => edgelist::read(&mut lines, file, &mut warnings, &mut peak)?,
     };
-    Ok(ReadGraph {
-        graph,
-        warnings,
-        format,
-    })
+    Ok((
+        ReadGraph {
+            graph,
+            warnings,
+            format,
+        },
+        peak,
+    ))
 }
 
 /// Writes a graph file; gzip-compressed when the path ends in `.gz` (at the fastest level:
@@ -351,23 +408,23 @@ fn edge_count(tok: &[u8], file: &str, line: usize, what: &str) -> Result<u64, Re
     }
 }
 
-/// Isolated vertices a header may declare beyond the largest id its file names, on top of
-/// two per edge line (see [`ReadError::HeaderExceedsData`]).
-pub const ISOLATED_ALLOWANCE: u64 = 1 << 20;
+/// Vertices a graph file may have beyond two per edge line (see the [module docs](self)).
+pub const ISOLATED_ALLOWANCE: u64 = 1 << 22;
+
+/// The most vertices a file with `edges` edge lines may have.
+fn vertex_limit(edges: u64) -> u64 {
+    edges.saturating_mul(2).saturating_add(ISOLATED_ALLOWANCE)
+}
 
 /// Checks a header's vertex count against the data (the rule of the [module docs](self)).
 fn check_declared(file: &str, line: usize, n: usize, body: &body::Piece) -> Result<(), ReadError> {
-    let limit = body
-        .top
-        .saturating_add(ISOLATED_ALLOWANCE)
-        .saturating_add(body.edges.saturating_mul(2));
+    let limit = vertex_limit(body.edges);
     if n as u64 > limit {
         return Err(ReadError::HeaderExceedsData {
             file: file.to_owned(),
             line,
             declared: n as u64,
             edges: body.edges,
-            top: body.top,
             limit,
         });
     }

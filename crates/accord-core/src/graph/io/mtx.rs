@@ -20,7 +20,11 @@ enum Field {
 }
 
 /// Reads a MatrixMarket file; see the [module docs](super) for the rules.
-pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Graph, ReadError> {
+pub(super) fn read<R: Read>(
+    lines: &mut LineReader<R>,
+    file: &str,
+    peak: &mut usize,
+) -> Result<Graph, ReadError> {
     let field = banner(lines, file)?;
     // The size line: first line after the banner that is neither blank nor a comment.
     let (n, nnz) = loop {
@@ -74,7 +78,7 @@ pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Gra
         nnz,
         field,
     };
-    let mut edges = EdgeBuffer::new();
+    let mut edges = EdgeBuffer::with_threshold(lines.tuning.compact_at);
     let body = body::read(lines, file, &rules, &mut edges, nnz)?;
     if body.edges < nnz {
         return Err(ReadError::Truncated {
@@ -86,6 +90,7 @@ pub(super) fn read<R: Read>(lines: &mut LineReader<R>, file: &str) -> Result<Gra
     }
     check_declared(file, size_line, n, &body)?;
     // The diagonal is dropped silently: a matrix's diagonal is not a graph's self-loop.
+    *peak = edges.peak;
     build(file, n, edges, &body, false, &mut Vec::new())
 }
 
