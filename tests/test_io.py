@@ -108,3 +108,43 @@ def test_keller4(data_dir: Path) -> None:
     assert (g.n, g.m) == (171, 9435)
     r = accord.max_clique(g, solver="greedy")
     assert accord.is_clique(g, r.vertices) and r.size >= 1
+
+
+def test_hostile_headers_are_problem_too_large_errors(tmp_path: Path) -> None:
+    # issue 12: a few bytes used to abort the interpreter (exit 134) or cost gigabytes
+    cases = {
+        "h.clq": "p edge 4000000000 1\ne 1 2\n",
+        "big.clq": "p edge 100000000 1\ne 1 2\n",
+        "h.mtx": (
+            "%%MatrixMarket matrix coordinate pattern symmetric\n4000000000 4000000000 1\n1 2\n"
+        ),
+        "ids.txt": "0 1\n1 3999999999\n",
+    }
+    for name, text in cases.items():
+        path = tmp_path / name
+        path.write_text(text)
+        with pytest.raises(accord.ProblemTooLargeError) as info:
+            accord.read_graph(path)
+        assert str(info.value).startswith(str(path)), info.value
+        assert isinstance(info.value, ValueError)
+    line = one_line_error(run("maxclique", str(tmp_path / "h.clq"), "--json"))
+    assert "header declares 4000000000 vertices; the file holds 1 edge(s)" in line
+    line = one_line_error(run("cores", str(tmp_path / "ids.txt")))
+    assert "renumber" in line
+
+
+def test_gzip_bomb_of_one_repeated_edge_reads_as_one_edge(tmp_path: Path) -> None:
+    import gzip
+
+    path = tmp_path / "bomb.clq.gz"
+    copies = 200_000
+    path.write_bytes(gzip.compress(f"p edge 2 {copies}\n".encode() + b"e 1 2\n" * copies))
+    with pytest.warns(accord.GraphFormatWarning, match=f"merged {copies - 1} duplicate"):
+        g = accord.read_graph(path)
+    assert (g.n, g.m) == (2, 1)
+
+
+def test_from_edges_with_an_absurd_vertex_count_raises() -> None:
+    # 32 GB of offsets: refused by the allocator, raised as an exception (was an abort)
+    with pytest.raises(accord.ProblemTooLargeError, match="not enough memory"):
+        accord.Graph.from_edges(4_000_000_000, [])

@@ -130,3 +130,36 @@ def test_real_scans(data_dir: Path) -> None:
     assert len(bunny) == 40256 and bunny.normals is None
     assert len(accord.read_point_cloud(reg / "lidar_small_gicp" / "source.ply")) == 69792
     assert len(accord.read_point_cloud(reg / "lidar_small_gicp" / "target.ply")) == 69088
+
+
+def test_strict_formats_name_file_and_line(tmp_path: Path) -> None:
+    # issue 12 item 6: surplus rows, unknown versions and duplicated properties are errors
+    head = (
+        "ply\nformat ascii 1.0\nelement vertex 400\n"
+        "property float x\nproperty float y\nproperty float z\nend_header\n"
+    )
+    rows = "".join(f"{i} 1 2\n" for i in range(500))
+    cases = {
+        "extra.ply": (head + rows, ":408: more data than the header declares"),
+        "version.ply": (head.replace("1.0", "2.0") + rows, ":2: unsupported PLY version"),
+        "dup.ply": (
+            head.replace("property float z\n", "property float z\nproperty float x\n") + rows,
+            ':7: property "x" appears twice',
+        ),
+        "extra.pcd": (
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 400\nHEIGHT 1\n"
+            "POINTS 400\nDATA ascii\n" + rows,
+            ":409: more points than the 400 declared",
+        ),
+        "count.pcd": (
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 4000000000 1 1\nWIDTH 1\n"
+            "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+            ":5: a point has 4000000002 values",
+        ),
+    }
+    for name, (text, expected) in cases.items():
+        path = tmp_path / name
+        path.write_text(text)
+        with pytest.raises(accord.PointCloudFormatError) as info:
+            accord.read_point_cloud(path)
+        assert str(info.value).startswith(f"{path}{expected}"), info.value

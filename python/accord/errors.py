@@ -55,7 +55,9 @@ class SolverSettingError(AccordError, ValueError):
 
 
 class ProblemTooLargeError(AccordError, ValueError):
-    """The graph is too large for the chosen solver's memory limit (``mcq`` on 10^5 vertices)."""
+    """The problem does not fit: too large for a solver's memory limit (``mcq`` on 10^5
+    vertices), for memory (an allocation failed), or a file's header claims far more
+    vertices than its data holds (the message names the file and line)."""
 
 
 class PointCloudFormatError(AccordError, ValueError):

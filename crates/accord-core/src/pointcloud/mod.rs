@@ -14,6 +14,13 @@
 //! line (text) or byte offset (binary), and reject NaN/infinite coordinates unless asked to
 //! drop them ([`ReadOptions::non_finite`]).
 //!
+//! The readers are strict, with no lenient mode: a file that says one thing and holds another
+//! is an error naming the file and line (or byte), never a silent choice. Rows or bytes
+//! beyond the elements a PLY header declares, or beyond a PCD's `POINTS` (or the shape of a
+//! `.npy`), a PLY version other than `1.0`, a property, element, field or header keyword
+//! given twice, and a PCD `COUNT` of 0 are all errors. Header counts never size an
+//! allocation beyond what the rest of the file can hold.
+//!
 //! # Example
 //! ```
 //! use accord_core::pointcloud::{read_point_cloud, write_point_cloud, PointCloud, ReadOptions};
