@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``accord._core`` (private; use ``accord``)."""
 
 from os import PathLike
-from typing import final
+from typing import Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -11,6 +11,7 @@ __all__ = [
     "Graph",
     "__version__",
     "all_to_all",
+    "check_threads",
     "core_decomposition",
     "delaunay_edges",
     "distance_graph",
@@ -140,6 +141,7 @@ def write_point_cloud(
 def voxel_downsample(
     points: _F64, normals: _F64 | None, voxel: float
 ) -> tuple[_F64, _F64 | None]: ...
+def check_threads(threads: int | None) -> int | None: ...
 def distance_graph(
     src: npt.NDArray[np.float64],
     dst: npt.NDArray[np.float64],
@@ -148,6 +150,8 @@ def distance_graph(
     sigma: float | None,
     endpoints: npt.NDArray[np.int64] | None,
     threads: int | None,
+    time_limit: float | None = None,
+    progress: Callable[[float], object] | None = None,
 ) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
 def point_normal_graph(
     src: npt.NDArray[np.float64],
@@ -161,6 +165,8 @@ def point_normal_graph(
     sigmas: tuple[float, float] | None,
     endpoints: npt.NDArray[np.int64] | None,
     threads: int | None,
+    time_limit: float | None = None,
+    progress: Callable[[float], object] | None = None,
 ) -> tuple[Graph, npt.NDArray[np.float64] | None, float, float]: ...
 def all_to_all(n_src: int, n_dst: int) -> npt.NDArray[np.int64]: ...
 def estimate_normals(
