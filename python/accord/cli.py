@@ -199,6 +199,10 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("--time-limit", type=float, metavar="S", help="per-solver limit in seconds")
     de.add_argument("--json", action="store_true", help="print one JSON object")
     de.set_defaults(run=_demo)
+
+    from accord.batch._cli import add_parser as _add_batch_parser
+
+    _add_batch_parser(sub)
     return p
 
 
