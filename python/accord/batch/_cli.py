@@ -22,7 +22,7 @@ def add_parser(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "batch",
         help="run a JSON Lines manifest of jobs on a local pool or a Dask cluster",
-        description="Run the jobs of MANIFEST (JSON Lines, one {\"id\", \"task\", \"params\"} "
+        description='Run the jobs of MANIFEST (JSON Lines, one {"id", "task", "params"} '
         "object a line; tasks register, register_correspondences, maxclique, match) and store "
         "each result in the SQLite file --db as it finishes. A rerun skips jobs stored with the "
         "same input hash (file contents, settings, accord version), so an interrupted batch "

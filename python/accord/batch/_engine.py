@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import concurrent.futures as cf
+import importlib
 import os
 import socket
 import time
@@ -111,7 +112,7 @@ class _DaskEngine:
 
     def __init__(self, client: Any, workers: int | None) -> None:
         try:
-            import distributed
+            distributed: Any = importlib.import_module("distributed")
         except ImportError:
             raise ImportError(f"accord.batch on Dask: {DASK_MISSING}") from None
         self._distributed = distributed
@@ -327,9 +328,7 @@ def run(
             if todo:
                 eng = _LocalEngine(workers) if engine == "local" else _DaskEngine(client, workers)
             name = eng.name if eng is not None else "nothing (all stored)"
-            store.begin_run(
-                run_id, name, len(jobs), skipped, version, socket.gethostname()
-            )
+            store.begin_run(run_id, name, len(jobs), skipped, version, socket.gethostname())
             total = len(todo) + len(unreadable)
             bar = Progress(total, skipped, enabled=progress, engine=name)
             for rec in unreadable:
@@ -386,6 +385,7 @@ def _drive(
     """Keep the engine busy with a bounded window of jobs; store each outcome as it arrives."""
     inflight: dict[Any, tuple[Job, str]] = {}
     crashes: dict[str, int] = {}
+    rec: dict[str, Any] | None
     while todo or inflight:
         while todo and len(inflight) < eng.capacity():
             job, h = todo.popleft()

@@ -249,7 +249,7 @@ class Job:
     def from_dict(cls, obj: Any) -> Job:
         """A job from its JSON object ``{"id": ..., "task": ..., "params": {...}}``."""
         if not isinstance(obj, Mapping):
-            raise JobError("expected a JSON object {\"id\": ..., \"task\": ..., \"params\": ...}")
+            raise JobError('expected a JSON object {"id": ..., "task": ..., "params": ...}')
         extra = set(obj) - {"id", "task", "params"}
         if extra:
             raise JobError(f"unknown key(s) {sorted(extra)} (a job has id, task and params)")

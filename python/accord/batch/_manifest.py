@@ -18,7 +18,7 @@ class ManifestError(AccordError, ValueError):
 
 
 def read_manifest(path: str | os.PathLike[str]) -> list[Job]:
-    """The jobs of a JSON Lines manifest, one ``{"id", "task", "params"}`` object a line.
+    r"""The jobs of a JSON Lines manifest, one ``{"id", "task", "params"}`` object a line.
 
     Blank lines are skipped. Relative input paths are taken relative to the manifest's
     folder (and made absolute), so a manifest travels with its data.
@@ -37,7 +37,7 @@ def read_manifest(path: str | os.PathLike[str]) -> list[Job]:
     >>> from accord.batch import read_manifest
     >>> d = pathlib.Path(tempfile.mkdtemp())
     >>> _ = (d / "jobs.jsonl").write_text(
-    ...     json.dumps({"id": "a", "task": "maxclique", "params": {"graph": "a.mtx"}}) + "\\n")
+    ...     json.dumps({"id": "a", "task": "maxclique", "params": {"graph": "a.mtx"}}) + "\n")
     >>> [job.id for job in read_manifest(d / "jobs.jsonl")]
     ['a']
     """
@@ -57,8 +57,8 @@ def read_manifest(path: str | os.PathLike[str]) -> list[Job]:
             try:
                 job = Job.from_dict(obj).resolve(base)
             except JobError as e:
-                name = f" (job {obj['id']!r})" if isinstance(obj, dict) and "id" in obj else ""
-                raise ManifestError(f"{where}{name}: {e}") from None
+                name = f" job {obj['id']!r}:" if isinstance(obj, dict) and "id" in obj else ""
+                raise ManifestError(f"{where}:{name} {e}") from None
             if job.id in first:
                 raise ManifestError(
                     f"{where}: duplicate job id {job.id!r} (first on line {first[job.id]})"

@@ -6,6 +6,7 @@ every ten seconds instead, so the local pool needs nothing beyond accord itself.
 
 from __future__ import annotations
 
+import importlib
 import sys
 import time
 from typing import Any
@@ -26,7 +27,7 @@ class Progress:
         if not self._enabled:
             return
         try:
-            from tqdm import tqdm
+            tqdm: Any = importlib.import_module("tqdm").tqdm
         except ImportError:
             print(
                 f"accord batch: {total} jobs to run on {engine} ({skipped} already stored)",

@@ -10,6 +10,7 @@ can read while a batch writes.
 from __future__ import annotations
 
 import csv
+import importlib
 import json
 import os
 import sqlite3
@@ -142,7 +143,7 @@ class Store:
 
     def put(self, record: dict[str, Any], run_id: str) -> None:
         """Store one job's record (one transaction), replacing an older row of the same job."""
-        values = []
+        values: list[Any] = []
         for col in _COLUMNS:
             if col == "run_id":
                 values.append(run_id)
@@ -219,8 +220,8 @@ class Store:
             raise ValueError(f"{path}: export format must be .csv or .parquet")
         if suffix == ".parquet":
             try:
-                import pyarrow as pa
-                import pyarrow.parquet as pq
+                pa: Any = importlib.import_module("pyarrow")
+                pq: Any = importlib.import_module("pyarrow.parquet")
             except ImportError:
                 raise ImportError(
                     f"{path}: writing parquet needs pyarrow: pip install 'accord[parquet]'"
@@ -261,7 +262,11 @@ def _table(rows: list[StoredRow]) -> tuple[list[str], list[list[Any]]]:
     for row in rows:
         metric_names.update(dict.fromkeys(row["metrics"]))
         timing_names.update(dict.fromkeys(row["timings"]))
-    names = [*fixed, *(f"metrics.{k}" for k in metric_names), *(f"timings.{k}" for k in timing_names)]
+    names = [
+        *fixed,
+        *(f"metrics.{k}" for k in metric_names),
+        *(f"timings.{k}" for k in timing_names),
+    ]
     columns: list[list[Any]] = [[] for _ in names]
     for row in rows:
         values: list[Any] = []
