@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import importlib
+import multiprocessing
 import os
 import socket
 import time
@@ -79,7 +80,19 @@ class _LocalEngine:
     def __init__(self, workers: int | None) -> None:
         self.workers = workers or _cpu_count()
         self.name = f"a local pool of {self.workers} processes"
-        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers)
+        # Not fork: the driver's own thread pools (rayon, BLAS) do not survive a fork, and a
+        # forked worker can deadlock in its first parallel call. The fork server starts with
+        # accord imported, so a new worker costs a fork, not an interpreter start.
+        methods = multiprocessing.get_all_start_methods()
+        self._context = multiprocessing.get_context(
+            "forkserver" if "forkserver" in methods else "spawn"
+        )
+        if self._context.get_start_method() == "forkserver":
+            self._context.set_forkserver_preload(["accord.batch._tasks"])
+        self._pool = self._new_pool()
+
+    def _new_pool(self) -> cf.ProcessPoolExecutor:
+        return cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context)
 
     def capacity(self) -> int:
         return 2 * self.workers
@@ -101,7 +114,7 @@ class _LocalEngine:
     def recover(self) -> None:
         """Replace a broken pool (a worker died; every job in flight is lost)."""
         self._pool.shutdown(wait=False, cancel_futures=True)
-        self._pool = cf.ProcessPoolExecutor(max_workers=self.workers)
+        self._pool = self._new_pool()
 
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)

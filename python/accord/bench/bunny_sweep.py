@@ -19,7 +19,11 @@ Protocol (the paper's text, with the choices it leaves open stated):
   time of the process around each solve (one solver thread; graph construction excluded), as
   the machine is shared; the wall-clock ``CliqueResult.seconds`` is kept too.
 
-Run ``python -m accord.bench.bunny_sweep [--quick] [--out FILE] [--plots DIR]``.
+Run ``python -m accord.bench.bunny_sweep [--quick] [--out FILE] [--plots DIR] [--db FILE]
+[--scheduler ADDRESS | --dask] [--workers N]``. The graphs are jobs of :mod:`accord.batch` (one
+per graph, every solver in turn): they run on a local process pool by default or on a Dask
+cluster, and with ``--db`` a rerun (after an interruption, or with more runs) only computes the
+graphs missing from the store.
 """
 
 from __future__ import annotations
@@ -37,10 +41,11 @@ import numpy as np
 import numpy.typing as npt
 
 import accord
+import accord.batch
 
 from ._common import DataMissingError, data_dir, fmt_seconds, log, machine_info, md_table, require
 
-__all__ = ["SweepResult", "bunny_problem", "main", "run_sweep"]
+__all__ = ["SweepResult", "bunny_problem", "main", "run_sweep", "sweep_jobs"]
 
 ASSOCIATIONS = 200
 CLUTTER = 1000
@@ -138,6 +143,45 @@ def bunny_problem(
     return bunny[src_idx], target[dst_idx], n_in
 
 
+def sweep_jobs(
+    bunny: npt.NDArray[np.float64],
+    eps: float,
+    folder: Path,
+    *,
+    ratios: list[float],
+    runs: int,
+    solvers: list[str],
+    time_limit: float,
+    seed: int,
+) -> tuple[list[accord.batch.Job], npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    """One :mod:`accord.batch` job per graph of the sweep: every solver in turn, one thread.
+
+    The graphs are generated here, instance ``(ratio, run)`` from the seed ``(seed, percent,
+    run)``, so a rerun writes the same files and the store recognises the finished jobs (also
+    when ``runs`` or ``ratios`` grow), and written to ``folder``. Returns the
+    jobs, and the inlier counts and densities of the graphs, shape (ratios, runs).
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    shape = (len(ratios), runs)
+    inliers = np.zeros(shape, dtype=np.int64)
+    density = np.zeros(shape)
+    jobs = []
+    for k, ratio in enumerate(ratios):
+        for run in range(runs):
+            # one generator per instance, so that more runs or ratios extend a stored sweep
+            rng = np.random.default_rng([seed, round(100 * ratio), run])
+            src, dst, n_in = bunny_problem(bunny, eps, ratio, rng)
+            g = accord.consistency_graph(src, dst, noise_bound=eps / 2, threads=1)
+            inliers[k, run] = n_in
+            density[k, run] = g.density
+            name = f"bunny-o{round(100 * ratio):02d}-r{run:03d}"
+            path = folder / f"{name}.mtx"
+            accord.write_graph(g, path)
+            params = {"graph": str(path), "solver": solvers, "time_limit": time_limit}
+            jobs.append(accord.batch.Job(name, "maxclique", {**params, "threads": 1}))
+    return jobs, inliers, density
+
+
 def run_sweep(
     bunny: npt.NDArray[np.float64],
     eps: float,
@@ -147,10 +191,41 @@ def run_sweep(
     solvers: list[str],
     time_limit: float,
     seed: int,
-) -> SweepResult:
-    """Run every solver on ``runs`` graphs per outlier ratio."""
+    db: Path | None = None,
+    client: Any = None,
+    workers: int | None = None,
+    engine: str | None = None,
+    progress: bool = True,
+) -> tuple[SweepResult, accord.batch.BatchResult]:
+    """Run every solver on ``runs`` graphs per outlier ratio, as a batch of :mod:`accord.batch`.
+
+    The jobs run on the local pool (``workers`` processes) or a Dask cluster (``client``, or
+    ``engine="dask"`` for a LocalCluster); their results go into the store ``db`` (default: a
+    temporary one), so a rerun with the same ``db`` and settings only runs what is missing.
+    """
+    import tempfile
+
     if "exact" not in solvers:
         solvers = ["exact", *solvers]
+    with tempfile.TemporaryDirectory(prefix="accord-bunny-") as tmp:
+        store = Path(tmp, "bunny.sqlite") if db is None else db
+        folder = store.with_name(store.name + ".graphs")
+        jobs, inliers, density = sweep_jobs(
+            bunny,
+            eps,
+            folder,
+            ratios=ratios,
+            runs=runs,
+            solvers=solvers,
+            time_limit=time_limit,
+            seed=seed,
+        )
+        cpu_start = time.process_time()
+        batch = accord.batch.run(
+            jobs, store, client=client, workers=workers, engine=engine, progress=progress
+        )
+        driver_cpu = time.process_time() - cpu_start
+        rows = {r["job_id"]: r for r in accord.batch.results(store, [j.id for j in jobs])}
     shape = (len(ratios), runs)
     res = SweepResult(
         ratios=ratios,
@@ -158,46 +233,40 @@ def run_sweep(
         solvers=solvers,
         eps=eps,
         omega=np.zeros(shape, dtype=np.int64),
-        inliers=np.zeros(shape, dtype=np.int64),
-        density=np.zeros(shape),
+        inliers=inliers,
+        density=density,
         sizes={s: np.zeros(shape, dtype=np.int64) for s in solvers},
         seconds={s: np.zeros(shape) for s in solvers},
         cpu={s: np.zeros(shape) for s in solvers},
         timeouts=dict.fromkeys(solvers, 0),
     )
-    rng = np.random.default_rng(seed)
-    start, cpu_start = time.perf_counter(), time.process_time()
+    cpu_jobs = 0.0
+    for i, job in enumerate(jobs):
+        k, run = divmod(i, runs)
+        row = rows[job.id]
+        if row["status"] != "ok":
+            raise accord.InternalError(f"{job.id}: {row['error']}")
+        cpu_jobs += row["cpu_seconds"]
+        for s, clique in zip(solvers, row["result"]["cliques"]):
+            res.sizes[s][k, run] = clique["size"]
+            res.seconds[s][k, run] = clique["seconds"]
+            res.cpu[s][k, run] = row["timings"][f"{s}.cpu"]
+            res.timeouts[s] += int(clique["timed_out"])
+        if not row["metrics"]["exact.optimal"]:
+            raise accord.InternalError(
+                f"exact did not prove optimality within {time_limit} s ({job.id})"
+            )
+        res.omega[k, run] = row["metrics"]["exact.size"]
     for k, ratio in enumerate(ratios):
-        for run in range(runs):
-            src, dst, n_in = bunny_problem(bunny, eps, ratio, rng)
-            g = accord.consistency_graph(src, dst, noise_bound=eps / 2, threads=1)
-            res.inliers[k, run] = n_in
-            res.density[k, run] = g.density
-            for s in solvers:
-                cpu = time.process_time()
-                r = accord.max_clique(g, solver=s, time_limit=time_limit, threads=1)
-                res.cpu[s][k, run] = time.process_time() - cpu
-                if not accord.is_clique(g, r.vertices):
-                    raise accord.InternalError(f"{s} returned a non-clique")
-                res.sizes[s][k, run] = r.size
-                res.seconds[s][k, run] = r.seconds
-                res.timeouts[s] += int(r.timed_out)
-                if s == "exact":
-                    if not r.optimal:
-                        raise accord.InternalError(
-                            f"exact did not prove optimality within {time_limit} s "
-                            f"(outlier ratio {ratio:.2f}, run {run})"
-                        )
-                    res.omega[k, run] = r.size
         exact = res.sizes["exact"][k]
         log(
             f"outliers {100 * ratio:4.0f} %: omega {exact.mean():6.1f}, density "
             f"{res.density[k].mean():.3f}, "
             + ", ".join(f"{s} r={np.mean(res.sizes[s][k] / exact):.3f}" for s in solvers)
         )
-    res.wall = time.perf_counter() - start
-    res.cpu_total = time.process_time() - cpu_start
-    return res
+    res.wall = batch.seconds
+    res.cpu_total = cpu_jobs + driver_cpu
+    return res, batch
 
 
 def plot(res: SweepResult, folder: Path, stem: str = "bunny") -> list[Path]:
@@ -277,8 +346,10 @@ def report(
         "thread; times are CPU time of the process around each solve (the machine is shared, "
         "so wall-clock times are inflated unevenly; both are given), graph construction "
         "excluded",
-        f"- the sweep took {fmt_seconds(res.wall)} s wall-clock, {fmt_seconds(res.cpu_total)} s "
-        f"CPU ({len(pct) * res.runs} graphs x {len(res.solvers)} solvers)",
+        f"- the sweep took {fmt_seconds(res.wall)} s wall-clock (this run; jobs found in the "
+        f"store excluded), {fmt_seconds(res.cpu_total)} s CPU (every job's worker CPU as "
+        f"stored, plus the driver's; graph construction excluded) ({len(pct) * res.runs} graphs "
+        f"x {len(res.solvers)} solvers)",
         "",
         "### Accuracy ratio r = omega_hat / omega and runtime, over all runs and ratios",
         "",
@@ -360,11 +431,26 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--plots", help="folder for the PNG figures (default: beside --out)")
     p.add_argument("--no-plots", action="store_true", help="skip the figures (no matplotlib)")
     p.add_argument("--json", type=Path, help="also write the raw sizes and times here")
+    p.add_argument(
+        "--db",
+        type=Path,
+        help="accord.batch result store (a rerun resumes from it; default: a temporary one); "
+        "the graphs go beside it in DB.graphs/",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run the jobs on this Dask cluster")
+    where.add_argument("--dask", action="store_true", help="run them on a Dask LocalCluster")
+    p.add_argument(
+        "--workers", type=int, help="processes of the local pool / LocalCluster (default: cores)"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
     runs = args.runs if args.runs is not None else (5 if args.quick else 50)
     step = args.step if args.step is not None else (10 if args.quick else 2)
     if runs < 1 or not 1 <= step <= 98 or args.time_limit <= 0:
         p.error("--runs must be >= 1, --step in 1..98 and --time-limit > 0")
+    if args.workers is not None and (args.workers < 1 or args.scheduler):
+        p.error("--workers must be >= 1 and sizes a local pool or LocalCluster (not --scheduler)")
     available = accord.solvers()
     solvers = available if args.solvers is None else args.solvers.split(",")
     unknown = [s for s in solvers if s not in available]
@@ -380,7 +466,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     header = machine_info(command)
     log(f"bunny sweep: {len(ratios)} ratios x {runs} runs x {solvers}, eps {1e3 * eps:.2f} mm")
-    res = run_sweep(
+    res, batch = run_sweep(
         bunny,
         eps,
         ratios=ratios,
@@ -388,6 +474,27 @@ def main(argv: list[str] | None = None) -> int:
         solvers=list(solvers),
         time_limit=args.time_limit,
         seed=args.seed,
+        db=args.db,
+        client=args.scheduler,
+        workers=args.workers,
+        engine="dask" if args.dask or args.scheduler else "local",
+        progress=not args.quiet,
+    )
+    header.append(
+        (
+            "settings",
+            f"outlier ratios {ratios[0]:.2f}-{ratios[-1]:.2f} step {step} %, {runs} runs, "
+            f"solvers {', '.join(res.solvers)}, time limit {args.time_limit:g} s, seed "
+            f"{args.seed}, one solver thread",
+        )
+    )
+    store = f"`{args.db}`" if args.db is not None else "a temporary store (no resume)"
+    header.append(
+        (
+            "run through accord.batch",
+            f"{batch.jobs} jobs (one per graph) on {batch.engine}, {batch.ran} run now, "
+            f"{batch.skipped} found in {store}",
+        )
     )
     out = None if args.out == "-" else Path(args.out)
     plots: list[Path] = []
