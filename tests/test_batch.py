@@ -391,7 +391,7 @@ def test_driver_killed_mid_batch_resumes_without_recomputing(tmp_path: Path) -> 
 def dask_client() -> Iterator[Any]:
     distributed = pytest.importorskip("distributed", reason="the Dask tests need accord[dask]")
     cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
     client = distributed.Client(cluster)
     try:
@@ -465,16 +465,7 @@ def test_dask_worker_killed_mid_batch_every_job_one_row(tmp_path: Path, dask_cli
 
 
 def test_missing_dask_names_the_extra(monkeypatch: Any, tmp_path: Path, capsys: Any) -> None:
-    import builtins
-
-    real_import = builtins.__import__
-
-    def no_dask(name: str, *args: Any, **kw: Any) -> Any:
-        if name == "distributed" or name.startswith("distributed."):
-            raise ImportError("No module named 'distributed'")
-        return real_import(name, *args, **kw)
-
-    monkeypatch.setattr(builtins, "__import__", no_dask)
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if not installed
     jobs = _graph_jobs(tmp_path, 1)
     with pytest.raises(ImportError, match=r"pip install 'accord\[dask\]'"):
         batch.run(jobs, tmp_path / "r.sqlite", engine="dask", progress=False)

@@ -135,7 +135,7 @@ class _DaskEngine:
                 n_workers=workers or _cpu_count(),
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None,
+                dashboard_address=":0",  # any free port: never clash with a running cluster
             )
             self._own.append(cluster)
             client = distributed.Client(cluster)
