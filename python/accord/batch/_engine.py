@@ -147,6 +147,8 @@ class _DaskEngine:
         self.name = f"Dask at {client.scheduler.address}"
         self._threads = 1
         self._checked = 0.0
+        self._completed = distributed.as_completed(with_results=True, raise_errors=False)
+        self._results: dict[Any, Any] = {}
 
     def capacity(self) -> int:
         # clusters grow and shrink (adaptive SLURM / Kubernetes clusters): look every few seconds
@@ -154,23 +156,29 @@ class _DaskEngine:
         if now - self._checked > 2.0:
             self._checked = now
             self._threads = max(1, sum(self.client.nthreads().values()))
-        return 2 * self._threads + 2
+        # a few jobs queued per thread hide the scheduler's round trip
+        return 4 * self._threads + 4
 
     def submit(self, job: Job, h: str) -> Any:
         # pure=False: a rerun must run again; the key names the job on the dashboard
         key = f"accord-batch-{job.id}-{uuid.uuid4().hex[:8]}"
-        return self.client.submit(execute, job, h, key=key, pure=False)
+        future = self.client.submit(execute, job, h, key=key, pure=False)
+        self._completed.add(future)
+        return future
 
     def wait(self, futures: Iterable[Any], timeout: float) -> set[Any]:
-        fs = list(futures)
-        try:
-            done = self._distributed.wait(fs, timeout=timeout, return_when="FIRST_COMPLETED").done
-        except (TimeoutError, self._distributed.TimeoutError):
-            return {f for f in fs if f.done()}
-        return set(done)
+        # as_completed fetches the results in the background, a batch at a time
+        done = set()
+        for future, result in self._completed.next_batch(block=True):
+            self._results[future] = result
+            done.add(future)
+        return done
 
     def outcome(self, future: Any) -> dict[str, Any]:
-        record: dict[str, Any] = future.result()
+        result = self._results.pop(future)
+        if isinstance(result, BaseException):  # raise_errors=False hands errors over
+            raise result
+        record: dict[str, Any] = result
         return record
 
     def recover(self) -> None:
