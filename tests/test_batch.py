@@ -384,6 +384,39 @@ def test_driver_killed_mid_batch_resumes_without_recomputing(tmp_path: Path) -> 
     }
 
 
+def test_ctrl_c_stops_the_batch_and_keeps_what_finished(tmp_path: Path) -> None:
+    jobs = _graph_jobs(tmp_path, 30, slow=True)
+    manifest = tmp_path / "jobs.jsonl"
+    batch.write_manifest(jobs, manifest)
+    db = tmp_path / "r.sqlite"
+    cmd = [sys.executable, "-m", "accord", "batch", str(manifest), "--db", str(db)]
+    proc = subprocess.Popen(
+        [*cmd, "--workers", "2", "--quiet"],
+        start_new_session=True,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while _count_rows(db) < 2 and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert proc.poll() is None, "the batch ended before it could be interrupted"
+        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C at a terminal: the whole process group
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "accord: error: interrupted"
+    rows = _rows(db)
+    assert 2 <= len(rows) < len(jobs)
+    assert all(row["status"] == "ok" for row in rows.values())  # no job stored as failed
+    with batch.Store(db) as s:
+        (run_row,) = s._db.execute("SELECT finished, ran FROM runs").fetchall()
+    assert run_row[0] is not None and run_row[1] == len(rows)
+
+
 # --- a real Dask cluster ------------------------------------------------------------------------
 
 

@@ -90,6 +90,7 @@ class _LocalEngine:
         if self._context.get_start_method() == "forkserver":
             self._context.set_forkserver_preload(["accord.batch._tasks"])
         self._pool = self._new_pool()
+        self._cancelled = False
 
     def _new_pool(self) -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context)
@@ -116,8 +117,20 @@ class _LocalEngine:
         self._pool.shutdown(wait=False, cancel_futures=True)
         self._pool = self._new_pool()
 
+    def cancel(self, futures: Iterable[Any]) -> None:
+        """Stop at once (Ctrl-C): drop the queued jobs and end the workers."""
+        for f in futures:
+            f.cancel()
+        # the running jobs cannot be cancelled through the executor's API
+        processes = list((getattr(self._pool, "_processes", None) or {}).values())
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            p.terminate()
+        self._cancelled = True
+
     def close(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+        if not self._cancelled:
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 class _DaskEngine:
@@ -183,6 +196,10 @@ class _DaskEngine:
 
     def recover(self) -> None:
         pass
+
+    def cancel(self, futures: Iterable[Any]) -> None:
+        """Stop at once (Ctrl-C): cancel the jobs in flight on the cluster."""
+        self.client.cancel(list(futures))
 
     def close(self) -> None:
         for obj in self._own:
@@ -364,6 +381,8 @@ def run(
                 bar.close()
             if eng is not None:
                 eng.close()
+            if bar is not None:  # its counts are current also after an interruption
+                done, failed = max(done, bar.done), max(failed, bar.failed)
             store.end_run(run_id, done, failed)
     finally:
         store.close()
@@ -406,6 +425,24 @@ def _drive(
     """Keep the engine busy with a bounded window of jobs; store each outcome as it arrives."""
     inflight: dict[Any, tuple[Job, str]] = {}
     crashes: dict[str, int] = {}
+    try:
+        return _loop(eng, todo, store, run_id, bar, done, failed, inflight, crashes)
+    except BaseException:  # Ctrl-C, or a failing store: do not wait for the jobs in flight
+        eng.cancel(list(inflight))
+        raise
+
+
+def _loop(
+    eng: _LocalEngine | _DaskEngine,
+    todo: deque[tuple[Job, str]],
+    store: Store,
+    run_id: str,
+    bar: Progress,
+    done: int,
+    failed: int,
+    inflight: dict[Any, tuple[Job, str]],
+    crashes: dict[str, int],
+) -> tuple[int, int]:
     rec: dict[str, Any] | None
     while todo or inflight:
         while todo and len(inflight) < eng.capacity():
