@@ -488,6 +488,14 @@ def main(argv: list[str] | None = None) -> int:
             f"{args.seed}, one solver thread",
         )
     )
+    if args.dask or args.scheduler:
+        header.append(
+            (
+                "note",
+                "on a Dask worker the CPU time around a solve also counts the worker's own "
+                "threads (event loop, heartbeats), which inflates the smallest times",
+            )
+        )
     store = f"`{args.db}`" if args.db is not None else "a temporary store (no resume)"
     header.append(
         (
