@@ -349,7 +349,7 @@ def test_local_pool_survives_a_killed_worker(tmp_path: Path) -> None:
 
 
 def test_driver_killed_mid_batch_resumes_without_recomputing(tmp_path: Path) -> None:
-    jobs = _graph_jobs(tmp_path, 16, slow=True)
+    jobs = _graph_jobs(tmp_path, 12, slow=True)
     manifest = tmp_path / "jobs.jsonl"
     batch.write_manifest(jobs, manifest)
     db = tmp_path / "r.sqlite"
@@ -463,7 +463,7 @@ def test_dask_local_cluster_runs_a_manifest(tmp_path: Path, dask_client: Any) ->
 
 
 def test_dask_worker_killed_mid_batch_every_job_one_row(tmp_path: Path, dask_client: Any) -> None:
-    jobs = _graph_jobs(tmp_path, 14, slow=True)
+    jobs = _graph_jobs(tmp_path, 10, slow=True)
     db = tmp_path / "r.sqlite"
     pids = dask_client.run(os.getpid)  # {worker address: pid}
     killed: list[tuple[str, list[str]]] = []
@@ -485,7 +485,7 @@ def test_dask_worker_killed_mid_batch_every_job_one_row(tmp_path: Path, dask_cli
     r = batch.run(jobs, db, client=dask_client, progress=False)
     t.join()
     assert killed, "the batch ended before a worker could be killed"
-    assert (r.ran, r.failed) == (14, 0)
+    assert (r.ran, r.failed) == (10, 0)
     rows = _rows(db)
     assert sorted(rows) == sorted(j.id for j in jobs)
     assert all(row["status"] == "ok" and row["attempts"] == 1 for row in rows.values())

@@ -289,16 +289,19 @@ def scaling(
             client.close()
             cluster.close()
         wall = statistics.median(walls[workers])
+        cpu = statistics.median(cpus)
         log(f"scaling, {workers} worker(s): {wall:.1f} s")
         rows.append(
             [
                 str(workers),
                 str(len(jobs)),
                 f"{wall:.1f} ({', '.join(f'{w:.1f}' for w in walls[workers])})",
-                f"{statistics.median(cpus):.1f}",
+                f"{cpu:.1f}",
                 f"{job_cpu:.1f}",
+                f"{cpu / wall:.2f}",
                 f"{len(jobs) / wall:.2f}",
                 f"{len(jobs) / wall / workers:.2f}",
+                f"{len(jobs) / job_cpu:.2f}",
                 load,
             ]
         )
@@ -321,7 +324,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="fewer jobs (a smoke run)")
     p.add_argument("--out", default="-", help="markdown report ('-': stdout)")
     p.add_argument("--reps", type=int, default=3, help="repetitions of the timed runs")
+    p.add_argument(
+        "--sections",
+        default="overhead,kill,scaling",
+        help="comma-separated subset of overhead, kill, scaling (default: all)",
+    )
     args = p.parse_args(argv)
+    sections = set(args.sections.split(","))
+    if not sections <= {"overhead", "kill", "scaling"} or args.reps < 1:
+        p.error("--sections takes overhead, kill, scaling; --reps must be >= 1")
     try:
         import importlib
 
@@ -348,68 +359,18 @@ def main(argv: list[str] | None = None) -> int:
     ]
     with tempfile.TemporaryDirectory(prefix="accord-bench-batch-") as d:
         tmp = Path(d)
-        load = _load()
-        rows, medians = overhead(tmp, n_trivial, args.reps)
-        lines += [
-            f"### 1. Overhead per job ({n_trivial:,} trivial jobs, median of {args.reps})",
-            "",
-            f"Load average at start: {load}. Targets: <= 20 ms per job on the local pool, "
-            "<= 50 ms on a LocalCluster.",
-            "",
-            md_table(
-                [
-                    "engine",
-                    "jobs",
-                    "ms per job (runs)",
-                    "driver CPU ms per job",
-                    "scheduler + workers CPU ms per job",
-                    "job's own wall / CPU µs",
-                    "ms per skipped job (rerun)",
-                ],
-                rows,
-            ),
-            "",
-        ]
-        for engine, target in (
-            ("local pool, 2 processes", 0.020),
-            ("Dask LocalCluster, 2 workers", 0.050),
-        ):
-            ok = "meets" if medians[engine] <= target else "MISSES"
-            lines.append(
-                f"- {engine}: {fmt_ms(medians[engine])} ms per job, {ok} the "
-                f"{1e3 * target:.0f} ms target"
-            )
-        lines.append("")
-        kill = worker_kill(tmp, n_kill)
-        lines += [
-            f"### 2. {n_kill:,} jobs, one worker killed mid-batch (2-worker LocalCluster)",
-            "",
-        ]
-        lines += [f"- {k}: {v}" for k, v in kill]
-        lines.append("")
-        rows, speedup, notes = scaling(tmp, ratios, runs, args.reps)
-        lines += ["### 3. Scaling: the bunny sweep on 1 and 2 LocalCluster workers", ""]
-        lines += [f"- {k}: {v}" for k, v in notes]
-        lines += [
-            "",
-            md_table(
-                [
-                    "workers",
-                    "jobs",
-                    "wall s (runs)",
-                    "CPU s (driver + scheduler + workers)",
-                    "CPU s of the jobs",
-                    "jobs/s",
-                    "jobs/s per worker",
-                    "load average at start",
-                ],
-                rows,
-            ),
-            "",
-            f"- speed-up 1 -> 2 workers: {speedup:.2f}x (target >= 1.8x on the 2-core machine: "
-            f"{'met' if speedup >= 1.8 else 'MISSED'})",
-            "",
-        ]
+        if "overhead" in sections:
+            lines += _overhead_section(tmp, n_trivial, args.reps)
+        if "kill" in sections:
+            kill = worker_kill(tmp, n_kill)
+            lines += [
+                f"### 2. {n_kill:,} jobs, one worker killed mid-batch (2-worker LocalCluster)",
+                "",
+            ]
+            lines += [f"- {k}: {v}" for k, v in kill]
+            lines.append("")
+        if "scaling" in sections:
+            lines += _scaling_section(tmp, ratios, runs, args.reps)
     text = "\n".join(lines)
     if args.out == "-":
         print(text)
@@ -419,6 +380,74 @@ def main(argv: list[str] | None = None) -> int:
         out.write_text(text, encoding="utf-8")
         log(f"wrote {out}")
     return 0
+
+
+def _overhead_section(tmp: Path, n_trivial: int, reps: int) -> list[str]:
+    load = _load()
+    rows, medians = overhead(tmp, n_trivial, reps)
+    lines = [
+        f"### 1. Overhead per job ({n_trivial:,} trivial jobs, median of {reps})",
+        "",
+        f"Load average at start: {load}. Targets: <= 20 ms per job on the local pool, "
+        "<= 50 ms on a LocalCluster.",
+        "",
+        md_table(
+            [
+                "engine",
+                "jobs",
+                "ms per job (runs)",
+                "driver CPU ms per job",
+                "scheduler + workers CPU ms per job",
+                "job's own wall / CPU µs",
+                "ms per skipped job (rerun)",
+            ],
+            rows,
+        ),
+        "",
+    ]
+    for engine, target in (
+        ("local pool, 2 processes", 0.020),
+        ("Dask LocalCluster, 2 workers", 0.050),
+    ):
+        ok = "meets" if medians[engine] <= target else "MISSES"
+        lines.append(
+            f"- {engine}: {fmt_ms(medians[engine])} ms per job, {ok} the "
+            f"{1e3 * target:.0f} ms target"
+        )
+    lines.append("")
+    return lines
+
+
+def _scaling_section(tmp: Path, ratios: list[float], runs: int, reps: int) -> list[str]:
+    rows, speedup, notes = scaling(tmp, ratios, runs, reps)
+    lines = ["### 3. Scaling: the bunny sweep on 1 and 2 LocalCluster workers", ""]
+    lines += [f"- {k}: {v}" for k, v in notes]
+    lines += [
+        "",
+        md_table(
+            [
+                "workers",
+                "jobs",
+                "wall s (runs)",
+                "CPU s (driver + scheduler + workers)",
+                "CPU s of the jobs",
+                "CPU obtained (cores: CPU s / wall s)",
+                "jobs/s",
+                "jobs/s per worker",
+                "jobs per CPU-second of a worker",
+                "load average at start",
+            ],
+            rows,
+        ),
+        "",
+        f"- speed-up 1 -> 2 workers: {speedup:.2f}x (target >= 1.8x on the 2-core machine: "
+        f"{'met' if speedup >= 1.8 else 'MISSED'})",
+        "- on a shared machine the speed-up is bounded by the CPU the workers obtain (column "
+        "'CPU obtained'): two workers can only run twice as fast as one if they get twice the "
+        "CPU; 'jobs per CPU-second of a worker' is the throughput to size a cluster by",
+        "",
+    ]
+    return lines
 
 
 if __name__ == "__main__":
