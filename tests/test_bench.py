@@ -9,8 +9,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 from accord.bench import datasets
+from conftest import needs
 
 
 def test_consistency_edges_match_brute_force() -> None:
@@ -89,8 +91,7 @@ def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
 
 
 def test_joint_synthetic_sweep_runs_every_method() -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench.joint import synthetic_sweep
 
     res = synthetic_sweep(11, [0.0], 1, 2)
@@ -105,8 +106,7 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
 
 
 def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     import accord.matching as M
     from accord.bench.joint import cmu_rows
 
@@ -120,8 +120,7 @@ def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
 def test_joint_all_pairs_section_resumes_from_its_cache(
     data_dir: Path, tmp_path: Path, monkeypatch: Any
 ) -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench import joint as bench
 
     cache = tmp_path / "pairs.jsonl"
@@ -142,8 +141,7 @@ def test_joint_all_pairs_section_resumes_from_its_cache(
 
 
 def test_joint_kterms_section_has_a_row_per_k() -> None:
-    pytest = __import__("pytest")
-    pytest.importorskip("clarabel")
+    needs("clarabel")
     from accord.bench.joint import kterms_section
 
     out = kterms_section(11, [2, 3], [0.0], 1)
@@ -154,3 +152,20 @@ def test_joint_kterms_section_has_a_row_per_k() -> None:
     for cells in rows:
         polished, rounded, c_acc = (float(v) for v in cells[1:4])
         assert 0.0 <= rounded <= 1.0 and 0.0 <= polished <= 1.0 and c_acc == 1.0
+
+
+def test_startup_section_measures_every_process(data_dir: Path, tmp_path: Path) -> None:
+    from accord.bench import startup
+
+    out = tmp_path / "startup.md"
+    assert startup.main(["--runs", "1", "--data", str(data_dir), "--out", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    for name in ("python -c pass", "import accord", "accord maxclique keller4"):
+        row = next(line for line in text.splitlines() if line.startswith(f"| `{name}"))
+        cpu = float(row.split("|")[2])
+        assert 0 < cpu < 30, row
+    assert "Quoted, not measured in this run" in text and "2026-12-17" in text
+    cpu, wall = startup.measure([sys.executable, "-c", "pass"])
+    assert cpu >= 0 and wall > 0
+    with pytest.raises(RuntimeError, match="exited with 3"):
+        startup.measure([sys.executable, "-c", "raise SystemExit(3)"])

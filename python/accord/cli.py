@@ -1,8 +1,9 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure. With ``--json`` the only
-thing on stdout is one JSON object; progress and warnings go to stderr.
+with a one-line message on stderr, and 1 on an internal failure (and for ``accord demo``, a
+failed registration). With ``--json`` the only thing on stdout is one JSON object; progress
+and warnings go to stderr.
 """
 
 from __future__ import annotations
@@ -17,7 +18,9 @@ from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
-import accord.matching
+
+# The commands import what they need inside their function (accord's own names load lazily),
+# so that `accord maxclique` and `accord cores` start without numpy, scipy or the matching layer.
 
 __all__ = ["main"]
 
@@ -231,24 +234,27 @@ def _parse_setting(item: str) -> tuple[str, accord.SettingValue]:
 
 
 def _maxclique(args: argparse.Namespace) -> int:
+    from accord.clique import solve_to_dict
+
     settings = dict(_parse_setting(item) for item in args.set)
     g = _read(args)
-    r = accord.max_clique(
-        g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings
-    )
+    # the numpy-free form of accord.max_clique: the same checks, errors and values
+    r = solve_to_dict(g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings)
     if args.json:
-        _print_json({"n": g.n, "m": g.m, **r.to_dict()})
+        _print_json({"n": g.n, "m": g.m, **r})
     else:
-        status = "optimal" if r.optimal else f"upper bound {r.upper_bound}"
-        if r.timed_out:
+        status = "optimal" if r["optimal"] else f"upper bound {r['upper_bound']}"
+        if r["timed_out"]:
             status += ", time limit reached"
         print(f"graph: n = {g.n}, m = {g.m}")
-        print(f"{r.solver}: clique of size {r.size} ({status}) in {r.seconds:.3f} s")
-        print("vertices (0-based):", " ".join(map(str, r.vertices.tolist())))
+        print(f"{r['solver']}: clique of size {r['size']} ({status}) in {r['seconds']:.3f} s")
+        print("vertices (0-based):", " ".join(map(str, r["vertices"])))
     return EXIT_OK
 
 
 def _match(args: argparse.Namespace) -> int:
+    import accord.matching
+
     if args.method in ("joint", "joint-match"):
         if args.two_opt:
             raise _BadArgument("--two-opt: the joint methods polish by default (refine=true)")
@@ -333,6 +339,8 @@ def _joint_settings(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _match_joint(args: argparse.Namespace) -> int:
+    import accord.matching
+
     kw = _joint_settings(args)
     p1 = accord.matching.load_points(args.points1, dims=(2, 3))
     p2 = accord.matching.load_points(args.points2, dims=(2, 3))
@@ -508,7 +516,7 @@ def _demo(args: argparse.Namespace) -> int:
                 "solvers": rows,
             }
         )
-        return EXIT_OK
+        return EXIT_OK if ok else EXIT_INTERNAL
     print(
         f"scene: two scans of a random terrain, {len(source):,} and {len(target):,} points, "
         f"{args.outlier_ratio:.0%} clutter, a random rigid motion (seed {args.seed}, "
@@ -531,7 +539,8 @@ def _demo(args: argparse.Namespace) -> int:
             f"{row['solver']:<16} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
             f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}"
         )
-    return EXIT_OK
+    # the demo is the newcomer's check that the install works: a failed registration fails it
+    return EXIT_OK if ok else EXIT_INTERNAL
 
 
 def _print_json(obj: dict[str, Any]) -> None:

@@ -30,12 +30,48 @@ Example
 
 from __future__ import annotations
 
-import os
+import importlib
+from typing import TYPE_CHECKING, Any
 
-from ._engine import MAX_CRASHES, BatchResult, run
-from ._job import TASKS, FileHasher, Job, JobError, task_params
-from ._manifest import ManifestError, read_manifest, write_manifest
-from ._store import Store, StoredRow
+if TYPE_CHECKING:
+    from ._engine import MAX_CRASHES, BatchResult, run
+    from ._job import TASKS, FileHasher, Job, JobError, task_params
+    from ._manifest import ManifestError, read_manifest, write_manifest
+    from ._store import Store, StoredRow, export, results
+
+# The names load on first use, so that the `accord` command (which hooks `accord batch` in
+# through accord.batch._cli) starts without the engines, SQLite or multiprocessing.
+_EXPORTS = {
+    "MAX_CRASHES": "_engine",
+    "BatchResult": "_engine",
+    "run": "_engine",
+    "TASKS": "_job",
+    "FileHasher": "_job",
+    "Job": "_job",
+    "JobError": "_job",
+    "task_params": "_job",
+    "ManifestError": "_manifest",
+    "read_manifest": "_manifest",
+    "write_manifest": "_manifest",
+    "Store": "_store",
+    "StoredRow": "_store",
+    "export": "_store",
+    "results": "_store",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'accord.batch' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
 
 __all__ = [
     "MAX_CRASHES",
@@ -54,22 +90,3 @@ __all__ = [
     "task_params",
     "write_manifest",
 ]
-
-
-def results(db: str | os.PathLike[str], job_ids: list[str] | None = None) -> list[StoredRow]:
-    """The stored rows of ``db`` (all, in job-id order, or those of ``job_ids``).
-
-    Each row is a dict of the store's columns, with ``params``, ``result``, ``metrics`` and
-    ``timings`` decoded from JSON.
-    """
-    with Store(db) as s:
-        return list(s.rows(job_ids))
-
-
-def export(db: str | os.PathLike[str], path: str | os.PathLike[str]) -> int:
-    """Write the store ``db`` as a ``.csv`` or ``.parquet`` table; return the number of rows.
-
-    See :meth:`Store.export` for the columns.
-    """
-    with Store(db) as s:
-        return s.export(path)

@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["SCHEMA_VERSION", "Store", "StoredRow"]
+__all__ = ["SCHEMA_VERSION", "Store", "StoredRow", "export", "results"]
 
 SCHEMA_VERSION = 1
 
@@ -239,6 +239,25 @@ class Store:
         table = pa.Table.from_arrays(arrays, names=names)
         pq.write_table(table, path)
         return int(table.num_rows)
+
+
+def results(db: str | os.PathLike[str], job_ids: list[str] | None = None) -> list[StoredRow]:
+    """The stored rows of ``db`` (all, in job-id order, or those of ``job_ids``).
+
+    Each row is a dict of the store's columns, with ``params``, ``result``, ``metrics`` and
+    ``timings`` decoded from JSON.
+    """
+    with Store(db) as s:
+        return list(s.rows(job_ids))
+
+
+def export(db: str | os.PathLike[str], path: str | os.PathLike[str]) -> int:
+    """Write the store ``db`` as a ``.csv`` or ``.parquet`` table; return the number of rows.
+
+    See :meth:`Store.export` for the columns.
+    """
+    with Store(db) as s:
+        return s.export(path)
 
 
 def _dumps(value: Any) -> str | None:
