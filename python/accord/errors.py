@@ -56,9 +56,12 @@ class SolverSettingError(AccordError, ValueError):
 
 
 class ProblemTooLargeError(AccordError, ValueError):
-    """The problem does not fit: too large for a solver's memory limit (``mcq`` on 10^5
-    vertices), for memory (an allocation failed), or a file's header claims far more
-    vertices than its data holds (the message names the file and line)."""
+    """The problem does not fit in memory or in a solver's limits.
+
+    Raised for a solver's memory limit (``mcq`` on 10^5 vertices), a failed allocation, or a
+    file whose header claims far more vertices than its data holds (the message names the
+    file and line).
+    """
 
 
 class PointCloudFormatError(AccordError, ValueError):
