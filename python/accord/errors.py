@@ -56,7 +56,12 @@ class SolverSettingError(AccordError, ValueError):
 
 
 class ProblemTooLargeError(AccordError, ValueError):
-    """The graph is too large for the chosen solver's memory limit (``mcq`` on 10^5 vertices)."""
+    """The problem does not fit in memory or in a solver's limits.
+
+    Raised for a solver's memory limit (``mcq`` on 10^5 vertices), a failed allocation, or a
+    file whose header claims far more vertices than its data holds (the message names the
+    file and line).
+    """
 
 
 class PointCloudFormatError(AccordError, ValueError):
