@@ -172,7 +172,8 @@ def max_clique(
         Wall-clock limit in seconds (positive, finite). On expiry the best clique so far is
         returned with ``optimal=False`` and ``timed_out=True``. Default: no limit.
     threads : int, optional
-        Number of worker threads (positive). Default: all cores. Results do not depend on it.
+        Number of worker threads, 1 to ``max(64, 4 * cores)`` (at most 1024; more is a
+        :class:`SolverSettingError`). Default: all cores. Results do not depend on it.
     **settings : bool, int or float
         Solver settings by name; see :func:`solver_settings` for the names and defaults.
 
@@ -190,7 +191,8 @@ def max_clique(
 
     Notes
     -----
-    The GIL is released while the solver runs, so other Python threads keep working.
+    The GIL is released while the solver runs, so other Python threads keep working, and
+    Ctrl-C stops the solver (``KeyboardInterrupt``; the clique found so far is dropped).
 
     Example
     -------
