@@ -71,6 +71,18 @@ def test_public_names_resolve_lazily() -> None:
     )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
+    # a submodule imported before the name it exports must not shadow that name (a submodule
+    # import sets the package attribute of the same name)
+    code = (
+        "import importlib, accord\n"
+        "for module in set(accord._EXPORTS.values()):\n"
+        "    importlib.import_module('accord.' + module)\n"
+        "for name, module in accord._EXPORTS.items():\n"
+        "    expected = getattr(importlib.import_module('accord.' + module), name)\n"
+        "    assert getattr(accord, name) is expected, name\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
     with pytest.raises(AttributeError, match="no attribute 'nonexistent'"):
         _ = accord.nonexistent  # type: ignore[attr-defined]
 

@@ -102,5 +102,5 @@ def test_docstring_examples_run() -> None:
     import doctest
     import importlib
 
-    result = doctest.testmod(importlib.import_module("accord.ransac"))
+    result = doctest.testmod(importlib.import_module("accord._ransac"))
     assert result.attempted > 0 and result.failed == 0

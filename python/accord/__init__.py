@@ -78,7 +78,7 @@ if TYPE_CHECKING:
         voxel_downsample,
         write_point_cloud,
     )
-    from .ransac import RansacResult, ransac
+    from ._ransac import RansacResult, ransac
     from .registration import Registration, auto_voxel, register, register_correspondences
 
 # The public names and the module each lives in. They are imported on first use (PEP 562), so
@@ -103,7 +103,7 @@ _EXPORTS: dict[str, str] = {
     "PointCloud": "pointcloud",
     "PointCloudFormatError": "errors",
     "ProblemTooLargeError": "errors",
-    "RansacResult": "ransac",
+    "RansacResult": "_ransac",
     "Registration": "registration",
     "RegistrationError": "errors",
     "SUCCESS_PRESETS": "geometry",
@@ -128,7 +128,7 @@ _EXPORTS: dict[str, str] = {
     "point_cloud_formats": "pointcloud",
     "point_normal_consistency_graph": "consistency",
     "random_consistency_graph": "generators",
-    "ransac": "ransac",
+    "ransac": "_ransac",
     "read_graph": "io",
     "read_point_cloud": "pointcloud",
     "refine_gnc": "geometry",
