@@ -1,8 +1,9 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure. With ``--json`` the only
-thing on stdout is one JSON object; progress and warnings go to stderr.
+with a one-line message on stderr, 1 on an internal failure (and for ``accord demo``, a
+failed registration), 130 on Ctrl-C (one line, ``accord: interrupted``). With ``--json`` the
+only thing on stdout is one JSON object; progress and warnings go to stderr.
 """
 
 from __future__ import annotations
@@ -17,11 +18,13 @@ from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
-import accord.matching
+
+# The commands import what they need inside their function (accord's own names load lazily),
+# so that `accord maxclique` and `accord cores` start without numpy, scipy or the matching layer.
 
 __all__ = ["main"]
 
-EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 class _BadArgument(Exception):
@@ -45,6 +48,15 @@ def main(argv: list[str] | None = None) -> int:
     >>> main(["solvers"])  # doctest: +SKIP
     0
     """
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        # Ctrl-C anywhere in the command (start-up imports included): one line, no traceback.
+        print("accord: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     warnings.showwarning = _show_warning
     try:
@@ -60,8 +72,6 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(e, EXIT_BAD_INPUT)
     except accord.AccordError as e:
         return _fail(e, EXIT_INTERNAL)
-    except KeyboardInterrupt:
-        return _fail(KeyboardInterrupt("interrupted"), 130)
 
 
 def _fail(e: BaseException, code: int) -> int:
@@ -94,7 +104,7 @@ def _parser() -> argparse.ArgumentParser:
     _graph_arguments(mc)
     mc.add_argument("--solver", default="exact", help="solver name (see `accord solvers`)")
     mc.add_argument("--time-limit", type=float, metavar="S", help="wall-clock limit in seconds")
-    mc.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all)")
+    mc.add_argument("--threads", type=_threads, metavar="N", help="worker threads (default: all)")
     mc.add_argument(
         "--set",
         action="append",
@@ -177,11 +187,20 @@ def _parser() -> argparse.ArgumentParser:
     rg.add_argument("--ratio", type=float, help="Lowe's ratio test threshold, e.g. 0.9")
     rg.add_argument("--solver", default="exact", help="clique solver (default exact)")
     rg.add_argument(
-        "--time-limit", type=float, default=10.0, metavar="S", help="clique time limit (10 s)"
+        "--time-limit",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="time limit of the graph and clique stages together (10 s)",
     )
     rg.add_argument("--icp", action="store_true", help="finish with point-to-plane ICP")
     rg.add_argument("--no-refine", action="store_true", help="skip the GNC-TLS refinement")
-    rg.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all)")
+    rg.add_argument("--threads", type=_threads, metavar="N", help="worker threads (default: all)")
+    rg.add_argument(
+        "--drop-invalid",
+        action="store_true",
+        help="skip points (or correspondences) with NaN/infinite coordinates",
+    )
     rg.add_argument("-o", "--output", metavar="T.txt", help="write the 4x4 transform here")
     rg.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     rg.add_argument("--json", action="store_true", help="print one JSON object")
@@ -199,7 +218,25 @@ def _parser() -> argparse.ArgumentParser:
     de.add_argument("--time-limit", type=float, metavar="S", help="per-solver limit in seconds")
     de.add_argument("--json", action="store_true", help="print one JSON object")
     de.set_defaults(run=_demo)
+
+    from accord.batch._cli import add_parser as _add_batch_parser
+
+    _add_batch_parser(sub)
     return p
+
+
+def _threads(text: str) -> int:
+    """``--threads N``, checked at parse time by the rule of every ``threads=`` argument."""
+    from accord import _core
+
+    try:
+        count = _core.check_threads(int(text))
+    except ValueError as e:  # not an integer, or out of range (SolverSettingError)
+        raise argparse.ArgumentTypeError(
+            str(e) if isinstance(e, accord.AccordError) else f"not an integer: {text!r}"
+        ) from None
+    assert count is not None
+    return count
 
 
 def _graph_arguments(p: argparse.ArgumentParser) -> None:
@@ -227,24 +264,27 @@ def _parse_setting(item: str) -> tuple[str, accord.SettingValue]:
 
 
 def _maxclique(args: argparse.Namespace) -> int:
+    from accord.clique import solve_to_dict
+
     settings = dict(_parse_setting(item) for item in args.set)
     g = _read(args)
-    r = accord.max_clique(
-        g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings
-    )
+    # the numpy-free form of accord.max_clique: the same checks, errors and values
+    r = solve_to_dict(g, args.solver, time_limit=args.time_limit, threads=args.threads, **settings)
     if args.json:
-        _print_json({"n": g.n, "m": g.m, **r.to_dict()})
+        _print_json({"n": g.n, "m": g.m, **r})
     else:
-        status = "optimal" if r.optimal else f"upper bound {r.upper_bound}"
-        if r.timed_out:
+        status = "optimal" if r["optimal"] else f"upper bound {r['upper_bound']}"
+        if r["timed_out"]:
             status += ", time limit reached"
         print(f"graph: n = {g.n}, m = {g.m}")
-        print(f"{r.solver}: clique of size {r.size} ({status}) in {r.seconds:.3f} s")
-        print("vertices (0-based):", " ".join(map(str, r.vertices.tolist())))
+        print(f"{r['solver']}: clique of size {r['size']} ({status}) in {r['seconds']:.3f} s")
+        print("vertices (0-based):", " ".join(map(str, r["vertices"])))
     return EXIT_OK
 
 
 def _match(args: argparse.Namespace) -> int:
+    import accord.matching
+
     if args.method in ("joint", "joint-match"):
         if args.two_opt:
             raise _BadArgument("--two-opt: the joint methods polish by default (refine=true)")
@@ -329,6 +369,8 @@ def _joint_settings(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _match_joint(args: argparse.Namespace) -> int:
+    import accord.matching
+
     kw = _joint_settings(args)
     p1 = accord.matching.load_points(args.points1, dims=(2, 3))
     p2 = accord.matching.load_points(args.points2, dims=(2, 3))
@@ -422,6 +464,7 @@ def _register(args: argparse.Namespace) -> int:
         "refine": not args.no_refine,
         "threads": args.threads,
         "progress": progress,
+        "drop_non_finite": args.drop_invalid,
     }
     if args.correspondences is not None:
         if args.source is not None or args.target is not None:
@@ -504,7 +547,7 @@ def _demo(args: argparse.Namespace) -> int:
                 "solvers": rows,
             }
         )
-        return EXIT_OK
+        return EXIT_OK if ok else EXIT_INTERNAL
     print(
         f"scene: two scans of a random terrain, {len(source):,} and {len(target):,} points, "
         f"{args.outlier_ratio:.0%} clutter, a random rigid motion (seed {args.seed}, "
@@ -527,7 +570,8 @@ def _demo(args: argparse.Namespace) -> int:
             f"{row['solver']:<16} {row['size']:>5} {'yes' if row['optimal'] else 'no':>8} "
             f"{row['upper_bound']:>6} {row['seconds'] * 1e3:>9.2f}"
         )
-    return EXIT_OK
+    # the demo is the newcomer's check that the install works: a failed registration fails it
+    return EXIT_OK if ok else EXIT_INTERNAL
 
 
 def _print_json(obj: dict[str, Any]) -> None:
