@@ -323,3 +323,41 @@ fn exact_solvers_return_the_same_clique_at_any_thread_count() {
         }
     }
 }
+
+#[test]
+fn exact_does_not_certify_after_its_limit_expired() {
+    // A sparse background of 5,000 vertices, a dense random block (high core numbers, small
+    // cliques) and a planted 40-clique: the greedy clique is the planted one after a few
+    // hundred seeds and every root is pruned by its colour bound, so no search runs long
+    // enough to read the clock. The old solver then read it nowhere, ignored an expired
+    // limit and reported a proof; now the first phase notices it.
+    let mut rng = ChaCha8Rng::seed_from_u64(37);
+    let n = 5000u32;
+    let mut edges: Vec<(u32, u32)> = (0..15_000)
+        .map(|_| (rng.gen_range(0..n), rng.gen_range(0..n)))
+        .collect();
+    for u in 0..200 {
+        for v in u + 1..200 {
+            if rng.gen_bool(0.5) {
+                edges.push((u, v));
+            }
+        }
+    }
+    for u in 200..240 {
+        for v in u + 1..240 {
+            edges.push((u, v));
+        }
+    }
+    let g = Graph::from_edges(n as usize, edges).unwrap();
+    let config = SolverConfig::default_for(Solver::Exact);
+    let free = max_clique(&g, &config, &SolveOptions::default()).unwrap();
+    assert!(free.optimal && free.size() == 40);
+    let opts = SolveOptions {
+        time_limit: Some(Duration::ZERO),
+        threads: Some(1),
+    };
+    let r = max_clique(&g, &config, &opts).unwrap();
+    assert!(is_clique(&g, &r.vertices));
+    assert!(r.stats.timed_out, "an expired limit was ignored");
+    assert!(!r.optimal, "a proof reported after the limit expired");
+}
