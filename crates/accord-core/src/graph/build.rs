@@ -10,16 +10,39 @@
 use super::{Graph, GraphError};
 use rayon::prelude::*;
 
+/// Types whose all-zero bit pattern is a valid value (so a zeroed allocation is a vector
+/// of them).
+pub(crate) trait Zeroable: Copy {}
+impl Zeroable for u32 {}
+impl Zeroable for usize {}
+impl Zeroable for (u32, u32) {}
+
 /// A zero-filled vector of `len` elements, or [`GraphError::TooLarge`] naming `what` when
-/// the allocator refuses (instead of aborting the process).
-pub(crate) fn try_zeroed<T: Copy + Default>(
+/// the allocator refuses (instead of aborting the process). The memory comes zeroed from
+/// the allocator (fresh pages from the kernel for large sizes), so it is not written twice.
+pub(crate) fn try_zeroed<T: Zeroable>(
     len: usize,
     what: &'static str,
 ) -> Result<Vec<T>, GraphError> {
-    let mut v = Vec::new();
-    try_grow(&mut v, len, what)?;
-    v.resize(len, T::default());
-    Ok(v)
+    let too_large = || GraphError::TooLarge {
+        what,
+        bytes: len as u128 * std::mem::size_of::<T>() as u128,
+    };
+    if len == 0 || std::mem::size_of::<T>() == 0 {
+        return Ok(Vec::new());
+    }
+    let layout = std::alloc::Layout::array::<T>(len).map_err(|_| too_large())?;
+    // SAFETY: the layout has a non-zero size (len > 0, T not zero-sized). A null pointer is
+    // the allocator's refusal; otherwise the block holds `len` zeroed `T`, a valid value of
+    // each (`Zeroable`), allocated by the global allocator with `T`'s alignment, which is
+    // what `Vec::from_raw_parts` requires.
+    unsafe {
+        let ptr = std::alloc::alloc_zeroed(layout) as *mut T;
+        if ptr.is_null() {
+            return Err(too_large());
+        }
+        Ok(Vec::from_raw_parts(ptr, len, len))
+    }
 }
 
 /// Reserves room for `additional` more elements, or [`GraphError::TooLarge`].
@@ -158,6 +181,79 @@ fn scatter_in_buckets<S: EdgeSource + ?Sized>(
     Ok(())
 }
 
+/// Whether `pairs` is strictly increasing with `u < v` in every pair: a simple graph's edges
+/// listed once each in order (the SNAP files; every file accord writes).
+fn is_sorted_upper(pairs: &[(u32, u32)]) -> bool {
+    pairs.iter().all(|&(u, v)| u < v) && pairs.windows(2).all(|w| w[0] < w[1])
+}
+
+/// [`csr`] for edges that [`is_sorted_upper`]: row `x` is its smaller neighbours (from the
+/// pairs `(u, x)`, in increasing `u`), then its larger ones (the run of pairs `(x, v)`, copied
+/// as they are). Only the smaller neighbours need moving across the array, and they are
+/// grouped first as in [`scatter_in_buckets`]; no row needs sorting or deduplication.
+fn csr_sorted(n: usize, pairs: &[(u32, u32)]) -> Result<Graph, GraphError> {
+    // count[x + 2] = degree of x, lower[x] = its smaller neighbours
+    let mut count: Vec<usize> = try_zeroed(n + 2, "the vertex offsets")?;
+    let mut lower: Vec<u32> = try_zeroed(n, "the vertex offsets")?;
+    for &(u, v) in pairs {
+        count[u as usize + 2] += 1;
+        count[v as usize + 2] += 1;
+        lower[v as usize] += 1;
+    }
+    for i in 2..n + 2 {
+        count[i] += count[i - 1];
+    }
+    // offsets[x] = where row x starts, offsets[n] = the end
+    let mut offsets = count;
+    offsets.remove(0);
+    offsets.truncate(n + 1);
+    let total = 2 * pairs.len();
+    let mut adj: Vec<u32> = try_zeroed(total, "the adjacency lists")?;
+    // Larger neighbours: each run of pairs (x, *) lands after the smaller neighbours of x.
+    let mut k = 0;
+    while k < pairs.len() {
+        let x = pairs[k].0 as usize;
+        let mut end = k + 1;
+        while end < pairs.len() && pairs[end].0 as usize == x {
+            end += 1;
+        }
+        let at = offsets[x] + lower[x] as usize;
+        for (slot, p) in adj[at..at + (end - k)].iter_mut().zip(&pairs[k..end]) {
+            *slot = p.1;
+        }
+        k = end;
+    }
+    // Smaller neighbours: grouped by ranges of x, then placed (offsets[x] is the cursor).
+    let shift = (usize::BITS - (n / 128).leading_zeros()) as usize;
+    let groups = (n >> shift) + 1;
+    let mut cursor = vec![0usize; groups + 1];
+    for &(_, v) in pairs {
+        cursor[(v as usize >> shift) + 1] += 1;
+    }
+    for g in 1..=groups {
+        cursor[g] += cursor[g - 1];
+    }
+    let bounds = cursor.clone();
+    let mut grouped: Vec<(u32, u32)> = try_zeroed(pairs.len(), "the adjacency lists (grouping)")?;
+    for &(u, v) in pairs {
+        let g = v as usize >> shift;
+        grouped[cursor[g]] = (v, u);
+        cursor[g] += 1;
+    }
+    for g in 0..groups {
+        for &(x, y) in &grouped[bounds[g]..bounds[g + 1]] {
+            let slot = &mut offsets[x as usize];
+            adj[*slot] = y;
+            *slot += 1;
+        }
+    }
+    drop(grouped);
+    for (o, &l) in offsets.iter_mut().zip(&lower) {
+        *o -= l as usize;
+    }
+    Ok(Graph { offsets, adj })
+}
+
 /// Sorts the rows that are not strictly increasing and, if any had duplicates, compacts.
 fn finish_rows(mut offsets: Vec<usize>, mut adj: Vec<u32>) -> Graph {
     let n = offsets.len() - 1;
@@ -287,7 +383,11 @@ impl EdgeBuffer {
             distinct, recent, ..
         } = self;
         if distinct.is_empty() {
-            csr(n, &recent[..])
+            if is_sorted_upper(&recent) {
+                csr_sorted(n, &recent)
+            } else {
+                csr(n, &recent[..])
+            }
         } else {
             csr(n, &Chain(&distinct, &recent))
         }
@@ -352,8 +452,35 @@ mod tests {
     }
 
     #[test]
+    fn sorted_input_takes_the_copying_path_and_gives_the_same_graph() {
+        for (n, draws) in [(1usize, 0usize), (2, 1), (50, 300), (20_000, 120_000)] {
+            let mut x = n as u64;
+            let mut edges: Vec<(u32, u32)> = (0..draws)
+                .map(|_| {
+                    x = x
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    ((x >> 33) as u32 % n as u32, (x >> 13) as u32 % n as u32)
+                })
+                .filter(|e| e.0 != e.1)
+                .map(|(u, v)| (u.min(v), u.max(v)))
+                .collect();
+            edges.sort_unstable();
+            edges.dedup();
+            assert!(is_sorted_upper(&edges));
+            let fast = csr_sorted(n, &edges).unwrap();
+            let general = csr(n, &edges[..]).unwrap();
+            assert_eq!(fast, general);
+            assert_eq!(fast.edges().collect::<Vec<_>>(), edges);
+        }
+        assert!(!is_sorted_upper(&[(0, 1), (0, 1)]));
+        assert!(!is_sorted_upper(&[(1, 0)]));
+        assert!(!is_sorted_upper(&[(0, 2), (0, 1)]));
+    }
+
+    #[test]
     fn allocation_failure_is_an_error() {
-        let err = try_zeroed::<u64>(usize::MAX / 4, "x").unwrap_err();
+        let err = try_zeroed::<usize>(usize::MAX / 4, "x").unwrap_err();
         assert!(
             matches!(err, GraphError::TooLarge { what: "x", .. }),
             "{err}"
