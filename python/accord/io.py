@@ -39,6 +39,10 @@ def read_graph(path: PathLike, format: str | None = None) -> Graph:
     GraphFormatError
         If the file is malformed; the message starts with ``file:line:`` of the first bad
         token. Also for an unknown ``format``.
+    ProblemTooLargeError
+        If the graph does not fit in memory, or the file's vertex count (from a header, or
+        its largest id) exceeds ``2 * edges + 4194304``: a header cannot claim gigabytes of
+        isolated vertices that its data does not hold.
 
     Warns
     -----

@@ -112,7 +112,12 @@ def read_point_cloud(
     PointCloudFormatError
         For an unknown format, a malformed file (the message starts with ``file:line:`` or
         ``file:byte N:``), an unsupported variant (PCD ``binary_compressed``), or a
-        NaN/infinite value unless ``drop_non_finite``.
+        NaN/infinite value unless ``drop_non_finite``. The readers are strict (there is no
+        lenient mode): rows or bytes beyond what the header declares (PLY elements, PCD
+        ``POINTS``, the ``.npy`` shape), a PLY version other than 1.0, and a property,
+        field or header keyword given twice are errors too.
+    ProblemTooLargeError
+        If the points do not fit in memory.
 
     Example
     -------
