@@ -55,9 +55,12 @@ class SolverSettingError(AccordError, ValueError):
 
 
 class ProblemTooLargeError(AccordError, ValueError):
-    """The problem does not fit: too large for a solver's memory limit (``mcq`` on 10^5
-    vertices), for memory (an allocation failed), or a file's header claims far more
-    vertices than its data holds (the message names the file and line)."""
+    """The problem does not fit in memory, or a file claims more than its data holds.
+
+    Too large for a solver's memory limit (``mcq`` on 10^5 vertices), for memory (an
+    allocation failed), or a graph file whose vertex count exceeds what its edges can
+    account for (the message names the file and line).
+    """
 
 
 class PointCloudFormatError(AccordError, ValueError):
