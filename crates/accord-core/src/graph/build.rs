@@ -196,9 +196,12 @@ fn csr_sorted(n: usize, pairs: &[(u32, u32)]) -> Result<Graph, GraphError> {
     let mut count: Vec<usize> = try_zeroed(n + 2, "the vertex offsets")?;
     let mut lower: Vec<u32> = try_zeroed(n, "the vertex offsets")?;
     for &(u, v) in pairs {
+        // `u` only grows along the pairs, so only `lower` takes scattered increments
         count[u as usize + 2] += 1;
-        count[v as usize + 2] += 1;
         lower[v as usize] += 1;
+    }
+    for (c, &l) in count[2..].iter_mut().zip(&lower) {
+        *c += l as usize;
     }
     for i in 2..n + 2 {
         count[i] += count[i - 1];
