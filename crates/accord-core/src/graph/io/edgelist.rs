@@ -176,46 +176,65 @@ impl EdgeListBody<'_> {
 impl Body for EdgeListBody<'_> {
     #[inline]
     fn fast(&self, t: &[u8], out: &mut Piece, _budget: u64) -> Option<usize> {
+        // The counters live in locals (registers) for the loop and are stored once at the end.
+        let (mut lines, mut edges, mut loops, mut top) = (0usize, 0u64, 0u64, out.top);
+        let mut beyond = out.beyond;
+        let bound = self.bound;
+        let base = out.lines;
+        let pairs = &mut out.pairs;
         let mut i = 0;
+        let mut stop = None;
         while i < t.len() {
             let j = skip_space(t, i);
             if j == t.len() {
-                out.lines += 1;
-                return None;
+                lines += 1;
+                break;
             }
             match t[j] {
                 b'\n' => {
-                    out.lines += 1;
+                    lines += 1;
                     i = j + 1;
                     continue;
                 }
                 b'#' | b'%' => {
-                    out.lines += 1;
+                    lines += 1;
                     i = skip_line(t, j);
                     continue;
                 }
                 _ => {}
             }
-            let Some((u, k)) = number(t, j) else {
-                return Some(i);
+            let parsed = number(t, j).and_then(|(u, k)| {
+                if k == t.len() || !is_space(t[k]) {
+                    return None;
+                }
+                let (v, k) = number(t, skip_space(t, k))?;
+                let next = line_end(t, k)?;
+                (u <= HI && v <= HI).then_some((u as u32, v as u32, next))
+            });
+            let Some((u, v, next)) = parsed else {
+                stop = Some(i);
+                break;
             };
-            if k == t.len() || !is_space(t[k]) {
-                return Some(i);
+            let larger = u.max(v) as u64;
+            if beyond.is_none() && larger >= bound {
+                beyond = Some(base + lines);
             }
-            let Some((v, k)) = number(t, skip_space(t, k)) else {
-                return Some(i);
-            };
-            let Some(next) = line_end(t, k) else {
-                return Some(i);
-            };
-            if u > HI || v > HI {
-                return Some(i);
+            top = top.max(larger + 1);
+            edges += 1;
+            if u == v {
+                loops += 1;
+            } else {
+                pairs.push((u, v));
             }
-            self.record(u as u32, v as u32, out);
-            out.lines += 1;
+            lines += 1;
             i = next;
         }
-        None
+        out.lines += lines;
+        out.edges += edges;
+        out.self_loops += loops;
+        out.top = top;
+        out.beyond = beyond;
+        stop
     }
 
     fn slow(&self, ln: usize, text: &[u8], out: &mut Piece, _budget: u64) -> Result<(), ReadError> {
