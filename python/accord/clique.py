@@ -172,7 +172,8 @@ def max_clique(
         Wall-clock limit in seconds (positive, finite). On expiry the best clique so far is
         returned with ``optimal=False`` and ``timed_out=True``. Default: no limit.
     threads : int, optional
-        Number of worker threads (positive). Default: all cores. Results do not depend on it.
+        Number of worker threads, 1 to ``max(64, 4 * cores)`` (at most 1024; more is a
+        :class:`SolverSettingError`). Default: all cores. Results do not depend on it.
     **settings : bool, int or float
         Solver settings by name; see :func:`solver_settings` for the names and defaults.
 
@@ -190,7 +191,8 @@ def max_clique(
 
     Notes
     -----
-    The GIL is released while the solver runs, so other Python threads keep working.
+    The GIL is released while the solver runs, so other Python threads keep working, and
+    Ctrl-C stops the solver (``KeyboardInterrupt``; the clique found so far is dropped).
 
     Example
     -------
@@ -228,7 +230,7 @@ def solve_to_dict(
         inner,
         solver,
         _time_limit(time_limit),
-        _threads(threads),
+        threads,
         {name: _setting(name, value) for name, value in settings.items()},
     )
     vertices, optimal, upper_bound, name, seconds, nodes, timed_out = raw
@@ -281,17 +283,6 @@ def _time_limit(t: object) -> float | None:
             f"time_limit must be a positive finite number of seconds, got {seconds}"
         )
     return seconds
-
-
-def _threads(t: object) -> int | None:
-    if t is None:
-        return None
-    if is_bool(t) or not isinstance(t, numbers.Integral):
-        raise SolverSettingError(f"threads must be a positive integer or None, got {t!r}")
-    count = int(t)
-    if count < 1:
-        raise SolverSettingError(f"threads must be a positive integer, got {count}")
-    return count
 
 
 def _setting(name: str, value: object) -> SettingValue:
