@@ -1,4 +1,5 @@
-//! Exact solvers against brute force on small random graphs, and their time-limit behaviour.
+//! Exact solvers against brute force on small random graphs, the same clique at any thread
+//! count, and their time-limit behaviour.
 
 use accord_core::clique::{is_clique, max_clique, SolveOptions, Solver, SolverConfig};
 use accord_core::graph::Graph;
@@ -173,6 +174,39 @@ fn time_limit_returns_a_valid_bound() {
 }
 
 #[test]
+fn an_expired_limit_stops_every_solver_in_its_first_phase() {
+    // A large sparse random graph: the core decomposition, the colouring and the root loop
+    // each take a while, none of them runs a search node, and the old root loop never read
+    // the clock there. With a limit that has already expired every solver must stop at its
+    // first check and say so (deterministic: the deadline is passed before the solve
+    // starts), and still return a clique with a valid bound.
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    let n = 200_000u32;
+    let edges: Vec<(u32, u32)> = (0..1_000_000)
+        .map(|_| (rng.gen_range(0..n), rng.gen_range(0..n)))
+        .collect();
+    let g = Graph::from_edges(n as usize, edges).unwrap();
+    for &solver in Solver::ALL {
+        let opts = SolveOptions {
+            time_limit: Some(Duration::ZERO),
+            threads: Some(2),
+        };
+        let r = match max_clique(&g, &SolverConfig::default_for(solver), &opts) {
+            Ok(r) => r,
+            // the textbook baselines refuse a 200,000-vertex bitset matrix up front
+            Err(accord_core::clique::CliqueError::TooLarge { .. }) => continue,
+            Err(e) => panic!("{solver}: {e}"),
+        };
+        assert!(is_clique(&g, &r.vertices) && r.size() >= 1, "{solver}");
+        assert!(r.stats.timed_out, "{solver} ignored an expired limit");
+        assert!(!r.optimal && r.upper_bound > r.size(), "{solver}");
+        if solver == Solver::Exact {
+            assert_eq!(r.stats.nodes, 0, "exact searched after its limit");
+        }
+    }
+}
+
+#[test]
 fn exact_variants_and_baselines_agree_on_larger_graphs() {
     use accord_core::clique::SettingValue;
     let mut rng = ChaCha8Rng::seed_from_u64(13);
@@ -223,5 +257,69 @@ fn list_solvers_refuse_graphs_over_their_memory_limit() {
             "{err}"
         );
         assert!(err.to_string().contains("use `exact`"));
+    }
+}
+
+/// `count` disjoint planted cliques of `k` vertices on a sparse random background (whose own
+/// cliques are far smaller), so the maximum clique is one of `count` ties.
+fn tied_cliques(rng: &mut ChaCha8Rng, n: usize, p: f64, k: usize, count: usize) -> Graph {
+    let mut vertices: Vec<u32> = (0..n as u32).collect();
+    for i in 0..k * count {
+        let j = rng.gen_range(i..n);
+        vertices.swap(i, j);
+    }
+    let mut edges = vec![];
+    for u in 0..n as u32 {
+        for v in u + 1..n as u32 {
+            if rng.gen_bool(p) {
+                edges.push((u, v));
+            }
+        }
+    }
+    for clique in vertices[..k * count].chunks(k) {
+        for (i, &a) in clique.iter().enumerate() {
+            for &b in &clique[i + 1..] {
+                edges.push((a, b));
+            }
+        }
+    }
+    Graph::from_edges(n, edges).unwrap()
+}
+
+#[test]
+fn exact_solvers_return_the_same_clique_at_any_thread_count() {
+    // Graphs with many maximum cliques: planted ties, and dense random graphs (whose
+    // maximum cliques usually tie). Workers that find different ties must still agree.
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let mut graphs = vec![];
+    for _ in 0..4 {
+        graphs.push(tied_cliques(&mut rng, 1000, 0.01, 8, 30));
+    }
+    for trial in 0..8 {
+        graphs.push(random_graph(&mut rng, 90 + 10 * trial, 0.75));
+    }
+    for (index, g) in graphs.iter().enumerate() {
+        for solver in exact_solvers() {
+            if solver != Solver::Exact && g.n() > 100 && g.density() > 0.5 {
+                continue; // the single-threaded textbook baselines are slow there
+            }
+            let solve = |threads| {
+                let opts = SolveOptions {
+                    threads: Some(threads),
+                    ..Default::default()
+                };
+                let r = max_clique(g, &SolverConfig::default_for(solver), &opts).unwrap();
+                assert!(r.optimal, "{solver} graph {index}");
+                r.vertices
+            };
+            let reference = solve(1);
+            for threads in [1, 2, 4, 2, 4] {
+                assert_eq!(
+                    solve(threads),
+                    reference,
+                    "{solver} graph {index} threads={threads}"
+                );
+            }
+        }
     }
 }
