@@ -33,6 +33,9 @@ def data_dir() -> Path:
 
 # The extra of pyproject.toml that installs each optional package the tests use.
 EXTRAS = {"cvxpy": "sdp", "clarabel": "sdp", "scs": "sdp", "matplotlib": "plot", "mypy": "test"}
+EXTRAS.update(
+    {"distributed": "dask", "tqdm": "dask", "pyarrow": "parquet", "pyarrow.parquet": "parquet"}
+)
 
 
 def needs(module: str) -> ModuleType:

@@ -20,6 +20,7 @@ import accord
 from accord import batch
 from accord.batch import Job, JobError, ManifestError
 from accord.cli import main
+from conftest import needs
 
 
 def _dense_graph(path: Path, n: int, p: float, seed: int) -> Path:
@@ -308,7 +309,7 @@ def test_export_csv_and_parquet(tmp_path: Path, capsys: Any) -> None:
     assert float(by_id["g0"]["timings.total"]) > 0
     assert main(["batch", str(manifest), "--db", str(db), "--export", "x.json"]) == 2
     capsys.readouterr()
-    pq = pytest.importorskip("pyarrow.parquet")
+    pq = needs("pyarrow.parquet")
     assert batch.export(db, tmp_path / "r.parquet") == 4
     t = pq.read_table(tmp_path / "r.parquet").to_pylist()
     assert {r["job_id"]: r["metrics.size"] for r in t} == {
@@ -422,7 +423,7 @@ def test_ctrl_c_stops_the_batch_and_keeps_what_finished(tmp_path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def dask_client() -> Iterator[Any]:
-    distributed = pytest.importorskip("distributed", reason="the Dask tests need accord[dask]")
+    distributed = needs("distributed")
     cluster = distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
