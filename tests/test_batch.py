@@ -131,6 +131,28 @@ def test_manifest_errors_name_file_and_line(tmp_path: Path, capsys: Any) -> None
     assert not (tmp_path / "r.sqlite").exists()  # nothing ran
 
 
+def test_a_bad_store_is_a_one_line_error(tmp_path: Path, capsys: Any) -> None:
+    manifest = tmp_path / "jobs.jsonl"
+    batch.write_manifest(_graph_jobs(tmp_path, 1), manifest)
+    (tmp_path / "text.sqlite").write_text("not a database, " * 100)
+    (tmp_path / "other.sqlite").touch()
+    import sqlite3
+
+    con = sqlite3.connect(tmp_path / "other.sqlite")
+    con.execute("CREATE TABLE results (x)")
+    con.close()
+    for db, what in (
+        (tmp_path / "text.sqlite", "not an accord result store"),
+        (tmp_path / "other.sqlite", "not an accord result store"),
+        (tmp_path / "no" / "such" / "r.sqlite", "cannot open the result store"),
+    ):
+        with pytest.raises((batch.StoreError, OSError), match=what):
+            batch.Store(db)
+        assert main(["batch", str(manifest), "--db", str(db), "--quiet"]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.count("\n") == 0 and what in err and str(db) in err
+
+
 def test_manifest_paths_are_relative_to_the_manifest(tmp_path: Path) -> None:
     sub = tmp_path / "data"
     sub.mkdir()

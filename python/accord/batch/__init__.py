@@ -37,7 +37,7 @@ if TYPE_CHECKING:
     from ._engine import MAX_CRASHES, BatchResult, run
     from ._job import TASKS, FileHasher, Job, JobError, task_params
     from ._manifest import ManifestError, read_manifest, write_manifest
-    from ._store import Store, StoredRow, export, results
+    from ._store import Store, StoredRow, StoreError, export, results
 
 # The names load on first use, so that the `accord` command (which hooks `accord batch` in
 # through accord.batch._cli) starts without the engines, SQLite or multiprocessing.
@@ -54,6 +54,7 @@ _EXPORTS = {
     "read_manifest": "_manifest",
     "write_manifest": "_manifest",
     "Store": "_store",
+    "StoreError": "_store",
     "StoredRow": "_store",
     "export": "_store",
     "results": "_store",
@@ -82,6 +83,7 @@ __all__ = [
     "JobError",
     "ManifestError",
     "Store",
+    "StoreError",
     "StoredRow",
     "export",
     "read_manifest",

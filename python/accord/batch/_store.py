@@ -19,7 +19,9 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["SCHEMA_VERSION", "Store", "StoredRow", "export", "results"]
+from ..errors import AccordError
+
+__all__ = ["SCHEMA_VERSION", "Store", "StoreError", "StoredRow", "export", "results"]
 
 SCHEMA_VERSION = 1
 
@@ -85,6 +87,10 @@ _JSON = ("params", "result", "metrics", "timings")
 StoredRow = dict[str, Any]
 
 
+class StoreError(AccordError, ValueError):
+    """A file given as the result store is not one (another SQLite file, or not SQLite)."""
+
+
 class Store:
     """The SQLite result store of a batch (created on first use).
 
@@ -95,8 +101,11 @@ class Store:
 
     Raises
     ------
-    sqlite3.DatabaseError
-        When the file is not an SQLite database, or was written by a newer schema.
+    OSError
+        When the file cannot be opened or created.
+    StoreError
+        When it is not an SQLite database with accord's tables, or was written by a newer
+        version.
 
     Example
     -------
@@ -109,16 +118,29 @@ class Store:
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
-        # isolation_level=None: autocommit; every write below is an explicit transaction
-        self._db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA synchronous=NORMAL")
-        self._db.executescript(_SCHEMA)
-        row = self._db.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
-        if row is None:
-            self._db.execute("INSERT INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION),))
-        elif int(row[0]) > SCHEMA_VERSION:
-            raise sqlite3.DatabaseError(
+        try:
+            # isolation_level=None: autocommit; every write below is an explicit transaction
+            self._db = sqlite3.connect(self.path, timeout=60.0, isolation_level=None)
+        except sqlite3.OperationalError as e:  # a missing folder, no permission
+            raise OSError(f"{self.path}: cannot open the result store ({e})") from None
+        try:
+            self._db.execute("PRAGMA journal_mode=WAL")
+            self._db.execute("PRAGMA synchronous=NORMAL")
+            self._db.executescript(_SCHEMA)
+            row = self._db.execute("SELECT value FROM meta WHERE key = 'schema'").fetchone()
+            if row is None:
+                self._db.execute("INSERT INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION),))
+            have = {r[1] for r in self._db.execute("PRAGMA table_info(results)")}
+            if not {*_COLUMNS, "attempts"} <= have:
+                raise sqlite3.DatabaseError(
+                    f"its results table lacks {sorted(set(_COLUMNS) - have)}"
+                )
+        except sqlite3.DatabaseError as e:  # not an SQLite file, or not one of ours
+            self._db.close()
+            raise StoreError(f"{self.path}: not an accord result store ({e})") from None
+        if int(row[0] if row is not None else SCHEMA_VERSION) > SCHEMA_VERSION:
+            self._db.close()
+            raise StoreError(
                 f"{self.path}: result store schema {row[0]} is newer than this accord's "
                 f"({SCHEMA_VERSION})"
             )
