@@ -543,19 +543,97 @@ def _all_pairs_run(
     }
 
 
+def _all_pairs_batch(
+    sequence: str,
+    frames: np.ndarray,
+    gaps: list[int],
+    k: int,
+    db: Path,
+    **where: Any,
+) -> dict[tuple[int, int], dict[str, float]]:
+    """The all-pairs runs as :mod:`accord.batch` jobs: three per pair, stored in ``db``.
+
+    Each pair's two point sets go to ``.npy`` files beside ``db``; the jobs are the joint SDP
+    (``joint-match``), RRWM and FGM-D (``match`` tasks with the ground truth, for the
+    accuracy). The store keys them by their inputs, settings and accord version, so a rerun
+    (after a stop, on more gaps) computes only what is missing. ``where`` goes to
+    :func:`accord.batch.run` (``client``, ``workers``, ``engine``).
+    """
+    import accord.batch
+
+    folder = db.with_name(f"{db.name}.{sequence}-pairs")
+    folder.mkdir(parents=True, exist_ok=True)
+    jobs, pairs = [], []
+    for gap, i, a, b, K, truth in _all_pairs(frames, gaps):
+        base = f"{sequence}-g{gap:03d}-i{i:03d}"
+        p1, p2 = folder / f"{base}-1.npy", folder / f"{base}-2.npy"
+        np.save(p1, a)
+        np.save(p2, b)
+        common = {"points1": str(p1), "points2": str(p2), "truth": truth.tolist()}
+        joint = {"method": "joint-match", "settings": {"k": k, "eps": 1e-5}}
+        jobs += [
+            accord.batch.Job(f"{base}-joint-k{k}", "match", {**common, **joint}),
+            accord.batch.Job(f"{base}-rrwm", "match", {**common, "method": "rrwm"}),
+            accord.batch.Job(f"{base}-fgm-d", "match", {**common, "method": "fgm-d"}),
+        ]
+        pairs.append((gap, i, K, truth, base))
+    r = accord.batch.run(jobs, db, **where)
+    print(
+        f"CMU {sequence}: {r.jobs} jobs on {r.engine}: {r.ran} run, {r.skipped} stored",
+        file=sys.stderr,
+        flush=True,
+    )
+    rows = {row["job_id"]: row for row in accord.batch.results(db, [j.id for j in jobs])}
+    done: dict[tuple[int, int], dict[str, float]] = {}
+    for gap, i, K, truth, base in pairs:
+        jr, rr, fd = rows[f"{base}-joint-k{k}"], rows[f"{base}-rrwm"], rows[f"{base}-fgm-d"]
+        for row in (jr, rr, fd):
+            if row["status"] != "ok":
+                raise RuntimeError(f"{row['job_id']}: {row['error']}")
+        best = K.objective(truth)
+        rounded = np.asarray(jr["result"]["rounded"])
+        done[(gap, i)] = {
+            "joint": M.accuracy(rounded, truth),
+            "+ polish": jr["metrics"]["accuracy"],
+            "rrwm": rr["metrics"]["accuracy"],
+            "fgm-d": fd["metrics"]["accuracy"],
+            "obj joint": K.objective(rounded) / best,
+            "obj joint+polish": jr["metrics"]["objective"] / best,
+            "obj rrwm": rr["metrics"]["objective"] / best,
+            "s": jr["result"]["seconds"],
+            "cpu": jr["cpu_seconds"],  # the whole job: reading the two files and the solve
+        }
+    return done
+
+
 def all_pairs_section(
-    sequence: str, data: str, k: int, gaps: list[int], out_dir: Path, cache: Path | None
+    sequence: str,
+    data: str,
+    k: int,
+    gaps: list[int],
+    out_dir: Path,
+    cache: Path | None,
+    *,
+    db: Path | None = None,
+    **where: Any,
 ) -> list[str]:
     """Fig. 5's all-pairs protocol for the joint SDP on ``sequence`` (house or hotel).
 
     Every pair of every gap, against RRWM and FGM-D on the same permuted pairs. With
     ``cache`` (a JSON-lines file) each finished pair is appended as it completes and
     pairs already there are not run again, so a stopped run resumes where it stopped.
+    With ``db`` instead, the pairs run as :mod:`accord.batch` jobs (on a local pool, or a
+    Dask cluster through ``where``: ``client``, ``workers``, ``engine``), stored in that
+    SQLite file under a key that includes the inputs, settings and accord version.
     """
     import json
 
     frames = M.load_cmu(sequence, data)
     done: dict[tuple[int, int], dict[str, float]] = {}
+    if db is not None:
+        if cache is not None:
+            raise ValueError("give --cache or --db, not both")
+        done = _all_pairs_batch(sequence, frames, gaps, k, db, **where)
     if cache is not None and cache.exists():
         for line_no, line in enumerate(cache.read_text().splitlines(), 1):
             try:
@@ -759,6 +837,13 @@ def _sweep_table(res: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _commit() -> str:
+    """The checkout's commit (marked when it has uncommitted changes), as the reports give it."""
+    from ._common import machine_info
+
+    return dict(machine_info("")).get("accord commit", "unknown")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
     p = argparse.ArgumentParser(prog="python -m accord.bench.joint", description=__doc__)
@@ -790,8 +875,25 @@ def main(argv: list[str] | None = None) -> int:
         help="JSON-lines file of finished all-pairs runs: appended to, and reused on a re-run "
         "(keyed by sequence, k, gap and pair; start a new file after changing the code)",
     )
+    p.add_argument(
+        "--db",
+        type=Path,
+        default=None,
+        help="run the all-pairs sections as accord.batch jobs stored in this SQLite file "
+        "(keyed by inputs, settings and accord version; a rerun resumes)",
+    )
+    where = p.add_mutually_exclusive_group()
+    where.add_argument(
+        "--scheduler", metavar="ADDRESS", help="with --db: run the jobs on this Dask cluster"
+    )
+    where.add_argument("--dask", action="store_true", help="with --db: on a Dask LocalCluster")
+    p.add_argument("--workers", type=int, help="with --db: local pool / LocalCluster processes")
     p.add_argument("--out", type=Path, default=Path("bench-results/joint.md"))
     args = p.parse_args(argv)
+    if (args.scheduler or args.dask or args.workers) and args.db is None:
+        p.error("--scheduler, --dask and --workers run batch jobs: give --db too")
+    if args.db is not None and args.cache is not None:
+        p.error("give --cache or --db, not both")
     quick = args.quick
     seeds = args.seeds or (1 if quick else 3)
     pairs = args.pairs or (1 if quick else 10)
@@ -815,10 +917,18 @@ def main(argv: list[str] | None = None) -> int:
         f"{f' --k {args.k}' if args.k != 7 else ''}"
         f"{f' --hotel-gaps {args.hotel_gaps}' if args.hotel_gaps != '80,90,100' else ''}"
         f"{f' --all-gaps {args.all_gaps}' if args.all_gaps != _ALL_GAPS else ''}"
+        f"{f' --db {args.db}' if args.db else ''}"
+        f"{f' --scheduler {args.scheduler}' if args.scheduler else ''}"
+        f"{' --dask' if args.dask else ''}"
+        f"{f' --workers {args.workers}' if args.workers else ''}"
         f" --sections {args.sections}`; "
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores (shared, loaded "
         f"by other jobs), {_dt.date.today().isoformat()}. Timings are wall-clock seconds "
         "per pair unless marked CPU.",
+        "",
+        f"accord commit {_commit()}; settings: k = {args.k}, seeds {seeds}, pairs per gap "
+        f"{pairs}, noise levels {', '.join(f'{v:g}' for v in sigmas)}, all-pairs gaps "
+        f"{args.all_gaps}.",
         "",
     ]
     todo = set(args.sections.split(","))
@@ -912,8 +1022,13 @@ def main(argv: list[str] | None = None) -> int:
     for sequence in ("house", "hotel"):
         if f"{sequence}-all" in todo:
             all_gaps = [int(g) for g in args.all_gaps.split(",")]
+            batch: dict[str, Any] = {}
+            if args.db is not None:
+                engine = "dask" if args.dask or args.scheduler else "local"
+                batch = {"db": args.db, "client": args.scheduler, "workers": args.workers}
+                batch["engine"] = engine
             parts += all_pairs_section(
-                sequence, args.data, args.k, all_gaps, args.out.parent, args.cache
+                sequence, args.data, args.k, all_gaps, args.out.parent, args.cache, **batch
             )
             args.out.write_text("\n".join(parts) + "\n")
     parts.append(f"Total benchmark time: {time.perf_counter() - started:.0f} s.")
