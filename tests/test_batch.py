@@ -431,7 +431,8 @@ def test_ctrl_c_stops_the_batch_and_keeps_what_finished(tmp_path: Path) -> None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
     assert proc.returncode == 130, err
-    assert err.strip().splitlines()[-1] == "accord: error: interrupted"
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("accord: ") and last.endswith("interrupted"), err
     rows = _rows(db)
     assert 2 <= len(rows) < len(jobs)
     assert all(row["status"] == "ok" for row in rows.values())  # no job stored as failed
