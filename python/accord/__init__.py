@@ -53,6 +53,7 @@ if TYPE_CHECKING:
         ProblemTooLargeError,
         RegistrationError,
         SolverSettingError,
+        TimeLimitError,
     )
     from .features import estimate_normals, fpfh, match_features
     from .generators import PlantedClique, SyntheticScene, random_consistency_graph, synthetic_scene
@@ -108,6 +109,7 @@ _EXPORTS: dict[str, str] = {
     "SUCCESS_PRESETS": "geometry",
     "SettingValue": "clique",
     "SolverSettingError": "errors",
+    "TimeLimitError": "errors",
     "SyntheticScene": "generators",
     "WeightedGraph": "consistency",
     "all_to_all": "consistency",
@@ -193,6 +195,7 @@ __all__ = [
     "SettingValue",
     "SolverSettingError",
     "SyntheticScene",
+    "TimeLimitError",
     "WeightedGraph",
     "__version__",
     "all_to_all",

@@ -1,6 +1,6 @@
 //! [`ReadError`] and [`WriteError`].
 
-use crate::graph::MAX_VERTICES;
+use crate::graph::{GraphError, MAX_VERTICES};
 use std::io;
 use thiserror::Error;
 
@@ -103,6 +103,46 @@ pub enum ReadError {
         /// The declared count, as written.
         count: String,
     },
+    /// A header declares far more vertices than the file's edges can account for: more than
+    /// two per edge line plus [`ISOLATED_ALLOWANCE`](super::ISOLATED_ALLOWANCE). Such a claim
+    /// would cost memory out of all proportion to the file (8 bytes per vertex) without any
+    /// data to back it.
+    #[error("{file}:{line}: header declares {declared} vertices; the file holds {edges} edge(s) (accepted: at most 2 x edges + {allowance} = {limit} vertices)", allowance = super::ISOLATED_ALLOWANCE)]
+    HeaderExceedsData {
+        /// The file.
+        file: String,
+        /// The header's line.
+        line: usize,
+        /// The declared vertex count.
+        declared: u64,
+        /// Edge lines (entries) in the file.
+        edges: u64,
+        /// The largest count accepted for this file.
+        limit: u64,
+    },
+    /// A headerless edge list names a vertex id far beyond what its edges can account for
+    /// (the same bound as [`ReadError::HeaderExceedsData`]): ids must be numbered densely
+    /// enough that the graph's `n` follows the data.
+    #[error("{file}: vertex ids up to {largest} need {needed} vertices; the file holds {edges} edge(s) (accepted: at most 2 x edges + {allowance} = {limit} vertices; renumber the vertices)", allowance = super::ISOLATED_ALLOWANCE, largest = needed - 1)]
+    IdsExceedData {
+        /// The file.
+        file: String,
+        /// Vertices the ids need (largest id + 1).
+        needed: u64,
+        /// Edge lines in the file.
+        edges: u64,
+        /// The largest count accepted for this file.
+        limit: u64,
+    },
+    /// The graph (or the edges read so far) does not fit in memory: an allocation failed.
+    #[error("{file}: {source}")]
+    OutOfMemory {
+        /// The file.
+        file: String,
+        /// What could not be allocated.
+        #[source]
+        source: GraphError,
+    },
     /// A line ends before all its fields (e.g. `e 5` or a lone id).
     #[error("{file}:{line}: incomplete line: expected {expected} fields, found {found}")]
     PartialLine {
@@ -165,14 +205,20 @@ impl ReadError {
             | ReadError::PartialLine { file, .. }
             | ReadError::BadLine { file, .. }
             | ReadError::Truncated { file, .. }
-            | ReadError::TooManyEntries { file, .. } => file,
+            | ReadError::TooManyEntries { file, .. }
+            | ReadError::HeaderExceedsData { file, .. }
+            | ReadError::IdsExceedData { file, .. }
+            | ReadError::OutOfMemory { file, .. } => file,
         }
     }
 
     /// The 1-based line the error refers to, if it refers to one.
     pub fn line(&self) -> Option<usize> {
         match self {
-            ReadError::Io { .. } | ReadError::Empty { .. } => None,
+            ReadError::Io { .. }
+            | ReadError::Empty { .. }
+            | ReadError::OutOfMemory { .. }
+            | ReadError::IdsExceedData { .. } => None,
             ReadError::Stream { line, .. }
             | ReadError::Binary { line, .. }
             | ReadError::MissingHeader { line, .. }
@@ -183,7 +229,8 @@ impl ReadError {
             | ReadError::PartialLine { line, .. }
             | ReadError::BadLine { line, .. }
             | ReadError::Truncated { line, .. }
-            | ReadError::TooManyEntries { line, .. } => Some(*line),
+            | ReadError::TooManyEntries { line, .. }
+            | ReadError::HeaderExceedsData { line, .. } => Some(*line),
         }
     }
 }
