@@ -20,6 +20,7 @@ import accord
 from accord import batch
 from accord.batch import Job, JobError, ManifestError
 from accord.cli import main
+from conftest import needs
 
 
 def _dense_graph(path: Path, n: int, p: float, seed: int) -> Path:
@@ -128,6 +129,28 @@ def test_manifest_errors_name_file_and_line(tmp_path: Path, capsys: Any) -> None
         err = capsys.readouterr().err.strip()
         assert err.count("\n") == 0 and f"{path}:{line}:" in err and what in err
     assert not (tmp_path / "r.sqlite").exists()  # nothing ran
+
+
+def test_a_bad_store_is_a_one_line_error(tmp_path: Path, capsys: Any) -> None:
+    manifest = tmp_path / "jobs.jsonl"
+    batch.write_manifest(_graph_jobs(tmp_path, 1), manifest)
+    (tmp_path / "text.sqlite").write_text("not a database, " * 100)
+    (tmp_path / "other.sqlite").touch()
+    import sqlite3
+
+    con = sqlite3.connect(tmp_path / "other.sqlite")
+    con.execute("CREATE TABLE results (x)")
+    con.close()
+    for db, what in (
+        (tmp_path / "text.sqlite", "not an accord result store"),
+        (tmp_path / "other.sqlite", "not an accord result store"),
+        (tmp_path / "no" / "such" / "r.sqlite", "cannot open the result store"),
+    ):
+        with pytest.raises((batch.StoreError, OSError), match=what):
+            batch.Store(db)
+        assert main(["batch", str(manifest), "--db", str(db), "--quiet"]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.count("\n") == 0 and what in err and str(db) in err
 
 
 def test_manifest_paths_are_relative_to_the_manifest(tmp_path: Path) -> None:
@@ -308,7 +331,7 @@ def test_export_csv_and_parquet(tmp_path: Path, capsys: Any) -> None:
     assert float(by_id["g0"]["timings.total"]) > 0
     assert main(["batch", str(manifest), "--db", str(db), "--export", "x.json"]) == 2
     capsys.readouterr()
-    pq = pytest.importorskip("pyarrow.parquet")
+    pq = needs("pyarrow.parquet")
     assert batch.export(db, tmp_path / "r.parquet") == 4
     t = pq.read_table(tmp_path / "r.parquet").to_pylist()
     assert {r["job_id"]: r["metrics.size"] for r in t} == {
@@ -422,7 +445,7 @@ def test_ctrl_c_stops_the_batch_and_keeps_what_finished(tmp_path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def dask_client() -> Iterator[Any]:
-    distributed = pytest.importorskip("distributed", reason="the Dask tests need accord[dask]")
+    distributed = needs("distributed")
     cluster = distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
