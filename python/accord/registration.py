@@ -37,9 +37,10 @@ from typing import Any, Callable, Union
 import numpy as np
 import numpy.typing as npt
 
+from .acceptance import ALPHA, Acceptance, assess
 from .clique import CliqueResult, max_clique
 from .consistency import consistency_graph
-from .errors import AccordError, RegistrationError
+from .errors import AccordError, GeometryError, RegistrationError
 from .features import estimate_normals, fpfh, match_features
 from .geometry import IcpResult, estimate_rigid, refine_gnc, refine_icp
 from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
@@ -88,6 +89,15 @@ class Registration:
         Seconds per stage, in pipeline order, and ``"total"``.
     icp : IcpResult or None
         The ICP outcome, when ICP ran.
+    accepted : bool
+        Whether the transform is supported by more agreement than associations without any
+        alignment show (:mod:`accord.acceptance`: false-acceptance probability ``alpha``).
+    confidence : float
+        ``1 -`` the p-value of that test, in [0, 1] (0 for a mirror image).
+    reason : str
+        Why it was rejected, one line; empty when accepted.
+    acceptance : Acceptance or None
+        The numbers behind the decision.
     """
 
     T_target_source: npt.NDArray[np.float64]
@@ -101,12 +111,18 @@ class Registration:
     voxel: float | None
     timings: dict[str, float] = field(default_factory=dict)
     icp: IcpResult | None = None
+    accepted: bool = False
+    confidence: float = 0.0
+    reason: str = "not assessed"
+    acceptance: Acceptance | None = None
 
     def __repr__(self) -> str:
         return (
             f"Registration(correspondences={len(self.correspondences)}, "
             f"clique={self.clique.size}{'' if self.clique.optimal else ' (not proven)'}, "
-            f"inliers={len(self.inliers)}, seconds={self.timings.get('total', 0.0):.3f})"
+            f"inliers={len(self.inliers)}, "
+            f"{'accepted' if self.accepted else 'rejected'} ({self.confidence:.3g}), "
+            f"seconds={self.timings.get('total', 0.0):.3f})"
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -135,6 +151,10 @@ class Registration:
                 "fitness": self.icp.fitness,
                 "rmse": self.icp.rmse,
             },
+            "accepted": self.accepted,
+            "confidence": self.confidence,
+            "reason": self.reason,
+            "acceptance": None if self.acceptance is None else self.acceptance.to_dict(),
             "timings": dict(self.timings),
         }
 
@@ -293,10 +313,60 @@ def _solve(
     except AccordError as e:
         raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
     if refine:
-        T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
+        try:
+            T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
+        except GeometryError:
+            # GNC dropped all but two associations: the clique's transform stands, and the
+            # acceptance test judges it
+            pass
     T, inliers = _consensus(src, dst, T, noise_bound)
     stages.done("estimate", f"{len(inliers)} inliers within {noise_bound:g}")
     return T, inliers, clique, g.m
+
+
+def _accept(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    pairs: npt.NDArray[np.int64] | None,
+    T: npt.NDArray[np.float64],
+    inliers: npt.NDArray[np.int64],
+    clique: CliqueResult,
+    noise_bound: float,
+    *,
+    min_distance: float,
+    alpha: float,
+    stages: _Stages,
+) -> Acceptance:
+    """The accept/reject decision of :mod:`accord.acceptance`, timed as the "accept" stage."""
+    a = _alpha(alpha)
+    decision = assess(
+        src,
+        dst,
+        T,
+        inliers,
+        clique.vertices,
+        noise_bound,
+        endpoints=pairs,
+        min_distance=min_distance,
+        alpha=a,
+    )
+    verdict = "accepted" if decision.accepted else "REJECTED"
+    stages.done(
+        "accept",
+        f"{verdict}: {decision.agreeing} agree, {decision.needed} needed "
+        f"(null cliques {', '.join(map(str, decision.null_cliques))}; "
+        f"p = {decision.p_value:.2g}, alpha = {a:g})",
+    )
+    return decision
+
+
+def _alpha(alpha: object) -> float:
+    if isinstance(alpha, bool) or not isinstance(alpha, (int, float, np.floating, np.integer)):
+        raise RegistrationError(f"alpha must be a number in (0, 1), got {alpha!r}")
+    a = float(alpha)
+    if not (0.0 < a < 1.0):
+        raise RegistrationError(f"alpha must be in (0, 1), got {alpha!r}")
+    return a
 
 
 def register_correspondences(
@@ -308,6 +378,7 @@ def register_correspondences(
     solver: str = "exact",
     time_limit: float | None = 10.0,
     refine: bool = True,
+    alpha: float = ALPHA,
     threads: int | None = None,
     progress: bool | Progress | None = None,
 ) -> Registration:
@@ -333,6 +404,10 @@ def register_correspondences(
     refine : bool, default True
         GNC-TLS on all associations, started from the clique's transform, before the
         consensus refit.
+    alpha : float, default 1e-3
+        The false-acceptance probability of the accept/reject test
+        (:mod:`accord.acceptance`): ``accepted`` is false unless associations without any
+        alignment would agree as much with probability at most ``alpha``.
     threads : int, optional
         Worker threads (default: all cores). The transform does not depend on it.
     progress : bool or callable, optional
@@ -386,6 +461,9 @@ def register_correspondences(
         threads=threads,
         stages=stages,
     )
+    decision = _accept(
+        p, q, None, T, inliers, clique, beta, min_distance=min_distance, alpha=alpha, stages=stages
+    )
     idx = np.arange(len(p), dtype=np.int64)
     return Registration(
         T_target_source=T,
@@ -398,6 +476,10 @@ def register_correspondences(
         noise_bound=beta,
         voxel=None,
         timings=stages.finish(),
+        accepted=decision.accepted,
+        confidence=decision.confidence,
+        reason=decision.reason,
+        acceptance=decision,
     )
 
 
@@ -436,6 +518,7 @@ def register(
     time_limit: float | None = 10.0,
     refine: bool = True,
     icp: bool = False,
+    alpha: float = ALPHA,
     threads: int | None = None,
     progress: bool | Progress | None = None,
 ) -> Registration:
@@ -464,7 +547,7 @@ def register(
         for clouds in other frames. ``None`` leaves the signs as the eigen solver gives
         them (as Open3D does); FPFH depends on them, so consistent orientation matters: it
         is what makes the hard bunny pairs (bun090→bun000, bun180→bun270) succeed.
-    min_distance, solver, time_limit, refine, threads, progress
+    min_distance, solver, time_limit, refine, alpha, threads, progress
         As in :func:`register_correspondences`.
     icp : bool, default False
         Finish with point-to-plane ICP on the down-sampled clouds (correspondences within
@@ -537,6 +620,18 @@ def register(
         threads=threads,
         stages=stages,
     )
+    decision = _accept(
+        src,
+        dst,
+        pairs,
+        T,
+        inliers,
+        clique,
+        beta,
+        min_distance=min_distance,
+        alpha=alpha,
+        stages=stages,
+    )
     icp_result = None
     if icp:
         icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
@@ -558,4 +653,8 @@ def register(
         voxel=v,
         timings=stages.finish(),
         icp=icp_result,
+        accepted=decision.accepted,
+        confidence=decision.confidence,
+        reason=decision.reason,
+        acceptance=decision,
     )
