@@ -37,7 +37,8 @@ def test_register_correspondences_recovers_the_transform() -> None:
     assert r.clique.optimal and r.clique.size >= len(inliers) - 2
     assert set(r.inliers.tolist()) <= set(range(len(src)))
     assert len(set(r.inliers.tolist()) & set(inliers.tolist())) >= len(inliers) - 2
-    assert list(r.timings) == ["graph", "clique", "estimate", "total"]
+    assert list(r.timings) == ["graph", "clique", "estimate", "accept", "total"]
+    assert r.accepted and r.reason == ""
     assert np.array_equal(r.correspondences[:, 0], np.arange(len(src)))
     d = r.to_dict()
     json.dumps(d)
@@ -65,7 +66,7 @@ def test_progress_callback_sees_every_stage() -> None:
     accord.register_correspondences(
         src, dst, 0.01, progress=lambda s, t, info: seen.append((s, t, info))
     )
-    assert [s for s, _, _ in seen] == ["graph", "clique", "estimate"]
+    assert [s for s, _, _ in seen] == ["graph", "clique", "estimate", "accept"]
     assert all(t >= 0 and isinstance(info, str) for _, t, info in seen)
 
 
@@ -189,6 +190,7 @@ def test_real_bunny_pairs_end_to_end(data_dir: Path, s: str, t: str) -> None:
     )
     T = np.loadtxt(reg / "fpfh_correspondences" / f"bunny_{s}_to_{t}.T_gt.txt")
     assert accord.registration_success(r.T_target_source, T, "bunny")
+    assert r.accepted, r.reason
 
 
 def test_real_lidar_pair_end_to_end(data_dir: Path) -> None:
@@ -196,6 +198,7 @@ def test_real_lidar_pair_end_to_end(data_dir: Path) -> None:
     r = accord.register(d / "source.ply", d / "target.ply", voxel=0.3)
     T = np.loadtxt(d / "T_target_source.txt")
     assert accord.registration_success(r.T_target_source, T, "lidar")
+    assert r.accepted, r.reason
 
 
 def test_real_3dmatch_correspondences(data_dir: Path) -> None:
@@ -206,3 +209,4 @@ def test_real_3dmatch_correspondences(data_dir: Path) -> None:
     assert r.clique.size == 149 and r.clique.optimal
     assert accord.rotation_error_deg(r.T_target_source, T) < 6.0
     assert accord.registration_success(r.T_target_source, T, "3dmatch")
+    assert r.accepted, r.reason

@@ -33,7 +33,7 @@ the registration is the first-moment bound
 
     ``p = min(1, C(m, k) p_eff^C(k, 2))``,
 
-and the registration is accepted when ``p ≤ alpha``. ``confidence = 1 - p``.
+and the registration is accepted when ``p ≤ alpha`` (and the mirror check passes).
 
 ``alpha``, the one threshold, is the probability of accepting a registration of associations that
 carry no alignment (default :data:`ALPHA` = 1e-3). Each further agreeing association
@@ -53,12 +53,14 @@ The mirror check
 ----------------
 Distances do not change under a reflection, so the consistency graph of a cloud against a
 mirror image of the other (a left-handed frame, a flipped axis) has a large clique that no
-rotation realizes. The clique is refitted twice, by the best proper rotation and by the best
-reflection (each with a consensus refit on the clique); when the reflection explains more
-clique members than the rotation, the registration is rejected, with confidence 0: of two
-models with the same number of parameters, the data prefer the one that cannot be a rigid
-motion. A clique that is planar within β (its smallest principal spread ≤ β) is its own
-mirror image, so the check does not apply to it.
+rotation realizes. The clique is refitted by the best reflection (a consensus refit on the
+clique). The clique members only the reflection explains are mutually consistent, so they
+too are a clique of the graph; when they outnumber those only the transform explains and
+the null tail gives them a p-value ``≤ alpha``, the registration is rejected: the data
+prefer a model of the same number of parameters that cannot be a rigid motion. A planar
+clique is its own mirror image, so the reflection explains the same members as the rotation
+and the check stays silent. ``confidence = (1 - p) * p_mirror`` (``p_mirror = 1`` when the
+reflection does not outnumber the transform).
 """
 
 from __future__ import annotations
@@ -100,7 +102,7 @@ class Acceptance:
     accepted : bool
         ``p_value <= alpha`` and the mirror check passed.
     confidence : float
-        ``1 - p_value`` (0 when a reflection explains the clique better than a rotation).
+        ``(1 - p_value) * mirror_p_value``.
     reason : str
         Why it was rejected, one line; empty when accepted.
     p_value : float
@@ -114,8 +116,10 @@ class Acceptance:
     effective_density : float
         ``p_eff`` of the random-graph model fitted to them.
     rotation_fit, reflection_fit : int
-        Clique members within β of the best rotation and of the best reflection (the
-        reflection is -1 when the check did not apply: a planar clique).
+        Clique members within β of the transform and of the best reflection.
+    mirror_p_value : float
+        The null tail of the clique members only the reflection explains (1 when they do
+        not outnumber those only the transform explains).
     alpha : float
     seconds : float
         Time spent in the assessment.
@@ -131,6 +135,7 @@ class Acceptance:
     effective_density: float
     rotation_fit: int
     reflection_fit: int
+    mirror_p_value: float
     alpha: float
     seconds: float
 
@@ -147,6 +152,7 @@ class Acceptance:
             "effective_density": self.effective_density,
             "rotation_fit": self.rotation_fit,
             "reflection_fit": self.reflection_fit,
+            "mirror_p_value": self.mirror_p_value,
             "alpha": self.alpha,
             "seconds": self.seconds,
         }
@@ -208,18 +214,19 @@ def _orthogonal_fit(
     return r, cq - r @ cp
 
 
-def _fit_count(
+def _fit_members(
     p: npt.NDArray[np.float64], q: npt.NDArray[np.float64], det: float, bound: float
-) -> int:
+) -> npt.NDArray[np.bool_]:
     """Members within ``bound`` of the best fit of sign ``det``, refitted on them until stable."""
     use = np.ones(len(p), dtype=bool)
-    best = 0
+    best = np.zeros(len(p), dtype=bool)
     for _ in range(20):
         if use.sum() < 3:
             break
         r, t = _orthogonal_fit(p[use], q[use], det)
         within = np.linalg.norm(p @ r.T + t - q, axis=1) <= bound
-        best = max(best, int(within.sum()))
+        if within.sum() > best.sum():
+            best = within
         if np.array_equal(within, use):
             break
         use = within
@@ -232,15 +239,12 @@ def _mirror_counts(
     clique: npt.NDArray[np.int64],
     T: npt.NDArray[np.float64],
     bound: float,
-) -> tuple[int, int]:
-    """(clique members explained by a rotation, by a reflection; -1 for a planar clique)."""
+) -> tuple[int, int, int, int]:
+    """Clique members explained by ``T`` and by the best reflection: (both, each, only each)."""
     p, q = src[clique], dst[clique]
-    on_T = int((np.linalg.norm(p @ T[:3, :3].T + T[:3, 3] - q, axis=1) <= bound).sum())
-    rotation = max(on_T, _fit_count(p, q, 1.0, bound))
-    spread = np.linalg.eigvalsh(np.cov((p - p.mean(axis=0)).T)) if len(p) > 3 else np.zeros(3)
-    if math.sqrt(max(float(spread[0]), 0.0)) <= bound:
-        return rotation, -1
-    return rotation, _fit_count(p, q, -1.0, bound)
+    rot = np.linalg.norm(p @ T[:3, :3].T + T[:3, 3] - q, axis=1) <= bound
+    refl = _fit_members(p, q, -1.0, bound)
+    return int(rot.sum()), int(refl.sum()), int((rot & ~refl).sum()), int((refl & ~rot).sum())
 
 
 def assess(
@@ -310,15 +314,20 @@ def assess(
     needed = max(max(null), 2)
     while needed <= m and clique_tail(m, needed, p_eff) > alpha:
         needed += 1
-    rotation, reflection = _mirror_counts(src, dst, clique, T, noise_bound)
+    rotation, reflection, rotation_only, reflection_only = _mirror_counts(
+        src, dst, clique, T, noise_bound
+    )
+    # the associations only a reflection explains are mutually consistent too: a clique of
+    # the same graph, judged by the same null tail
+    mirror_tail = clique_tail(m, reflection_only, p_eff) if reflection_only > rotation_only else 1.0
+    confidence = (1.0 - p_value) * mirror_tail
     reason = ""
-    confidence = 1.0 - p_value
-    if reflection > rotation:
-        confidence = 0.0
+    if mirror_tail <= alpha:
         reason = (
             f"a reflection explains {reflection} of the {len(clique)} consistent associations "
-            f"and a rotation only {rotation}: the clouds look like mirror images (a flipped "
-            "axis or a left-handed frame?)"
+            f"({reflection_only} that the transform does not; p = {mirror_tail:.2g}) and the "
+            f"transform only {rotation}: the clouds look like mirror images (a flipped axis or "
+            "a left-handed frame?)"
         )
     elif p_value > alpha:
         reason = (
@@ -337,6 +346,7 @@ def assess(
         effective_density=float(p_eff),
         rotation_fit=rotation,
         reflection_fit=reflection,
+        mirror_p_value=float(mirror_tail),
         alpha=alpha,
         seconds=time.perf_counter() - start,
     )

@@ -1,9 +1,10 @@
 """The ``accord`` command. It only parses arguments and calls the Python API.
 
 Exit codes: 0 on success, 2 on bad input (an unreadable or malformed file, a bad argument),
-with a one-line message on stderr, and 1 on an internal failure (and for ``accord demo``, a
-failed registration). With ``--json`` the only thing on stdout is one JSON object; progress
-and warnings go to stderr.
+with a one-line message on stderr, 3 when ``accord register`` rejects its result as
+unreliable (one line on stderr gives the reason; ``--json`` still prints the result), and 1 on
+an internal failure (and for ``accord demo``, a failed registration). With ``--json`` the only
+thing on stdout is one JSON object; progress and warnings go to stderr.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import accord
 __all__ = ["main"]
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_REJECTED = 3  # a registration rejected as unreliable (DESIGN.md)
 
 
 class _BadArgument(Exception):
@@ -468,9 +470,15 @@ def _register(args: argparse.Namespace) -> int:
             f"clique: {r.clique.size} of {len(r.correspondences)} associations ({status}), "
             f"{len(r.inliers)} inliers, {r.timings['total']:.3f} s"
         )
+        verdict = "accepted" if r.accepted else "REJECTED"
+        print(f"decision: {verdict} (confidence {r.confidence:.6g})")
         print("T_target_source:")
         for row in T:
             print("  " + " ".join(f"{x:>13.8f}" for x in row))
+    if not r.accepted:
+        sys.stdout.flush()
+        print(f"accord: rejected: {' '.join(r.reason.split())}", file=sys.stderr)
+        return EXIT_REJECTED
     return EXIT_OK
 
 
