@@ -117,6 +117,33 @@ def test_auto_voxel_aims_at_the_point_count() -> None:
         accord.auto_voxel(np.zeros((5, 3)))
 
 
+def test_the_default_voxel_considers_both_clouds() -> None:
+    from accord.registration import MAX_EXTENT_RATIO, pair_voxel
+
+    source, target, T = accord.synthetic_scene(8000, seed=4)
+    assert pair_voxel(source, target) == pair_voxel(target, source)
+    # a sparse target: the voxel suits it too, not just the denser source
+    sparse = target[::8]
+    v = pair_voxel(source, sparse)
+    assert v < accord.auto_voxel(sparse) * 1.01 and v >= accord.auto_voxel(source) * 0.5
+    # a scale mismatch (millimetres against metres) is an error naming both extents
+    with pytest.raises(accord.RegistrationError, match=r"source extent .* target extent .*units"):
+        accord.register(source, target * 1000.0)
+    # within the ratio it registers; with a voxel given, the check is the user's
+    assert MAX_EXTENT_RATIO >= 10
+    r = accord.register(source, target, voxel=pair_voxel(source, target))
+    assert accord.rotation_error_deg(r.T_target_source, T) < 3.0
+
+
+def test_a_tiny_cloud_gets_a_usable_voxel() -> None:
+    source, _, T = accord.synthetic_scene(8000, seed=0)
+    a = source[np.random.default_rng(0).choice(len(source), 50, replace=False)]
+    v = accord.auto_voxel(a)
+    assert len(accord.voxel_downsample(a, v)) >= 35  # it keeps most points (was 3.1e-06)
+    r = accord.register(a, a @ T[:3, :3].T + T[:3, 3])
+    assert r.accepted and accord.rotation_error_deg(r.T_target_source, T) < 3.0
+
+
 def test_bad_input_gives_a_clear_error() -> None:
     src, dst, _, _ = outlier_correspondences(n=50)
     E = accord.RegistrationError
