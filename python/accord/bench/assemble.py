@@ -23,6 +23,7 @@ PARTS = [
     ("startup.md", "python -m accord.bench.startup --out bench-results/startup.md"),
     ("dense.md", "cargo run --release --example solve (commands in the section)"),
     ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
+    ("acceptance.md", "python -m accord.bench.acceptance --out bench-results/acceptance.md"),
     (
         "registration_sweep.md",
         "python -m accord.bench.bunny_sweep --out bench-results/registration_sweep.md",

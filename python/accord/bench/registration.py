@@ -48,7 +48,16 @@ BUNNY_PAIRS = [
 ]
 STAGES = ("read", "downsample", "normals", "features", "matching", "graph", "clique", "estimate")
 TARGETS_3DMATCH = {0.05: 0.5, 0.10: 1.5}
+#: Peer times on the 3DMatch set, quoted from issue 3 (not run by this benchmark).
 PEERS_3DMATCH = {0.05: "TEASER++ 7.9 s, MAC 26 s", 0.10: "TEASER++ 25.7 s"}
+#: Where the quoted peer figures come from; they are printed as quotations, never as measured.
+PEERS_QUOTED = (
+    "quoted, not measured in this run: issue 3 (filed before 2026-12-17) reports KISS-Matcher "
+    "8/9, TEASER++ with ICP 7/9 and Open3D RANSAC 7/9 on these pairs; "
+    "`shared/notes/peers-2026-12-17.md` (measured 2026-12-17 on this 2-core machine, Open3D "
+    "0.20.0, KISS-Matcher 1.0.2) has Open3D RANSAC failing bun090→bun000 and bun180→bun270 and "
+    "KISS-Matcher registering bun090→bun045 in 1 of 5 runs"
+)
 
 
 def _pairs(data: Path) -> list[dict[str, Any]]:
@@ -300,8 +309,7 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
     )
     lines += [
         "",
-        f"**{wins}/{len(pairs)} successes** (peers on this machine: KISS-Matcher 8/9, "
-        "TEASER++ with ICP 7/9, Open3D RANSAC 7/9).",
+        f"**{wins}/{len(pairs)} successes** (peers {PEERS_QUOTED}).",
         "",
         "Candidate generation: mutual nearest neighbours of our FPFH, computed on normals "
         "oriented towards each scan's sensor (the origin of its frame). Open3D leaves the "
@@ -379,7 +387,7 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
                 "estimate ms",
                 "total s",
                 "target s",
-                "peers here",
+                "peers (quoted from issue 3, not run here)",
             ],
             tm,
         )
