@@ -18,7 +18,10 @@ H0: the associations carry no alignment. Permuting the target ends of the associ
 destroys any alignment while keeping everything else of the data: the same source points,
 the same target points, the same distance distributions, the same noise bound and graph
 rules. :func:`assess` builds the consistency graph of ``resamples`` seeded permutations and
-solves each for its maximum clique ω_b (exact, one thread, a short time limit).
+solves each for its maximum clique ω_b (exact, one thread, a short time limit; a search
+that the limit cuts short counts by its proven upper bound, so the null is never
+underestimated). Beyond :data:`NULL_LARGE` associations one resample is used: the clique
+number of a large random graph concentrates more tightly, and its search costs more.
 
 One number cannot come from a few resamples: a false-acceptance probability of 1e-3 is
 beyond what three samples can show. The tail comes from the analytic model. In the random
@@ -91,6 +94,8 @@ ALPHA = 1e-3
 NULL_RESAMPLES = 3
 #: Seconds per null clique search (the null graphs are sparse; exact search ends early).
 NULL_TIME_LIMIT = 0.5
+#: Beyond this many associations the null model uses one resample.
+NULL_LARGE = 2000
 
 
 @dataclass(frozen=True)
@@ -112,7 +117,8 @@ class Acceptance:
     needed : int
         The smallest ``k`` that would have been accepted at ``alpha``.
     null_cliques : tuple of int
-        Maximum-clique sizes of the target-permuted consistency graphs.
+        Clique numbers of the target-permuted consistency graphs (proven upper bounds where
+        the search was cut short).
     effective_density : float
         ``p_eff`` of the random-graph model fitted to them.
     rotation_fit, reflection_fit : int
@@ -282,7 +288,8 @@ def assess(
     alpha : float, default :data:`ALPHA`
         The false-acceptance probability, in (0, 1).
     resamples : int, default :data:`NULL_RESAMPLES`
-        Target permutations of the null model (>= 1).
+        Target permutations of the null model (>= 1; 1 beyond :data:`NULL_LARGE`
+        associations).
     seed : int
         Seed of the permutations; the same data and seed give the same decision.
 
@@ -299,15 +306,19 @@ def assess(
     rng = np.random.default_rng(seed)
     null: list[int] = []
     p_eff = 0.0
-    for _ in range(resamples):
+    # the clique number of a large random graph concentrates more tightly, and its search
+    # costs more: one resample suffices beyond NULL_LARGE associations
+    for _ in range(resamples if m <= NULL_LARGE else 1):
         perm = rng.permutation(m)
         ends = None if endpoints is None else np.stack([endpoints[:, 0], endpoints[perm, 1]], 1)
         g = consistency_graph(
             src, dst[perm], noise_bound, min_distance=min_distance, endpoints=ends, threads=1
         )
         c = max_clique(g, "exact", time_limit=NULL_TIME_LIMIT, threads=1)
-        null.append(c.size)
-        p_eff = max(p_eff, g.density, effective_density(m, c.size))
+        # never underestimate the null: a search cut short counts by its proven upper bound
+        omega = c.size if c.optimal else c.upper_bound
+        null.append(omega)
+        p_eff = max(p_eff, g.density, effective_density(m, omega))
     k = _agreeing(inliers, endpoints)
     p_value = clique_tail(m, k, p_eff)
     # log λ is concave in k and λ(max null) >= 1, so the tail first drops below alpha above it

@@ -49,6 +49,8 @@ from .registration import BUNNY_PAIRS
 __all__ = ["main", "run"]
 
 Points = npt.NDArray[np.float64]
+#: The group of true pairs registered from Open3D's correspondence sets (reported apart).
+GIVEN = "Open3D FPFH sets (given)"
 
 
 @dataclass
@@ -67,6 +69,12 @@ class Outcome:
     reason: str
     seconds: float
     accept_seconds: float
+
+
+def _scene(name: str) -> str:
+    """A short name of a 3DMatch scene folder: ``redkitchen``, ``home_at``, ``hotel_umd``."""
+    parts = name.split("-")
+    return parts[1] if parts[0] == "sun3d" and len(parts) > 1 else parts[-1]
 
 
 def _extent(p: Points) -> float:
@@ -189,6 +197,13 @@ def _preset(gt: Points, preset: str) -> Callable[[Points], bool]:
     return lambda T: accord.registration_success(T, gt, preset)
 
 
+def _gt_name(name: str) -> str:
+    if name == "LiDAR":
+        return "small_gicp_LiDAR_pair.T_gt.txt"
+    s, t = name.split("→")
+    return f"bunny_{s}_to_{t}.T_gt.txt"
+
+
 def _fgr_gt(path: Path) -> Points:
     lines = path.read_text(encoding="utf-8").split("\n")
     return np.array([[float(x) for x in ln.split()] for ln in lines[1:5]])
@@ -225,7 +240,7 @@ def true_pairs(d: _Data) -> tuple[list[Outcome], list[tuple[str, Points, Points,
         "LiDAR", "small_gicp pair", d.lidar("source"), d.lidar("target"), _preset(gt, "lidar"), 0.3
     )
     for scene, sp, tp, gtp in d.fragment_pairs():
-        name = f"{scene.split('-')[1] if '-' in scene else scene} {sp.stem[10:]}→{tp.stem[10:]}"
+        name = f"{_scene(scene)} {sp.stem[10:]}→{tp.stem[10:]}"
         cloud_pair(
             "3DMatch fragments",
             name,
@@ -238,6 +253,18 @@ def true_pairs(d: _Data) -> tuple[list[Outcome], list[tuple[str, Points, Points,
         gt = _fgr_gt(require(reg / "fgr_synthetic" / pair / "gt.log"))
         tgt = d.fgr(pair, 0)
         cloud_pair("FGR synthetic", pair, d.fgr(pair, 1), tgt, _fgr_check(gt, tgt), None)
+    for name, sg, tg, beta in d.open3d_sets():
+        gt = np.loadtxt(require(reg / "fpfh_correspondences" / _gt_name(name)))
+        preset = "lidar" if name == "LiDAR" else "bunny"
+        out.append(
+            _outcome(
+                GIVEN,
+                name,
+                True,
+                lambda sg=sg, tg=tg, beta=beta: accord.register_correspondences(sg, tg, beta),  # type: ignore[misc]
+                _preset(gt, preset),
+            )
+        )
     src, dst, gt = d.corr3dm()
     for tau in (0.05, 0.10):
         log(f"true: 3DMatch correspondences τ = {tau}")
@@ -270,7 +297,7 @@ def unrelated_pairs(
         )
 
     frags = d.fragments()
-    short = [f"{sc.split('-')[1][:8]}{i % 2}" for i, (sc, _) in enumerate(frags)]
+    short = [f"{_scene(sc)}{i % 2}" for i, (sc, _) in enumerate(frags)]
     # different 3DMatch scenes: every ordered pair of fragments from different buildings
     for i, (si, pi) in enumerate(frags):
         for j, (sj, pj) in enumerate(frags):
@@ -397,12 +424,14 @@ def run(data: str | None = None, command: str = "", png: Path | None = None) -> 
     d = _Data(root)
     info = machine_info(command)
     t0, c0 = time.perf_counter(), time.process_time()
-    true, assoc = true_pairs(d)
+    every_true, assoc = true_pairs(d)
     unrelated = unrelated_pairs(d, assoc)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    everything = true + unrelated
+    everything = every_true + unrelated
+    true = [o for o in every_true if o.group != GIVEN]
+    given = [o for o in every_true if o.group == GIVEN]
     false_rej = [o for o in true if not o.accepted]
-    wrong = [o for o in true if o.accepted and not o.correct]
+    wrong = [o for o in every_true if o.accepted and not o.correct]
     false_acc = [o for o in unrelated if o.accepted]
     lines = ["## Registration: accept or reject (precision and recall)", ""]
     lines += [f"- {k}: {v}" for k, v in info]
@@ -421,14 +450,23 @@ def run(data: str | None = None, command: str = "", png: Path | None = None) -> 
         f"rejected ({len(false_acc)} false acceptances, rate "
         f"{len(false_acc) / len(unrelated):.3f}).**",
         "",
+        f"Open3D's mutual-FPFH sets (given correspondences, not required to register: two of "
+        f"them hold 6-7 inliers among ~500): {sum(o.accepted for o in given)}/{len(given)} "
+        f"accepted ({sum(o.accepted and not o.correct for o in given)} of them wrong); "
+        f"{sum(not o.correct and not o.accepted for o in given)} wrong transforms rejected, "
+        f"{sum(bool(o.correct) and not o.accepted for o in given)} right ones rejected.",
+        "",
     ]
     if png is not None and _plot(everything, png):
         lines += [f"![confidence histograms]({png.name})", ""]
     rows = []
     for group in dict.fromkeys(o.group for o in everything):
         g = [o for o in everything if o.group == group]
-        kind = "true" if g[0].true_pair else "unrelated"
-        good = [o for o in g if o.accepted == o.true_pair and (not o.true_pair or o.correct)]
+        kind = ("true, given" if group == GIVEN else "true") if g[0].true_pair else "unrelated"
+        if group == GIVEN:  # the right decision: accept a right transform, reject a wrong one
+            good = [o for o in g if o.accepted == bool(o.correct)]
+        else:
+            good = [o for o in g if o.accepted == o.true_pair and (not o.true_pair or o.correct)]
         errors = sum(o.reason.startswith("error:") for o in g)
         rows.append(
             [
@@ -475,7 +513,7 @@ def run(data: str | None = None, command: str = "", png: Path | None = None) -> 
         "registration's wall time (median over the pairs; under the load above).",
         "",
     ]
-    bad = false_rej + wrong + false_acc
+    bad = false_rej + wrong + false_acc + [o for o in given if o.correct and not o.accepted]
     if bad:
         lines += ["Failures:", ""]
         lines += [
