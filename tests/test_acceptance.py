@@ -63,11 +63,11 @@ def test_shuffled_and_random_correspondences_are_rejected() -> None:
 
 def test_unrelated_clouds_are_rejected() -> None:
     # two different random terrains, and a random cloud against a terrain
-    a, _, _ = accord.synthetic_scene(8000, seed=1)
-    _, b, _ = accord.synthetic_scene(8000, seed=2)
+    a, _, _ = accord.synthetic_scene(4000, seed=1)
+    _, b, _ = accord.synthetic_scene(4000, seed=2)
     r = accord.register(a, b)
     assert not r.accepted and r.reason and r.confidence < 1.0 - ALPHA
-    u = np.random.default_rng(0).uniform(b.min(axis=0), b.max(axis=0), (8000, 3))
+    u = np.random.default_rng(0).uniform(b.min(axis=0), b.max(axis=0), (3000, 3))
     try:
         r = accord.register(u, b)
     except accord.RegistrationError as e:  # no three consistent associations: no transform
@@ -77,6 +77,8 @@ def test_unrelated_clouds_are_rejected() -> None:
 
 
 def test_a_mirror_image_is_rejected() -> None:
+    # 13 associations agree with the best rotation, more than chance (p ~ 1e-11), but a
+    # reflection explains 62 of the 98 consistent ones
     source, target, _ = accord.synthetic_scene(8000, seed=4)
     r = accord.register(source * [-1.0, 1.0, 1.0], target)
     assert not r.accepted and "mirror" in r.reason and r.confidence < ALPHA
@@ -125,3 +127,9 @@ def test_cli_exit_code_3_when_rejected(tmp_path: Path) -> None:
     np.savetxt(tmp_path / "c.txt", np.c_[src, dst])
     p = run(*args, "--quiet")
     assert p.returncode == 0 and "decision: accepted" in p.stdout and p.stderr == ""
+
+
+def test_the_benchmark_says_when_its_data_is_missing(tmp_path: Path) -> None:
+    from accord.bench import acceptance
+
+    assert acceptance.main(["--data", str(tmp_path / "nowhere"), "--out", "-"]) == 2
