@@ -15,6 +15,7 @@ pub fn pointcloud_error(py: Python<'_>, e: PointCloudError) -> PyErr {
     match &e {
         PointCloudError::Io { file, source } => os_error(file, source),
         PointCloudError::InvalidInput(_) => raise(py, "GeometryError", e.to_string()),
+        PointCloudError::OutOfMemory { .. } => raise(py, "ProblemTooLargeError", e.to_string()),
         _ => raise(py, "PointCloudFormatError", e.to_string()),
     }
 }
@@ -82,6 +83,7 @@ pub fn read_point_cloud<'py>(
     let read = py
         .detach(|| pointcloud::read_point_cloud(&path, &options))
         .map_err(|e| pointcloud_error(py, e))?;
+    crate::interrupt::settle(py)?;
     let (points, normals) = cloud_out(py, read.cloud)?;
     Ok((points, normals, read.format.name(), read.dropped))
 }

@@ -70,7 +70,7 @@ pub enum PointCloudError {
     },
     /// A coordinate or normal component is NaN or infinite (read with
     /// [`NonFinite::Error`](super::NonFinite::Error), the default).
-    #[error("{file}:{at}: point {index} has a non-finite {what} {value:?} (pass the drop option to skip such points)")]
+    #[error("{file}:{at}: point {index} has a non-finite {what} {value:?} (to skip such points: drop_non_finite=True in Python, --drop-invalid for `accord register`)")]
     NonFinite {
         /// The file.
         file: String,
@@ -82,6 +82,16 @@ pub enum PointCloudError {
         what: &'static str,
         /// The offending triple.
         value: [f64; 3],
+    },
+    /// The points of the file do not fit in memory: an allocation failed.
+    #[error("{file}: not enough memory for {what} ({bytes} bytes)")]
+    OutOfMemory {
+        /// The file.
+        file: String,
+        /// What could not be allocated.
+        what: &'static str,
+        /// Bytes requested.
+        bytes: u128,
     },
     /// The cloud cannot be stored in the requested format (e.g. normals in `.xyz`).
     #[error("{file}: {problem}")]
@@ -106,7 +116,8 @@ impl PointCloudError {
             | PointCloudError::Malformed { file, .. }
             | PointCloudError::Unsupported { file, .. }
             | PointCloudError::NonFinite { file, .. }
-            | PointCloudError::CannotStore { file, .. } => Some(file),
+            | PointCloudError::CannotStore { file, .. }
+            | PointCloudError::OutOfMemory { file, .. } => Some(file),
             PointCloudError::InvalidInput(_) => None,
         }
     }
