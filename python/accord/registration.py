@@ -104,7 +104,8 @@ class Registration:
         Whether the transform is supported by more agreement than associations without any
         alignment show (:mod:`accord.acceptance`: false-acceptance probability ``alpha``).
     confidence : float
-        ``1 -`` the p-value of that test, in [0, 1] (0 for a mirror image).
+        ``1 -`` the p-value of that test, in [0, 1], times the null tail of the associations
+        only a reflection explains (near 0 for a mirror image).
     reason : str
         Why it was rejected, one line; empty when accepted.
     acceptance : Acceptance or None
