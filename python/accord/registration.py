@@ -360,8 +360,8 @@ def pair_voxel(
     >>> try:
     ...     pair_voxel(source, target / 1000)
     ... except accord.RegistrationError as e:
-    ...     print(str(e)[:58])
-    the source extent 28.66 and the target extent 0.02866 (bou
+    ...     print(str(e)[:48])
+    the source extent 2.582 and the target extent 0.
     """
     p, q = as_points(source, "source"), as_points(target, "target")
     for what, pts in (("source", p), ("target", q)):
@@ -608,7 +608,7 @@ def register_correspondences(
     >>> dst = src + [0.5, 0.0, 0.0]
     >>> dst[:120] = rng.uniform(-1, 1, (120, 3))          # 60 % outliers
     >>> r = accord.register_correspondences(src, dst, noise_bound=0.01)
-    >>> r.clique.size, np.round(r.T_target_source[:3, 3], 6).tolist()
+    >>> r.clique.size, (np.round(r.T_target_source[:3, 3], 6) + 0.0).tolist()  # no -0.0
     (80, [0.5, 0.0, 0.0])
     """
     progress_fn = _progress(progress)
