@@ -37,7 +37,8 @@ def test_register_correspondences_recovers_the_transform() -> None:
     assert r.clique.optimal and r.clique.size >= len(inliers) - 2
     assert set(r.inliers.tolist()) <= set(range(len(src)))
     assert len(set(r.inliers.tolist()) & set(inliers.tolist())) >= len(inliers) - 2
-    assert list(r.timings) == ["graph", "clique", "estimate", "total"]
+    assert list(r.timings) == ["graph", "clique", "estimate", "accept", "total"]
+    assert r.accepted and r.reason == ""
     assert np.array_equal(r.correspondences[:, 0], np.arange(len(src)))
     d = r.to_dict()
     json.dumps(d)
@@ -65,7 +66,7 @@ def test_progress_callback_sees_every_stage() -> None:
     accord.register_correspondences(
         src, dst, 0.01, progress=lambda s, t, info: seen.append((s, t, info))
     )
-    assert [s for s, _, _ in seen] == ["graph", "clique", "estimate"]
+    assert [s for s, _, _ in seen] == ["graph", "clique", "estimate", "accept"]
     assert all(t >= 0 and isinstance(info, str) for _, t, info in seen)
 
 
@@ -114,6 +115,33 @@ def test_auto_voxel_aims_at_the_point_count() -> None:
         accord.auto_voxel(np.zeros((0, 3)))
     with pytest.raises(accord.RegistrationError, match="all equal"):
         accord.auto_voxel(np.zeros((5, 3)))
+
+
+def test_the_default_voxel_considers_both_clouds() -> None:
+    from accord.registration import MAX_EXTENT_RATIO, pair_voxel
+
+    source, target, T = accord.synthetic_scene(8000, seed=4)
+    assert pair_voxel(source, target) == pair_voxel(target, source)
+    # a sparse target: the voxel suits it too, not just the denser source
+    sparse = target[::8]
+    v = pair_voxel(source, sparse)
+    assert v < accord.auto_voxel(sparse) * 1.01 and v >= accord.auto_voxel(source) * 0.5
+    # a scale mismatch (millimetres against metres) is an error naming both extents
+    with pytest.raises(accord.RegistrationError, match=r"source extent .* target extent .*units"):
+        accord.register(source, target * 1000.0)
+    # within the ratio it registers; with a voxel given, the check is the user's
+    assert MAX_EXTENT_RATIO >= 10
+    r = accord.register(source, target, voxel=pair_voxel(source, target))
+    assert accord.rotation_error_deg(r.T_target_source, T) < 3.0
+
+
+def test_a_tiny_cloud_gets_a_usable_voxel() -> None:
+    source, _, T = accord.synthetic_scene(8000, seed=0)
+    a = source[np.random.default_rng(0).choice(len(source), 50, replace=False)]
+    v = accord.auto_voxel(a)
+    assert len(accord.voxel_downsample(a, v)) >= 35  # it keeps most points (was 3.1e-06)
+    r = accord.register(a, a @ T[:3, :3].T + T[:3, 3])
+    assert r.accepted and accord.rotation_error_deg(r.T_target_source, T) < 3.0
 
 
 def test_bad_input_gives_a_clear_error() -> None:
@@ -189,6 +217,7 @@ def test_real_bunny_pairs_end_to_end(data_dir: Path, s: str, t: str) -> None:
     )
     T = np.loadtxt(reg / "fpfh_correspondences" / f"bunny_{s}_to_{t}.T_gt.txt")
     assert accord.registration_success(r.T_target_source, T, "bunny")
+    assert r.accepted, r.reason
 
 
 def test_real_lidar_pair_end_to_end(data_dir: Path) -> None:
@@ -196,6 +225,7 @@ def test_real_lidar_pair_end_to_end(data_dir: Path) -> None:
     r = accord.register(d / "source.ply", d / "target.ply", voxel=0.3)
     T = np.loadtxt(d / "T_target_source.txt")
     assert accord.registration_success(r.T_target_source, T, "lidar")
+    assert r.accepted, r.reason
 
 
 def test_real_3dmatch_correspondences(data_dir: Path) -> None:
@@ -206,6 +236,7 @@ def test_real_3dmatch_correspondences(data_dir: Path) -> None:
     assert r.clique.size == 149 and r.clique.optimal
     assert accord.rotation_error_deg(r.T_target_source, T) < 6.0
     assert accord.registration_success(r.T_target_source, T, "3dmatch")
+    assert r.accepted, r.reason
 
 
 def test_consensus_refit_reports_rounds_and_fixed_point() -> None:
