@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 from ._core import __version__
 
 if TYPE_CHECKING:
+    from ._ransac import RansacResult, ransac
     from .clique import (
         CliqueResult,
         SettingValue,
@@ -78,7 +79,6 @@ if TYPE_CHECKING:
         voxel_downsample,
         write_point_cloud,
     )
-    from ._ransac import RansacResult, ransac
     from .registration import Registration, auto_voxel, register, register_correspondences
 
 # The public names and the module each lives in. They are imported on first use (PEP 562), so
