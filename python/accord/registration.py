@@ -37,9 +37,10 @@ from typing import Any, Callable, Union
 import numpy as np
 import numpy.typing as npt
 
+from .acceptance import ALPHA, Acceptance, assess
 from .clique import CliqueResult, _time_limit, max_clique
 from .consistency import consistency_graph
-from .errors import AccordError, RegistrationError
+from .errors import AccordError, GeometryError, RegistrationError
 from .features import estimate_normals, fpfh, match_features
 from .geometry import IcpResult, estimate_rigid, refine_gnc, refine_icp
 from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
@@ -47,6 +48,7 @@ from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsampl
 __all__ = [
     "Registration",
     "auto_voxel",
+    "pair_voxel",
     "register",
     "register_correspondences",
 ]
@@ -54,8 +56,12 @@ __all__ = [
 CloudLike = Union[PointCloud, "npt.ArrayLike", str, "os.PathLike[str]"]
 Progress = Callable[[str, float, str], None]
 
-#: Down-sampled size :func:`auto_voxel` aims at for the larger cloud.
+#: Down-sampled size :func:`auto_voxel` aims at for each cloud.
 AUTO_VOXEL_POINTS = 4000
+#: Largest ratio of the two clouds' bounding-box diagonals :func:`register` accepts without a
+#: given voxel. Overlapping scans of one scene (a scan against a larger map) stay well within
+#: it; a units mistake (millimetres against metres) is 1000.
+MAX_EXTENT_RATIO = 10.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +100,16 @@ class Registration:
         Whether the refit reached a fixed point (a round selected the set it was fitted on).
         When false (a cycle, or the round limit), the largest set met was refitted, and
         another maximum clique of the same graph may lead to another transform.
+    accepted : bool
+        Whether the transform is supported by more agreement than associations without any
+        alignment show (:mod:`accord.acceptance`: false-acceptance probability ``alpha``).
+    confidence : float
+        ``1 -`` the p-value of that test, in [0, 1], times the null tail of the associations
+        only a reflection explains (near 0 for a mirror image).
+    reason : str
+        Why it was rejected, one line; empty when accepted.
+    acceptance : Acceptance or None
+        The numbers behind the decision.
     """
 
     T_target_source: npt.NDArray[np.float64]
@@ -109,12 +125,18 @@ class Registration:
     icp: IcpResult | None = None
     refit_rounds: int = 0
     refit_converged: bool = True
+    accepted: bool = False
+    confidence: float = 0.0
+    reason: str = "not assessed"
+    acceptance: Acceptance | None = None
 
     def __repr__(self) -> str:
         return (
             f"Registration(correspondences={len(self.correspondences)}, "
             f"clique={self.clique.size}{'' if self.clique.optimal else ' (not proven)'}, "
-            f"inliers={len(self.inliers)}, seconds={self.timings.get('total', 0.0):.3f})"
+            f"inliers={len(self.inliers)}, "
+            f"{'accepted' if self.accepted else 'rejected'} ({self.confidence:.3g}), "
+            f"seconds={self.timings.get('total', 0.0):.3f})"
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -144,6 +166,10 @@ class Registration:
                 "fitness": self.icp.fitness,
                 "rmse": self.icp.rmse,
             },
+            "accepted": self.accepted,
+            "confidence": self.confidence,
+            "reason": self.reason,
+            "acceptance": None if self.acceptance is None else self.acceptance.to_dict(),
             "timings": dict(self.timings),
         }
 
@@ -252,7 +278,10 @@ def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) ->
 
     Starts from the bounding-box diagonal / 100 and corrects by the square root of the
     count ratio (down-sampled scans are surfaces, so counts scale as ``v^-2``), three times,
-    then rounds to two significant digits so that the choice is readable and stable.
+    then rounds to two significant digits so that the choice is readable and stable. A cloud
+    of at most ``target_points`` points needs no down-sampling: its voxel is then the median
+    nearest-neighbour spacing, so that it keeps most of its points (rather than a voxel that
+    shrinks without end as the count correction chases points the cloud does not have).
 
     Example
     -------
@@ -273,12 +302,84 @@ def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) ->
         raise RegistrationError(
             "cannot choose a voxel size: the points are all equal or not finite"
         )
+    if len(p) <= target_points:
+        return _spacing_voxel(p, diag)
     v = diag / 100.0
     for _ in range(3):
         n = len(voxel_downsample(p, v))
         v *= math.sqrt(n / target_points)
+    return _round2(v)
+
+
+def _round2(v: float) -> float:
     digits = 1 - math.floor(math.log10(v))
     return float(round(v, digits))
+
+
+def _spacing_voxel(p: npt.NDArray[np.float64], diag: float) -> float:
+    """For a cloud already smaller than the aim: its median nearest-neighbour spacing.
+
+    Down-sampling at the spacing keeps most points, while the normal (``2 v``) and feature
+    (``5 v``) neighbourhoods still hold several neighbours each.
+    """
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(p).query(p, k=2)
+    gaps = d[:, 1][d[:, 1] > 0.0]
+    spacing = float(np.median(gaps)) if len(gaps) else diag
+    return _round2(min(spacing, diag))
+
+
+def _extent(p: npt.NDArray[np.float64]) -> float:
+    return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
+
+
+def pair_voxel(
+    source: npt.ArrayLike, target: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS
+) -> float:
+    """The voxel :func:`register` uses by default: one size that suits both clouds.
+
+    The features of the two clouds must be computed at the same radii, so the voxel is
+    shared: the smaller of the two clouds' :func:`auto_voxel`, but no less than half the
+    larger one (the other cloud then has at most about ``4 target_points`` points).
+
+    Raises
+    ------
+    RegistrationError
+        When the bounding-box diagonals differ by more than :data:`MAX_EXTENT_RATIO` (the
+        message names both: mixed units, or clouds that cannot overlap), or a cloud is
+        empty or has all points equal.
+
+    Example
+    -------
+    >>> import accord
+    >>> from accord.registration import pair_voxel
+    >>> source, target, _ = accord.synthetic_scene(8000, seed=0)
+    >>> pair_voxel(source, target) == accord.auto_voxel(source)
+    True
+    >>> try:
+    ...     pair_voxel(source, target / 1000)
+    ... except accord.RegistrationError as e:
+    ...     print(str(e)[:48])
+    the source extent 2.582 and the target extent 0.
+    """
+    p, q = as_points(source, "source"), as_points(target, "target")
+    for what, pts in (("source", p), ("target", q)):
+        if len(pts) == 0:
+            raise RegistrationError(f"{what} is empty")
+    ep, eq = _extent(p), _extent(q)
+    for what, e in (("source", ep), ("target", eq)):
+        if not (e > 0.0 and math.isfinite(e)):
+            raise RegistrationError(f"cannot choose a voxel size: the {what} points are all equal")
+    ratio = max(ep, eq) / min(ep, eq)
+    if ratio > MAX_EXTENT_RATIO:
+        raise RegistrationError(
+            f"the source extent {ep:.4g} and the target extent {eq:.4g} (bounding-box "
+            f"diagonals) differ by a factor {ratio:.3g}, more than {MAX_EXTENT_RATIO:g}: are "
+            "they in the same units? Give voxel= to register them anyway"
+        )
+    vp, vq = auto_voxel(p, target_points), auto_voxel(q, target_points)
+    return max(min(vp, vq), 0.5 * max(vp, vq))
 
 
 @dataclass(frozen=True)
@@ -373,7 +474,12 @@ def _solve(
     except AccordError as e:
         raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
     if refine:
-        T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
+        try:
+            T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
+        except GeometryError:
+            # GNC dropped all but two associations: the clique's transform stands, and the
+            # acceptance test judges it
+            pass
     refit = _consensus(src, dst, T, noise_bound)
     status = "fixed point" if refit.converged else "no fixed point"
     stages.done(
@@ -382,6 +488,51 @@ def _solve(
         f"(refit: {refit.rounds} rounds, {status})",
     )
     return refit, clique, g.m
+
+
+def _accept(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    pairs: npt.NDArray[np.int64] | None,
+    T: npt.NDArray[np.float64],
+    inliers: npt.NDArray[np.int64],
+    clique: CliqueResult,
+    noise_bound: float,
+    *,
+    min_distance: float,
+    alpha: float,
+    stages: _Stages,
+) -> Acceptance:
+    """The accept/reject decision of :mod:`accord.acceptance`, timed as the "accept" stage."""
+    a = _alpha(alpha)
+    decision = assess(
+        src,
+        dst,
+        T,
+        inliers,
+        clique.vertices,
+        noise_bound,
+        endpoints=pairs,
+        min_distance=min_distance,
+        alpha=a,
+    )
+    verdict = "accepted" if decision.accepted else "REJECTED"
+    stages.done(
+        "accept",
+        f"{verdict}: {decision.agreeing} agree, {decision.needed} needed "
+        f"(null cliques {', '.join(map(str, decision.null_cliques))}; "
+        f"p = {decision.p_value:.2g}, alpha = {a:g})",
+    )
+    return decision
+
+
+def _alpha(alpha: object) -> float:
+    if isinstance(alpha, bool) or not isinstance(alpha, (int, float, np.floating, np.integer)):
+        raise RegistrationError(f"alpha must be a number in (0, 1), got {alpha!r}")
+    a = float(alpha)
+    if not (0.0 < a < 1.0):
+        raise RegistrationError(f"alpha must be in (0, 1), got {alpha!r}")
+    return a
 
 
 def register_correspondences(
@@ -393,6 +544,7 @@ def register_correspondences(
     solver: str = "exact",
     time_limit: float | None = 10.0,
     refine: bool = True,
+    alpha: float = ALPHA,
     threads: int | None = None,
     progress: bool | Progress | None = None,
     drop_non_finite: bool = False,
@@ -420,6 +572,10 @@ def register_correspondences(
     refine : bool, default True
         GNC-TLS on all associations, started from the clique's transform, before the
         consensus refit.
+    alpha : float, default 1e-3
+        The false-acceptance probability of the accept/reject test
+        (:mod:`accord.acceptance`): ``accepted`` is false unless associations without any
+        alignment would agree as much with probability at most ``alpha``.
     threads : int, optional
         Worker threads (default: all cores). The transform does not depend on it.
     progress : bool or callable, optional
@@ -452,7 +608,7 @@ def register_correspondences(
     >>> dst = src + [0.5, 0.0, 0.0]
     >>> dst[:120] = rng.uniform(-1, 1, (120, 3))          # 60 % outliers
     >>> r = accord.register_correspondences(src, dst, noise_bound=0.01)
-    >>> r.clique.size, np.round(r.T_target_source[:3, 3], 6).tolist()
+    >>> r.clique.size, (np.round(r.T_target_source[:3, 3], 6) + 0.0).tolist()  # no -0.0
     (80, [0.5, 0.0, 0.0])
     """
     progress_fn = _progress(progress)
@@ -486,6 +642,18 @@ def register_correspondences(
         threads=threads,
         stages=stages,
     )
+    decision = _accept(
+        p,
+        q,
+        None,
+        refit.T,
+        refit.inliers,
+        clique,
+        beta,
+        min_distance=min_distance,
+        alpha=alpha,
+        stages=stages,
+    )
     idx = np.arange(len(p), dtype=np.int64)
     return Registration(
         T_target_source=refit.T,
@@ -500,6 +668,10 @@ def register_correspondences(
         timings=stages.finish(),
         refit_rounds=refit.rounds,
         refit_converged=refit.converged,
+        accepted=decision.accepted,
+        confidence=decision.confidence,
+        reason=decision.reason,
+        acceptance=decision,
     )
 
 
@@ -538,6 +710,7 @@ def register(
     time_limit: float | None = 10.0,
     refine: bool = True,
     icp: bool = False,
+    alpha: float = ALPHA,
     threads: int | None = None,
     progress: bool | Progress | None = None,
     drop_non_finite: bool = False,
@@ -551,7 +724,8 @@ def register(
         its sensor's frame (the origin is the viewpoint the normals face).
     voxel : float, optional
         Down-sampling voxel size; the feature radii are ``2 v`` (normals) and ``5 v``
-        (FPFH). Default: :func:`auto_voxel` of the larger cloud (about 4,000 points).
+        (FPFH). Default: :func:`pair_voxel` of the two clouds (about 4,000 points each;
+        an error when their extents differ by more than :data:`MAX_EXTENT_RATIO`).
     noise_bound : float, optional
         β of the consistency graph (see :func:`register_correspondences`). Default ``voxel``.
     k, mutual, ratio
@@ -567,7 +741,7 @@ def register(
         for clouds in other frames. ``None`` leaves the signs as the eigen solver gives
         them (as Open3D does); FPFH depends on them, so consistent orientation matters: it
         is what makes the hard bunny pairs (bun090→bun000, bun180→bun270) succeed.
-    min_distance, solver, time_limit, refine, threads, progress
+    min_distance, solver, time_limit, refine, alpha, threads, progress
         As in :func:`register_correspondences`.
     icp : bool, default False
         Finish with point-to-plane ICP on the down-sampled clouds (correspondences within
@@ -604,7 +778,7 @@ def register(
     P = _cloud(source, "source", bool(drop_non_finite))
     Q = _cloud(target, "target", bool(drop_non_finite))
     stages.done("read", f"source {len(P):,} points, target {len(Q):,} points")
-    v = auto_voxel(P if len(P) >= len(Q) else Q) if voxel is None else _positive(voxel, "voxel")
+    v = pair_voxel(P, Q) if voxel is None else _positive(voxel, "voxel")
     assert v is not None
     beta = v if noise_bound is None else _positive(noise_bound, "noise_bound")
     assert beta is not None
@@ -647,6 +821,18 @@ def register(
         stages=stages,
     )
     T = refit.T
+    decision = _accept(
+        src,
+        dst,
+        pairs,
+        T,
+        refit.inliers,
+        clique,
+        beta,
+        min_distance=min_distance,
+        alpha=alpha,
+        stages=stages,
+    )
     icp_result = None
     if icp:
         icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
@@ -670,4 +856,8 @@ def register(
         icp=icp_result,
         refit_rounds=refit.rounds,
         refit_converged=refit.converged,
+        accepted=decision.accepted,
+        confidence=decision.confidence,
+        reason=decision.reason,
+        acceptance=decision,
     )
