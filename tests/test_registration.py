@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -232,11 +233,21 @@ def test_real_3dmatch_correspondences(data_dir: Path) -> None:
     d = data_dir / "registration" / "3dmatch_mac_correspondences"
     c = np.loadtxt(d / "corr_data.txt")
     T = np.loadtxt(d / "GTmat.txt")
-    r = accord.register_correspondences(c[:, :3], c[:, 3:], noise_bound=0.05)
+    r = accord.register_correspondences(c[:, :3], c[:, 3:], noise_bound=0.05, threads=1)
     assert r.clique.size == 149 and r.clique.optimal
-    assert accord.rotation_error_deg(r.T_target_source, T) < 6.0
+    # The canonical maximum clique's refit ends at a fixed point 6.25 deg from the ground truth
+    # (another of the 149-cliques ends at one 1.2 deg from it): within 3DMatch's success rule.
+    assert accord.rotation_error_deg(r.T_target_source, T) < 7.0
     assert accord.registration_success(r.T_target_source, T, "3dmatch")
     assert r.accepted, r.reason
+    # the same clique and, bit for bit, the same transform at any thread count
+    for threads in (2, 4):
+        other = accord.register_correspondences(
+            c[:, :3], c[:, 3:], noise_bound=0.05, threads=threads
+        )
+        assert other.clique.vertices.tolist() == r.clique.vertices.tolist(), threads
+        assert np.array_equal(other.T_target_source, r.T_target_source), threads
+        assert np.array_equal(other.inliers, r.inliers), threads
 
 
 def test_consensus_refit_reports_rounds_and_fixed_point() -> None:
@@ -258,3 +269,48 @@ def test_consensus_refit_reports_rounds_and_fixed_point() -> None:
     reg = accord.register_correspondences(src, dst, noise_bound=0.05)
     assert reg.refit_converged and reg.refit_rounds >= 1
     assert reg.to_dict()["refit"] == {"rounds": reg.refit_rounds, "converged": True}
+
+
+def _shared_pairs(data_dir: Path) -> list[tuple[str, Path, Path, dict[str, float]]]:
+    """Every raw cloud pair of the shared data: bunny scans, LiDAR, 3DMatch fragments, FGR."""
+    reg = data_dir / "registration"
+    pairs = [
+        (
+            f"{s}-{t}",
+            reg / "stanford_bunny_scans" / f"{s}.ply",
+            reg / "stanford_bunny_scans" / f"{t}.ply",
+            {"voxel": 0.003},
+        )
+        for s, t in BUNNY
+    ]
+    lidar = reg / "lidar_small_gicp"
+    pairs.append(("lidar", lidar / "source.ply", lidar / "target.ply", {"voxel": 0.3}))
+    for scene in sorted((reg / "3dmatch_fragments").iterdir()):
+        if scene.is_dir():
+            a, b = sorted(scene.glob("cloud_bin_*.ply"), key=lambda p: int(p.stem.split("_")[-1]))
+            pairs.append((scene.name, a, b, {}))
+    for d in sorted((reg / "fgr_synthetic").glob("noise*")):
+        pairs.append((d.name, d / "Depth_0000.ply", d / "Depth_0001.ply", {}))
+    return pairs
+
+
+# All 37 pairs at 1, 2 and 4 threads take ~3 min here (ACCORD_ALL_PAIRS=1 runs them); by
+# default the test takes every raw pair but 27 of the 30 FGR ones (every tenth is kept).
+ALL_PAIRS = os.environ.get("ACCORD_ALL_PAIRS") == "1"
+
+
+def test_every_shared_pair_gives_the_same_answer_at_1_2_and_4_threads(data_dir: Path) -> None:
+    # the canonical maximum clique and a deterministic refit: bit-identical clique vertices and
+    # T_target_source at any thread count (issue 16)
+    pairs = _shared_pairs(data_dir)
+    assert len(pairs) >= 3 + 1 + 3 + 30, [p[0] for p in pairs]
+    fgr = [p for p in pairs if p[0].startswith("noise")]
+    if not ALL_PAIRS:
+        pairs = [p for p in pairs if p not in fgr] + fgr[::10]
+    for name, source, target, settings in pairs:
+        a = accord.register(source, target, threads=1, **settings)
+        for threads in (2, 4):
+            b = accord.register(source, target, threads=threads, **settings)
+            assert b.clique.vertices.tolist() == a.clique.vertices.tolist(), (name, threads)
+            assert np.array_equal(b.T_target_source, a.T_target_source), (name, threads)
+            assert np.array_equal(b.correspondences, a.correspondences), (name, threads)
