@@ -191,3 +191,15 @@ def test_startup_section_measures_every_process(data_dir: Path, tmp_path: Path) 
     assert cpu >= 0 and wall > 0
     with pytest.raises(RuntimeError, match="exited with 3"):
         startup.measure([sys.executable, "-c", "raise SystemExit(3)"])
+
+
+def test_readsolve_section_reports_every_graph(data_dir: Path, tmp_path: Path) -> None:
+    from accord.bench import readsolve
+
+    out = tmp_path / "readsolve.md"
+    assert readsolve.main(["--runs", "1", "--data", str(data_dir), "--out", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    for name, *_ in readsolve.GRAPHS:
+        assert any(line.startswith(f"| {name} |") for line in text.splitlines()), name
+    assert "| ego-Twitter | 71 |" in text and "quoted 2026-12-17" in text
+    assert readsolve.main(["--data", str(tmp_path / "absent")]) == 2

@@ -21,6 +21,10 @@ __all__ = ["PARTS", "assemble", "main"]
 PARTS = [
     ("maxclique.md", "python -m accord.bench maxclique --out bench-results/maxclique.md"),
     ("startup.md", "python -m accord.bench.startup --out bench-results/startup.md"),
+    (
+        "readsolve.md",
+        "RAYON_NUM_THREADS=1 python -m accord.bench.readsolve --out bench-results/readsolve.md",
+    ),
     ("dense.md", "cargo run --release --example solve (commands in the section)"),
     ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
     ("acceptance.md", "python -m accord.bench.acceptance --out bench-results/acceptance.md"),
@@ -59,6 +63,11 @@ PARTS = [
         "--out bench-results/joint-hotel-all.md",
     ),
     ("joint-notes.md", "written by hand: how to read the joint parts, what is still short"),
+    ("batch.md", "python -m accord.bench.batch --out bench-results/batch.md"),
+    (
+        "bunny_sweep_batch.md",
+        "python -m accord.bench.bunny_sweep --scheduler ADDRESS ... (command in the section)",
+    ),
 ]
 
 

@@ -1,0 +1,132 @@
+"""Read + exact solve in one process, one thread: the front-door table for sparse graphs.
+
+For each graph, ``--runs`` times: :func:`accord.read_graph` then the exact solver with one
+thread, timed by the process CPU clock (user + sys of every thread, so a parallel reader's
+helpers count). Medians are reported for reading, solving and both. The reader's pool is
+limited to one thread when ``RAYON_NUM_THREADS=1`` is set (as the command below does).
+
+The peers' column is quoted, not measured in this run: whole processes (start-up and reading
+their own input included), one thread, CPU seconds, median of 3, measured on this machine on
+2026-12-17 (``shared/notes/peers-2026-12-17.md``). accord's rows here exclude interpreter
+start-up (see the start-up section for whole ``accord`` processes).
+
+Run ``RAYON_NUM_THREADS=1 python -m accord.bench.readsolve [--runs 5] [--out FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import accord
+
+from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
+
+__all__ = ["main"]
+
+#: (graph, file under the data folder, best peer's whole-process CPU s, that peer), quoted
+#: from shared/notes/peers-2026-12-17.md (measured 2026-12-17 on this machine).
+GRAPHS = [
+    ("ego-Twitter", "sparse/ego-Twitter.txt", 0.0905, "MC-BRB"),
+    ("soc-Slashdot0902", "sparse/soc-Slashdot0902.txt", 0.0563, "MC-BRB"),
+    ("cit-HepPh", "sparse/cit-HepPh.txt", 0.0472, "MC-BRB"),
+    ("gen200_p0.9_44", "dimacs/gen200_p0.9_44.clq", 0.469, "LMC"),
+    ("keller4", "dimacs/keller4.clq", 0.031, "PMC"),
+]
+
+#: accord's read + solve CPU s at ef3c978 (the same notes), for the before/after comparison.
+BEFORE = {"ego-Twitter": 0.201, "soc-Slashdot0902": 0.132, "cit-HepPh": 0.117}
+
+
+def _one(path: Path) -> tuple[float, float, int, bool]:
+    t0 = time.process_time()
+    g = accord.read_graph(path)
+    t1 = time.process_time()
+    r = accord.max_clique(g, "exact", threads=1)
+    t2 = time.process_time()
+    return t1 - t0, t2 - t1, r.size, r.optimal
+
+
+def run(runs: int, data: str | None) -> str:
+    """Measure every graph and return the markdown report."""
+    root = data_dir(data)
+    rows = []
+    for name, rel, peer_cpu, peer in GRAPHS:
+        path = require(root / rel)
+        _one(path)  # warm-up: page cache
+        reads, solves, totals = [], [], []
+        for _ in range(runs):
+            rd, sv, size, optimal = _one(path)
+            reads.append(rd)
+            solves.append(sv)
+            totals.append(rd + sv)
+        total = statistics.median(totals)
+        log(f"{name}: read + solve {total:.4f} s CPU")
+        before = BEFORE.get(name)
+        rows.append(
+            [
+                name,
+                f"{size}{'' if optimal else ' (not proven)'}",
+                f"{statistics.median(reads):.4f}",
+                f"{statistics.median(solves):.4f}",
+                f"{total:.4f}",
+                "" if before is None else f"{before:.3f}",
+                f"{peer_cpu:.4f} ({peer})",
+                "✓" if total <= peer_cpu else "✗",
+            ]
+        )
+    threads = os.environ.get("RAYON_NUM_THREADS", "all cores")
+    command = f"RAYON_NUM_THREADS={threads} python -m accord.bench.readsolve --runs {runs}"
+    headers = [
+        "graph",
+        "ω",
+        "read, CPU s (this run)",
+        "exact solve, 1 thread, CPU s (this run)",
+        "read + solve, CPU s (this run, in process)",
+        "accord at ef3c978, read + solve (quoted)",
+        "best peer, whole process, CPU s (quoted 2026-12-17)",
+        "at or below the peer",
+    ]
+    lines = [
+        "# Read + solve in process: accord against the best peer's whole process",
+        "",
+        *(f"- {k}: {v}" for k, v in machine_info(command)),
+        f"- reader threads (RAYON_NUM_THREADS): {threads}",
+        "",
+        f"Medians of {runs} runs after one warm-up. accord's columns exclude interpreter",
+        "start-up; the peers' include their start-up and reading of their own input format",
+        "(MC-BRB a binary one). The quoted columns were not measured in this run.",
+        "",
+        md_table(headers, rows),
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: ``python -m accord.bench.readsolve``."""
+    ap = argparse.ArgumentParser(prog="python -m accord.bench.readsolve", description=__doc__)
+    ap.add_argument("--runs", type=int, default=5, help="runs per graph (default 5)")
+    ap.add_argument("--data", help="data folder (default: $ACCORD_DATA or ../shared/data)")
+    ap.add_argument("--out", help="write the markdown report here (default: stdout)")
+    args = ap.parse_args(argv)
+    if args.runs < 1:
+        ap.error("--runs must be at least 1")
+    try:
+        report = run(args.runs, args.data)
+    except DataMissingError as e:
+        print(f"accord.bench.readsolve: error: {e}", file=sys.stderr)
+        return 2
+    if args.out:
+        Path(args.out).write_text(report, encoding="utf-8")
+        log(f"wrote {args.out}")
+    else:
+        sys.stdout.write(report)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
