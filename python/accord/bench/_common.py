@@ -26,6 +26,7 @@ __all__ = [
     "log",
     "machine_info",
     "md_table",
+    "runs_report_main",
 ]
 
 
@@ -250,3 +251,38 @@ class Runner:
             f"median {fmt_seconds(summary.median)} s over {summary.runs} run(s)"
         )
         return summary
+
+
+def runs_report_main(
+    name: str,
+    doc: str | None,
+    runs_default: int,
+    run: Callable[[int, str | None], str],
+    argv: list[str] | None,
+    errors: tuple[type[Exception], ...] = (DataMissingError,),
+) -> int:
+    """The command line of a one-report benchmark: ``--runs``, ``--data``, ``--out``.
+
+    Calls ``run(runs, data)`` and prints or writes the markdown it returns; the errors in
+    ``errors`` are one line on stderr and exit code 2.
+    """
+    import argparse
+
+    ap = argparse.ArgumentParser(prog=f"python -m accord.bench.{name}", description=doc)
+    ap.add_argument("--runs", type=int, default=runs_default, help=f"runs (default {runs_default})")
+    ap.add_argument("--data", help="data folder (default: $ACCORD_DATA or ../shared/data)")
+    ap.add_argument("--out", help="write the markdown report here (default: stdout)")
+    args = ap.parse_args(argv)
+    if args.runs < 1:
+        ap.error("--runs must be at least 1")
+    try:
+        report = run(args.runs, args.data)
+    except errors as e:
+        print(f"accord.bench.{name}: error: {e}", file=sys.stderr)
+        return 2
+    if args.out:
+        Path(args.out).write_text(report, encoding="utf-8")
+        log(f"wrote {args.out}")
+    else:
+        sys.stdout.write(report)
+    return 0

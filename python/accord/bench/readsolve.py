@@ -15,7 +15,6 @@ Run ``RAYON_NUM_THREADS=1 python -m accord.bench.readsolve [--runs 5] [--out FIL
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import sys
@@ -24,7 +23,14 @@ from pathlib import Path
 
 import accord
 
-from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
+from ._common import (
+    data_dir,
+    log,
+    machine_info,
+    md_table,
+    require,
+    runs_report_main,
+)
 
 __all__ = ["main"]
 
@@ -108,24 +114,7 @@ def run(runs: int, data: str | None) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: ``python -m accord.bench.readsolve``."""
-    ap = argparse.ArgumentParser(prog="python -m accord.bench.readsolve", description=__doc__)
-    ap.add_argument("--runs", type=int, default=5, help="runs per graph (default 5)")
-    ap.add_argument("--data", help="data folder (default: $ACCORD_DATA or ../shared/data)")
-    ap.add_argument("--out", help="write the markdown report here (default: stdout)")
-    args = ap.parse_args(argv)
-    if args.runs < 1:
-        ap.error("--runs must be at least 1")
-    try:
-        report = run(args.runs, args.data)
-    except DataMissingError as e:
-        print(f"accord.bench.readsolve: error: {e}", file=sys.stderr)
-        return 2
-    if args.out:
-        Path(args.out).write_text(report, encoding="utf-8")
-        log(f"wrote {args.out}")
-    else:
-        sys.stdout.write(report)
-    return 0
+    return runs_report_main("readsolve", __doc__, 5, run, argv)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,6 @@ Run ``python -m accord.bench.startup [--runs 9] [--out bench-results/startup.md]
 
 from __future__ import annotations
 
-import argparse
 import os
 import shutil
 import statistics
@@ -28,7 +27,15 @@ import sys
 import time
 from pathlib import Path
 
-from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
+from ._common import (
+    DataMissingError,
+    data_dir,
+    log,
+    machine_info,
+    md_table,
+    require,
+    runs_report_main,
+)
 
 __all__ = ["main", "measure"]
 
@@ -134,24 +141,9 @@ def run(runs: int, data: str | None) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: ``python -m accord.bench.startup``."""
-    ap = argparse.ArgumentParser(prog="python -m accord.bench.startup", description=__doc__)
-    ap.add_argument("--runs", type=int, default=9, help="interleaved rounds (default 9)")
-    ap.add_argument("--data", help="data folder (default: $ACCORD_DATA or ../shared/data)")
-    ap.add_argument("--out", help="write the markdown report here (default: stdout)")
-    args = ap.parse_args(argv)
-    if args.runs < 1:
-        ap.error("--runs must be at least 1")
-    try:
-        report = run(args.runs, args.data)
-    except (DataMissingError, RuntimeError) as e:
-        print(f"accord.bench.startup: error: {e}", file=sys.stderr)
-        return 2
-    if args.out:
-        Path(args.out).write_text(report, encoding="utf-8")
-        log(f"wrote {args.out}")
-    else:
-        sys.stdout.write(report)
-    return 0
+    return runs_report_main(
+        "startup", __doc__, 9, run, argv, errors=(DataMissingError, RuntimeError)
+    )
 
 
 if __name__ == "__main__":
