@@ -442,24 +442,9 @@ def _solvers(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _load_correspondences(path: str) -> Any:
-    import numpy as np
-
-    if path.endswith(".npy"):
-        data = np.load(path, allow_pickle=False)
-    else:
-        try:
-            data = np.loadtxt(path, dtype=np.float64, ndmin=2)
-        except ValueError as e:
-            raise _BadArgument(f"{path}: {e}") from e
-    if data.ndim != 2 or data.shape[1] != 6:
-        raise _BadArgument(
-            f"{path}: expected rows of 6 numbers 'xs ys zs xt yt zt', got {data.shape}"
-        )
-    return data
-
-
 def _register(args: argparse.Namespace) -> int:
+    from accord.registration import load_correspondences
+
     progress = None if args.quiet else True
     common = {
         "solver": args.solver,
@@ -477,7 +462,7 @@ def _register(args: argparse.Namespace) -> int:
         for flag, used in (("--voxel", args.voxel is not None), ("--icp", args.icp)):
             if used:
                 raise _BadArgument(f"{flag} does not apply to --correspondences")
-        data = _load_correspondences(args.correspondences)
+        data = load_correspondences(args.correspondences)
         r = accord.register_correspondences(data[:, :3], data[:, 3:], args.noise_bound, **common)
     else:
         if args.source is None or args.target is None:

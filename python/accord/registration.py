@@ -48,6 +48,7 @@ from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsampl
 __all__ = [
     "Registration",
     "auto_voxel",
+    "load_correspondences",
     "pair_voxel",
     "register",
     "register_correspondences",
@@ -861,3 +862,28 @@ def register(
         reason=decision.reason,
         acceptance=decision,
     )
+
+
+def load_correspondences(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
+    """Read a correspondence file: ``.npy`` or text rows ``xs ys zs xt yt zt``.
+
+    Raises
+    ------
+    GeometryError
+        If the file is not a table of numbers or its rows do not hold 6 numbers.
+    OSError
+        If the file cannot be read.
+    """
+    name = os.fspath(path)
+    if name.endswith(".npy"):
+        data = np.load(name, allow_pickle=False)
+    else:
+        try:
+            data = np.loadtxt(name, dtype=np.float64, ndmin=2)
+        except ValueError as e:
+            raise GeometryError(f"{name}: not a table of numbers: {e}") from None
+    if data.ndim != 2 or data.shape[1] != 6:
+        raise GeometryError(
+            f"{name}: expected rows of 6 numbers 'xs ys zs xt yt zt', got shape {data.shape}"
+        )
+    return np.asarray(data, dtype=np.float64)

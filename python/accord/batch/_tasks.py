@@ -132,30 +132,12 @@ def _register(p: dict[str, Any]) -> Outcome:
     return _registration(r, p)
 
 
-def _load_correspondences(path: str) -> Any:
-    import numpy as np
-
-    from ..errors import GeometryError
-
-    if path.endswith(".npy"):
-        data = np.load(path, allow_pickle=False)
-    else:
-        try:
-            data = np.loadtxt(path, dtype=np.float64, ndmin=2)
-        except ValueError as e:
-            raise GeometryError(f"{path}: not a table of numbers: {e}") from None
-    if data.ndim != 2 or data.shape[1] != 6:
-        raise GeometryError(
-            f"{path}: expected rows of 6 numbers 'xs ys zs xt yt zt', got shape {data.shape}"
-        )
-    return np.asarray(data, dtype=np.float64)
-
-
 def _register_correspondences(p: dict[str, Any]) -> Outcome:
     import accord
+    from accord.registration import load_correspondences
 
     t0 = time.perf_counter()
-    data = _load_correspondences(p["correspondences"])
+    data = load_correspondences(p["correspondences"])
     read = time.perf_counter() - t0
     kw = {k: p[k] for k in _REG_COMMON if k in p}
     r = accord.register_correspondences(data[:, :3], data[:, 3:], p["noise_bound"], **kw)
