@@ -14,11 +14,11 @@ test-deps:
 
 fmt-check:
 	cargo fmt --all --check
-	$(PYTHON) -m ruff format --check python tests
+	$(PYTHON) -m ruff format --check python tests benchmarks
 
 lint:
 	cargo clippy --workspace --all-targets --locked -- -D warnings
-	$(PYTHON) -m ruff check python tests
+	$(PYTHON) -m ruff check python tests benchmarks
 	$(PYTHON) -m mypy
 
 rust-test:
@@ -35,12 +35,12 @@ py-test:
 
 fmt:
 	cargo fmt --all
-	$(PYTHON) -m ruff format python tests
+	$(PYTHON) -m ruff format python tests benchmarks
 
 ## Regenerates the maximum-clique and registration reports in bench-results/ and assembles
 ## BENCHMARK.md from every report there (about 25 minutes on 2 cores). The slower benchmarks
 ## (bunny_sweep, table1_001, matching, joint) are run by their own commands (see BENCHMARK.md).
 bench: install
-	$(PYTHON) -m accord.bench maxclique --out bench-results/maxclique.md
-	$(PYTHON) -m accord.bench.registration --out bench-results/registration.md
-	$(PYTHON) -m accord.bench.assemble
+	$(PYTHON) -m benchmarks maxclique --out bench-results/maxclique.md
+	$(PYTHON) -m benchmarks.registration --out bench-results/registration.md
+	$(PYTHON) -m benchmarks.assemble

@@ -130,6 +130,6 @@ def test_cli_exit_code_3_when_rejected(tmp_path: Path) -> None:
 
 
 def test_the_benchmark_says_when_its_data_is_missing(tmp_path: Path) -> None:
-    from accord.bench import acceptance
+    from benchmarks import acceptance
 
     assert acceptance.main(["--data", str(tmp_path / "nowhere"), "--out", "-"]) == 2

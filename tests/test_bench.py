@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from benchmarks import datasets
 
-from accord.bench import datasets
 from conftest import needs
 
 
@@ -32,7 +32,7 @@ def test_consistency_edges_match_brute_force() -> None:
 def test_missing_data_is_a_clear_error(tmp_path: Path) -> None:
     missing = tmp_path / "nowhere"
     proc = subprocess.run(
-        [sys.executable, "-m", "accord.bench", "maxclique", "--quick", "--data", str(missing)],
+        [sys.executable, "-m", "benchmarks", "maxclique", "--quick", "--data", str(missing)],
         capture_output=True,
         text=True,
         timeout=60,
@@ -46,7 +46,7 @@ def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None
     out = tmp_path / "bench.md"
     env = dict(os.environ, ACCORD_DATA=str(data_dir))
     proc = subprocess.run(
-        [sys.executable, "-m", "accord.bench", "maxclique", "--quick", "--out", str(out)],
+        [sys.executable, "-m", "benchmarks", "maxclique", "--quick", "--out", str(out)],
         capture_output=True,
         text=True,
         timeout=120,
@@ -75,7 +75,7 @@ def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None
 
 
 def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
-    from accord.bench import assemble
+    from benchmarks import assemble
 
     (tmp_path / "maxclique.md").write_text("# accord benchmarks\n\nintro\n\n## Machine\n\nx\n")
     (tmp_path / "matching.md").write_text("## Graph matching\n\ny\n")
@@ -92,7 +92,7 @@ def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
 
 def test_joint_synthetic_sweep_runs_every_method() -> None:
     needs("clarabel")
-    from accord.bench.joint import synthetic_sweep
+    from benchmarks.joint import synthetic_sweep
 
     res = synthetic_sweep(11, [0.0], 1, 2)
     rows = res["methods"]
@@ -107,8 +107,9 @@ def test_joint_synthetic_sweep_runs_every_method() -> None:
 
 def test_joint_cmu_rows_on_house(data_dir: Path) -> None:
     needs("clarabel")
+    from benchmarks.joint import cmu_rows
+
     import accord.matching as M
-    from accord.bench.joint import cmu_rows
 
     res = cmu_rows(M.load_cmu("house", data_dir), [0, 50], 1, k=2, eps=1e-5)
     assert res["gaps"] == [0, 50] and len(res["acc"]) == 2
@@ -121,7 +122,7 @@ def test_joint_all_pairs_section_resumes_from_its_cache(
     data_dir: Path, tmp_path: Path, monkeypatch: Any
 ) -> None:
     needs("clarabel")
-    from accord.bench import joint as bench
+    from benchmarks import joint as bench
 
     cache = tmp_path / "pairs.jsonl"
     first = bench.all_pairs_section("house", str(data_dir), 1, [109], tmp_path, cache)
@@ -142,7 +143,7 @@ def test_joint_all_pairs_section_resumes_from_its_cache(
 
 def test_joint_kterms_section_has_a_row_per_k() -> None:
     needs("clarabel")
-    from accord.bench.joint import kterms_section
+    from benchmarks.joint import kterms_section
 
     out = kterms_section(11, [2, 3], [0.0], 1)
     rows = [
@@ -155,8 +156,8 @@ def test_joint_kterms_section_has_a_row_per_k() -> None:
 
 
 def test_exact_section_says_what_each_column_includes(data_dir: Path) -> None:
-    from accord.bench import exact
-    from accord.bench._common import Runner
+    from benchmarks import exact
+    from benchmarks._common import Runner
 
     text = exact.run(
         data_dir, Runner(30.0), quick=True, hard_limit=5.0, baseline_limit=5.0, graphs=["keller4"]
@@ -177,7 +178,7 @@ def test_exact_section_says_what_each_column_includes(data_dir: Path) -> None:
 
 
 def test_startup_section_measures_every_process(data_dir: Path, tmp_path: Path) -> None:
-    from accord.bench import startup
+    from benchmarks import startup
 
     out = tmp_path / "startup.md"
     assert startup.main(["--runs", "1", "--data", str(data_dir), "--out", str(out)]) == 0
@@ -194,7 +195,7 @@ def test_startup_section_measures_every_process(data_dir: Path, tmp_path: Path) 
 
 
 def test_readsolve_section_reports_every_graph(data_dir: Path, tmp_path: Path) -> None:
-    from accord.bench import readsolve
+    from benchmarks import readsolve
 
     out = tmp_path / "readsolve.md"
     assert readsolve.main(["--runs", "1", "--data", str(data_dir), "--out", str(out)]) == 0

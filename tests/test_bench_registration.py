@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmarks import bunny_sweep, table1_001
 
 import accord
-from accord.bench import bunny_sweep, table1_001
 
 
 def test_bunny_problem_follows_the_protocol() -> None:
@@ -36,7 +36,7 @@ def test_bunny_problem_follows_the_protocol() -> None:
 def test_bunny_sweep_cli(data_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "sweep.md"
     env = dict(os.environ, ACCORD_DATA=str(data_dir))
-    cmd = [sys.executable, "-m", "accord.bench.bunny_sweep", "--runs", "1", "--step", "49"]
+    cmd = [sys.executable, "-m", "benchmarks.bunny_sweep", "--runs", "1", "--step", "49"]
     cmd += [
         "--solvers",
         "greedy,clipperplus",
@@ -61,9 +61,9 @@ def test_bunny_sweep_cli(data_dir: Path, tmp_path: Path) -> None:
 def test_missing_data_is_exit_code_2(module: str, tmp_path: Path) -> None:
     missing = tmp_path / "nowhere"
     proc = subprocess.run(
-        [sys.executable, "-m", f"accord.bench.{module}", "--data", str(missing), "--no-plots"]
+        [sys.executable, "-m", f"benchmarks.{module}", "--data", str(missing), "--no-plots"]
         if module == "bunny_sweep"
-        else [sys.executable, "-m", f"accord.bench.{module}", "--data", str(missing)],
+        else [sys.executable, "-m", f"benchmarks.{module}", "--data", str(missing)],
         capture_output=True,
         text=True,
         timeout=60,

@@ -299,7 +299,7 @@ def test_empty_and_tiny_problems() -> None:
 
 
 def test_benchmark_script_runs(data_dir: Path) -> None:
-    from accord.bench import matching as bench
+    from benchmarks import matching as bench
 
     frames = M.load_cmu("house", data_dir)[:12]
     res = bench.cmu_benchmark(frames, ["sm", "rrwm", "ga-fgm", "pm-zass"], [0, 10])

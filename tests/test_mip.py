@@ -2,9 +2,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from benchmarks.mip import mip_max_clique, non_edges
 
 import accord
-from accord.bench.mip import mip_max_clique, non_edges
 from conftest import random_graph
 
 
@@ -47,5 +47,5 @@ def test_docstring_examples_run() -> None:
     import doctest
     import importlib
 
-    result = doctest.testmod(importlib.import_module("accord.bench.mip"))
+    result = doctest.testmod(importlib.import_module("benchmarks.mip"))
     assert result.attempted > 0 and result.failed == 0

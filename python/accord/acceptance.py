@@ -49,7 +49,7 @@ matches between similar-looking patches, which makes the *clique* of unrelated c
 associations larger than the permuted one; the statistic is therefore the number of
 associations a single rigid motion explains, which such patch cliques do not reach);
 (2) the permuted clique number has the two-point concentration of G(m, p_eff) beyond the
-largest resample. The benchmark ``python -m accord.bench.acceptance`` measures the result
+largest resample. The benchmark ``python -m benchmarks.acceptance`` measures the result
 on true and unrelated pairs of real scans.
 
 The mirror check

@@ -2,7 +2,7 @@
 //! the optimum, proven, and the same vertices at any thread count.
 //!
 //! Graphs whose proof takes more than a few seconds here (p_hat500-3, brock400_*, C250.9,
-//! gen400_p0.9_55, keller5) are left to the benchmark (`python -m accord.bench maxclique`).
+//! gen400_p0.9_55, keller5) are left to the benchmark (`python -m benchmarks maxclique`).
 
 mod common;
 

@@ -33,7 +33,7 @@
   Kronecker terms, the tolerance, the KKT's iterative refinement and the coupled program
   solved whole vs. in parts (``decompose``), on one instance of each size.
 
-Run ``python -m accord.bench.joint [--quick] [--sections choices,dims,coupling,kterms,
+Run ``python -m benchmarks.joint [--quick] [--sections choices,dims,coupling,kterms,
 fig6-11,fig6-28,fig7-33,cmu,hotel,house-all,hotel-all] [--cache FILE]
 [--out bench-results/joint.md]``.
 """
@@ -846,7 +846,7 @@ def _commit() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
-    p = argparse.ArgumentParser(prog="python -m accord.bench.joint", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m benchmarks.joint", description=__doc__)
     p.add_argument("--data", default=os.environ.get("ACCORD_DATA", "../shared/data"))
     p.add_argument("--quick", action="store_true", help="few seeds, noise levels and pairs")
     p.add_argument("--seeds", type=int, default=None)
@@ -910,7 +910,7 @@ def main(argv: list[str] | None = None) -> int:
     parts = [
         "## Joint graph matching and clustering (002_…txt Figs. 5-7)",
         "",
-        f"Command: `python -m accord.bench.joint{' --quick' if quick else ''}"
+        f"Command: `python -m benchmarks.joint{' --quick' if quick else ''}"
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"
         f"{f' --pairs {args.pairs}' if args.pairs else ''}"
         f"{f' --sigmas {args.sigmas}' if args.sigmas else ''}"

@@ -14,7 +14,7 @@ The peers' figures for keller4 are whole processes too (reading their own input)
 measurements made on this machine on 2026-12-17 (``shared/notes/peers-2026-12-17.md``), not
 measured in this run.
 
-Run ``python -m accord.bench.startup [--runs 9] [--out bench-results/startup.md]``.
+Run ``python -m benchmarks.startup [--runs 9] [--out bench-results/startup.md]``.
 """
 
 from __future__ import annotations
@@ -109,7 +109,7 @@ def run(runs: int, data: str | None) -> str:
         verdict = "" if target is None else (f"≤ {target} ✓" if cpu <= target else f"> {target} ✗")
         rows.append([f"`{name}`", f"{cpu:.3f}", f"{wall:.3f}", verdict])
     quoted = [[name, f"{cpu:.3f}"] for name, cpu in QUOTED_KELLER4]
-    command = f"python -m accord.bench.startup --runs {runs}"
+    command = f"python -m benchmarks.startup --runs {runs}"
     lines = [
         "# Start-up: the accord command and import accord",
         "",
@@ -140,7 +140,7 @@ def run(runs: int, data: str | None) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m accord.bench.startup``."""
+    """Command line: ``python -m benchmarks.startup``."""
     return runs_report_main(
         "startup", __doc__, 9, run, argv, errors=(DataMissingError, RuntimeError)
     )

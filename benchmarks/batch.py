@@ -13,7 +13,7 @@ Sections (issue 14's targets):
    correspondences, 14 of them inliers, each job its own file) on a 2-worker LocalCluster; one
    worker process is killed (SIGKILL) a third of the way in. Checked: one row per job, none
    failed, no id twice, and each job's inlier count equals its planted inliers.
-3. **Scaling**: graphs of the bunny outlier sweep (:mod:`accord.bench.bunny_sweep`, every
+3. **Scaling**: graphs of the bunny outlier sweep (:mod:`benchmarks.bunny_sweep`, every
    solver in turn on each graph, one thread) on LocalClusters of 1 and 2 workers: wall-clock
    time, speed-up and throughput per worker.
 
@@ -22,7 +22,7 @@ CPU seconds are user + sys: the driver's (this process), the workers' and the sc
 with other work, so wall-clock times are inflated unevenly; the load average is given per
 section.
 
-Run ``python -m accord.bench.batch [--quick] [--out FILE]``.
+Run ``python -m benchmarks.batch [--quick] [--out FILE]``.
 """
 
 from __future__ import annotations
@@ -320,7 +320,7 @@ def scaling(
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the exit code."""
-    p = argparse.ArgumentParser(prog="python -m accord.bench.batch", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m benchmarks.batch", description=__doc__)
     p.add_argument("--quick", action="store_true", help="fewer jobs (a smoke run)")
     p.add_argument("--out", default="-", help="markdown report ('-': stdout)")
     p.add_argument("--reps", type=int, default=3, help="repetitions of the timed runs")
@@ -338,14 +338,14 @@ def main(argv: list[str] | None = None) -> int:
 
         importlib.import_module("distributed")
     except ImportError:
-        print("accord.bench.batch: needs Dask: pip install 'accord[dask]'", file=sys.stderr)
+        print("benchmarks.batch: needs Dask: pip install 'accord[dask]'", file=sys.stderr)
         return 2
     try:
         data_dir(None)
     except DataMissingError as e:
-        print(f"accord.bench.batch: {e}", file=sys.stderr)
+        print(f"benchmarks.batch: {e}", file=sys.stderr)
         return 2
-    command = shlex.join(["python", "-m", "accord.bench.batch", *(argv or sys.argv[1:])])
+    command = shlex.join(["python", "-m", "benchmarks.batch", *(argv or sys.argv[1:])])
     header = machine_info(command)
     n_trivial, n_kill = (200, 1000) if args.quick else (1000, 10_000)
     ratios = [k / 100 for k in range(0, 99, 20 if args.quick else 10)]

@@ -4,7 +4,7 @@ Each benchmark writes its own markdown report (and PNG plots) into ``bench-resul
 concatenates them, in a fixed order, after the maximum-clique report, so that one file holds
 every table with the command, machine and date of the run that produced it.
 
-Run ``python -m accord.bench.assemble [--results bench-results] [--out BENCHMARK.md]``.
+Run ``python -m benchmarks.assemble [--results bench-results] [--out BENCHMARK.md]``.
 """
 
 from __future__ import annotations
@@ -19,54 +19,54 @@ __all__ = ["PARTS", "assemble", "main"]
 
 #: (file in bench-results/, the command that regenerates it)
 PARTS = [
-    ("maxclique.md", "python -m accord.bench maxclique --out bench-results/maxclique.md"),
-    ("startup.md", "python -m accord.bench.startup --out bench-results/startup.md"),
+    ("maxclique.md", "python -m benchmarks maxclique --out bench-results/maxclique.md"),
+    ("startup.md", "python -m benchmarks.startup --out bench-results/startup.md"),
     (
         "readsolve.md",
-        "RAYON_NUM_THREADS=1 python -m accord.bench.readsolve --out bench-results/readsolve.md",
+        "RAYON_NUM_THREADS=1 python -m benchmarks.readsolve --out bench-results/readsolve.md",
     ),
     ("dense.md", "cargo run --release --example solve (commands in the section)"),
-    ("registration.md", "python -m accord.bench.registration --out bench-results/registration.md"),
-    ("acceptance.md", "python -m accord.bench.acceptance --out bench-results/acceptance.md"),
+    ("registration.md", "python -m benchmarks.registration --out bench-results/registration.md"),
+    ("acceptance.md", "python -m benchmarks.acceptance --out bench-results/acceptance.md"),
     (
         "registration_sweep.md",
-        "python -m accord.bench.bunny_sweep --out bench-results/registration_sweep.md",
+        "python -m benchmarks.bunny_sweep --out bench-results/registration_sweep.md",
     ),
-    ("table1_001.md", "python -m accord.bench.table1_001 --out bench-results/table1_001.md"),
-    ("matching.md", "python -m accord.bench.matching (see the section for its arguments)"),
+    ("table1_001.md", "python -m benchmarks.table1_001 --out bench-results/table1_001.md"),
+    ("matching.md", "python -m benchmarks.matching (see the section for its arguments)"),
     (
         "matching-fgm-variants.md",
-        "python -m accord.bench.matching --methods ga,ga-fgm,pm,pm-zass --large 0 --title ... "
+        "python -m benchmarks.matching --methods ga,ga-fgm,pm,pm-zass --large 0 --title ... "
         "(the command is in the section)",
     ),
     (
         "joint.md",
-        "python -m accord.bench.joint --seeds 2 --sigmas 0,5,10,15,20 "
+        "python -m benchmarks.joint --seeds 2 --sigmas 0,5,10,15,20 "
         "--sections choices,coupling,kterms,fig6-11,fig6-28,fig7-33",
     ),
-    ("joint-dims.md", "python -m accord.bench.joint --sections dims"),
-    ("joint-cmu-k4.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 4"),
-    ("joint-cmu-k7.md", "python -m accord.bench.joint --sections cmu --pairs 10 --k 7"),
+    ("joint-dims.md", "python -m benchmarks.joint --sections dims"),
+    ("joint-cmu-k4.md", "python -m benchmarks.joint --sections cmu --pairs 10 --k 4"),
+    ("joint-cmu-k7.md", "python -m benchmarks.joint --sections cmu --pairs 10 --k 7"),
     (
         "joint-hotel.md",
-        "python -m accord.bench.joint --sections hotel --pairs 10 --k 4 "
+        "python -m benchmarks.joint --sections hotel --pairs 10 --k 4 "
         "--hotel-gaps 0,10,20,30,40,50,60,70,80,90,100",
     ),
     (
         "joint-house-all.md",
-        "python -m accord.bench.joint --sections house-all --k 4 --cache FILE "
+        "python -m benchmarks.joint --sections house-all --k 4 --cache FILE "
         "--out bench-results/joint-house-all.md",
     ),
     (
         "joint-hotel-all.md",
-        "python -m accord.bench.joint --sections hotel-all --k 4 --cache FILE "
+        "python -m benchmarks.joint --sections hotel-all --k 4 --cache FILE "
         "--out bench-results/joint-hotel-all.md",
     ),
     ("joint-notes.md", "written by hand: how to read the joint parts, what is still short"),
-    ("batch.md", "python -m accord.bench.batch --out bench-results/batch.md"),
+    ("batch.md", "python -m benchmarks.batch --out bench-results/batch.md"),
     (
         "bunny_sweep_batch.md",
-        "python -m accord.bench.bunny_sweep --scheduler ADDRESS ... (command in the section)",
+        "python -m benchmarks.bunny_sweep --scheduler ADDRESS ... (command in the section)",
     ),
 ]
 
@@ -108,8 +108,8 @@ _IMAGE = re.compile(r"(!\[[^\]]*\]\()([^)/:]+\.png\))")
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m accord.bench.assemble``."""
-    ap = argparse.ArgumentParser(prog="python -m accord.bench.assemble", description=__doc__)
+    """Command line: ``python -m benchmarks.assemble``."""
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.assemble", description=__doc__)
     ap.add_argument("--results", default="bench-results", help="folder of the reports")
     ap.add_argument("--out", default="BENCHMARK.md", help="file to write ('-' = stdout)")
     args = ap.parse_args(argv)

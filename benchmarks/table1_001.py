@@ -17,14 +17,14 @@ suggested in its README, ground truth from ``bun.conf`` with the convention veri
   iff ``| ||p_i - p_j|| - ||q_i - q_j|| | <= eps`` (``noise_bound = eps / 2``); outliers are the
   correspondences farther than ``eps / 2`` from the ground truth (the paper's rule);
 - solvers: ``exact``, ``mcq``, ``parra_bustos`` (accord's implementation of the paper's
-  algorithm), MIP-MC and MIP-MVC (HiGHS via scipy, :mod:`accord.bench.mip`), each with one
+  algorithm), MIP-MC and MIP-MVC (HiGHS via scipy, :mod:`benchmarks.mip`), each with one
   thread and a time limit far below the paper's hour; RANSAC (:func:`accord.ransac`,
   threshold ``eps / 2``, confidence 0.99), median over several seeds;
 - RE / TE: :func:`accord.estimate_rigid` on the clique of ``exact`` against the ground truth;
 - times: CPU time of the process around each call (one thread; the machine is shared), while
   the time limits are the solvers' own wall-clock limits.
 
-Run ``python -m accord.bench.table1_001 [--quick] [--out FILE]``.
+Run ``python -m benchmarks.table1_001 [--quick] [--out FILE]``.
 """
 
 from __future__ import annotations
@@ -277,7 +277,7 @@ HEADERS = [
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the exit code."""
     p = argparse.ArgumentParser(
-        prog="python -m accord.bench.table1_001",
+        prog="python -m benchmarks.table1_001",
         description="Table 1 of 001_…txt on the Stanford-bunny scan pairs.",
     )
     p.add_argument("--data", help="data folder (default $ACCORD_DATA or <repo>/../shared/data)")
@@ -318,7 +318,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.quick:
         pairs, sizes = PAIRS[:1], (1000,)
         args.baseline_limit, args.mip_limit, args.ransac_runs = 2.0, 2.0, 3
-    command = shlex.join(["python", "-m", "accord.bench.table1_001", *(argv or sys.argv[1:])])
+    command = shlex.join(["python", "-m", "benchmarks.table1_001", *(argv or sys.argv[1:])])
     try:
         root = data_dir(args.data)
         header = machine_info(command)
@@ -335,7 +335,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     except DataMissingError as e:
-        print(f"accord.bench.table1_001: {e}", file=sys.stderr)
+        print(f"benchmarks.table1_001: {e}", file=sys.stderr)
         return 2
     lines = [
         "## Table 1 of 001_…txt (Parra Bustos et al.) on the Stanford-bunny scan pairs",

@@ -3,7 +3,7 @@
 (a) Every true pair in the data folder, which must be accepted and correct:
 
 * the 8 Stanford bunny scan pairs of ``fpfh_correspondences/`` (voxel 3 mm) and the
-  ``lidar_small_gicp`` pair (voxel 0.3 m), as in ``accord.bench.registration``;
+  ``lidar_small_gicp`` pair (voxel 0.3 m), as in ``benchmarks.registration``;
 * the 30 FGR synthetic pairs and the 3 3DMatch fragment pairs, with default settings;
 * the 3DMatch correspondence set (5,678 associations) at τ = 0.05 and 0.10 m.
 
@@ -21,7 +21,7 @@ with each other (they reuse models), nor an FGR model with the bunny (it may be 
 A pair whose registration raises :class:`accord.RegistrationError` (fewer than 3
 consistent associations: no transform at all) counts as rejected, and is listed as such.
 
-Run ``python -m accord.bench.acceptance [--out bench-results/acceptance.md]``; the PNG of the
+Run ``python -m benchmarks.acceptance [--out bench-results/acceptance.md]``; the PNG of the
 confidence histograms is written beside the report.
 """
 
@@ -41,8 +41,8 @@ import numpy as np
 import numpy.typing as npt
 
 import accord
+from accord.acceptance import ALPHA
 
-from ..acceptance import ALPHA
 from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
 from .registration import BUNNY_PAIRS
 
@@ -537,17 +537,17 @@ def run(data: str | None = None, command: str = "", png: Path | None = None) -> 
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m accord.bench.acceptance``."""
-    ap = argparse.ArgumentParser(prog="python -m accord.bench.acceptance", description=__doc__)
+    """Command line: ``python -m benchmarks.acceptance``."""
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.acceptance", description=__doc__)
     ap.add_argument("--data", help="data folder (default $ACCORD_DATA or ../shared/data)")
     ap.add_argument("--out", default="-", help="markdown file to write ('-' = stdout)")
     args = ap.parse_args(argv)
-    command = shlex.join(["python", "-m", "accord.bench.acceptance", *(argv or sys.argv[1:])])
+    command = shlex.join(["python", "-m", "benchmarks.acceptance", *(argv or sys.argv[1:])])
     png = None if args.out == "-" else Path(args.out).with_name("acceptance.png")
     try:
         report = run(args.data, command, png)
     except DataMissingError as e:
-        print(f"accord.bench.acceptance: {e}", file=sys.stderr)
+        print(f"benchmarks.acceptance: {e}", file=sys.stderr)
         return 2
     if args.out == "-":
         sys.stdout.write(report)

@@ -30,23 +30,7 @@ __all__ = [
 ]
 
 
-def _find_repo() -> Path:
-    """The accord checkout: the source tree of an editable install, else the working directory.
-
-    A regular install (``pip install .``, as ``make bench`` does) puts this file in
-    site-packages, so the repository is then found from the directory the command runs in.
-    """
-    source = Path(__file__).resolve().parents[3]
-    if (source / "pyproject.toml").is_file() and (source / "crates").is_dir():
-        return source
-    cwd = Path.cwd()
-    for path in (cwd, *cwd.parents):
-        if (path / "pyproject.toml").is_file() and (path / "crates").is_dir():
-            return path
-    return cwd
-
-
-REPO = _find_repo()
+REPO = Path(__file__).resolve().parents[1]
 """The repository root: the default data folder is ``REPO/../shared/data``, the commit its HEAD."""
 
 _START = time.perf_counter()
@@ -268,7 +252,7 @@ def runs_report_main(
     """
     import argparse
 
-    ap = argparse.ArgumentParser(prog=f"python -m accord.bench.{name}", description=doc)
+    ap = argparse.ArgumentParser(prog=f"python -m benchmarks.{name}", description=doc)
     ap.add_argument("--runs", type=int, default=runs_default, help=f"runs (default {runs_default})")
     ap.add_argument("--data", help="data folder (default: $ACCORD_DATA or ../shared/data)")
     ap.add_argument("--out", help="write the markdown report here (default: stdout)")
@@ -278,7 +262,7 @@ def runs_report_main(
     try:
         report = run(args.runs, args.data)
     except errors as e:
-        print(f"accord.bench.{name}: error: {e}", file=sys.stderr)
+        print(f"benchmarks.{name}: error: {e}", file=sys.stderr)
         return 2
     if args.out:
         Path(args.out).write_text(report, encoding="utf-8")

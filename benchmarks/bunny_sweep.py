@@ -19,7 +19,7 @@ Protocol (the paper's text, with the choices it leaves open stated):
   time of the process around each solve (one solver thread; graph construction excluded), as
   the machine is shared; the wall-clock ``CliqueResult.seconds`` is kept too.
 
-Run ``python -m accord.bench.bunny_sweep [--quick] [--out FILE] [--plots DIR] [--db FILE]
+Run ``python -m benchmarks.bunny_sweep [--quick] [--out FILE] [--plots DIR] [--db FILE]
 [--scheduler ADDRESS | --dask] [--workers N]``. The graphs are jobs of :mod:`accord.batch` (one
 per graph, every solver in turn): they run on a local process pool by default or on a Dask
 cluster, and with ``--db`` a rerun (after an interruption, or with more runs) only computes the
@@ -415,7 +415,7 @@ def report(
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the exit code."""
     p = argparse.ArgumentParser(
-        prog="python -m accord.bench.bunny_sweep",
+        prog="python -m benchmarks.bunny_sweep",
         description="CLIPPER+ Figs. 3-5: the Stanford-bunny outlier sweep (000_…txt Sec. V-B).",
     )
     p.add_argument("--data", help="data folder (default $ACCORD_DATA or <repo>/../shared/data)")
@@ -457,12 +457,12 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         p.error(f"unknown solver(s) {unknown}; choose from {available}")
     ratios = [k / 100 for k in range(0, 99, step)]
-    command = shlex.join(["python", "-m", "accord.bench.bunny_sweep", *(argv or sys.argv[1:])])
+    command = shlex.join(["python", "-m", "benchmarks.bunny_sweep", *(argv or sys.argv[1:])])
     try:
         root = data_dir(args.data)
         bunny, eps = load_bunny(root, args.seed)
     except DataMissingError as e:
-        print(f"accord.bench.bunny_sweep: {e}", file=sys.stderr)
+        print(f"benchmarks.bunny_sweep: {e}", file=sys.stderr)
         return 2
     header = machine_info(command)
     log(f"bunny sweep: {len(ratios)} ratios x {runs} runs x {solvers}, eps {1e3 * eps:.2f} mm")

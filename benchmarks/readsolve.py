@@ -10,7 +10,7 @@ their own input included), one thread, CPU seconds, median of 3, measured on thi
 2026-12-17 (``shared/notes/peers-2026-12-17.md``). accord's rows here exclude interpreter
 start-up (see the start-up section for whole ``accord`` processes).
 
-Run ``RAYON_NUM_THREADS=1 python -m accord.bench.readsolve [--runs 5] [--out FILE]``.
+Run ``RAYON_NUM_THREADS=1 python -m benchmarks.readsolve [--runs 5] [--out FILE]``.
 """
 
 from __future__ import annotations
@@ -86,7 +86,7 @@ def run(runs: int, data: str | None) -> str:
             ]
         )
     threads = os.environ.get("RAYON_NUM_THREADS", "all cores")
-    command = f"RAYON_NUM_THREADS={threads} python -m accord.bench.readsolve --runs {runs}"
+    command = f"RAYON_NUM_THREADS={threads} python -m benchmarks.readsolve --runs {runs}"
     headers = [
         "graph",
         "ω",
@@ -113,7 +113,7 @@ def run(runs: int, data: str | None) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m accord.bench.readsolve``."""
+    """Command line: ``python -m benchmarks.readsolve``."""
     return runs_report_main("readsolve", __doc__, 5, run, argv)
 
 

@@ -82,7 +82,7 @@ def non_edges(g: Graph) -> npt.NDArray[np.int64]:
     Example
     -------
     >>> import accord
-    >>> from accord.bench.mip import non_edges
+    >>> from benchmarks.mip import non_edges
     >>> non_edges(accord.Graph.from_edges(3, [[0, 1]])).tolist()
     [[0, 2], [1, 2]]
     """
@@ -136,7 +136,7 @@ def mip_max_clique(
     Example
     -------
     >>> import accord
-    >>> from accord.bench.mip import mip_max_clique
+    >>> from benchmarks.mip import mip_max_clique
     >>> g = accord.Graph.from_edges(4, [[0, 1], [0, 2], [1, 2], [2, 3]])
     >>> r = mip_max_clique(g, "mvc", time_limit=10)
     >>> r.vertices.tolist(), r.optimal

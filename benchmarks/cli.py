@@ -1,4 +1,4 @@
-"""Command line of the benchmarks: ``python -m accord.bench maxclique [--quick] [--out FILE]``."""
+"""Command line of the benchmarks: ``python -m benchmarks maxclique [--quick] [--out FILE]``."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ def main(argv: list[str] | None = None) -> int:
     from . import maxclique
 
     parser = argparse.ArgumentParser(
-        prog="python -m accord.bench", description="Regenerate accord's benchmark tables."
+        prog="python -m benchmarks", description="Regenerate accord's benchmark tables."
     )
     sub = parser.add_subparsers(dest="benchmark", required=True)
     mc = sub.add_parser("maxclique", help="maximum-clique solvers (BENCHMARK.md)")
@@ -53,9 +53,9 @@ def main(argv: list[str] | None = None) -> int:
     if min(args.time_limit, args.hard_limit, args.baseline_limit) <= 0:
         parser.error("--time-limit, --hard-limit and --baseline-limit must be positive")
     command = shlex.join(
-        ["python", "-m", "accord.bench", *sys.argv[1:]]
+        ["python", "-m", "benchmarks", *sys.argv[1:]]
         if argv is None
-        else ["python", "-m", "accord.bench", *argv]
+        else ["python", "-m", "benchmarks", *argv]
     )
     try:
         report = maxclique.run(
@@ -68,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
             command=command,
         )
     except DataMissingError as e:
-        print(f"accord.bench: {e}", file=sys.stderr)
+        print(f"benchmarks: {e}", file=sys.stderr)
         return 2
     maxclique.write(report, args.out)
     return 0

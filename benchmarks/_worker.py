@@ -1,6 +1,6 @@
 """Child process of the scale and big-graph sections, so each run's peak memory is its own.
 
-Invoked as ``python -m accord.bench._worker JSON``; prints one JSON object on stdout.
+Invoked as ``python -m benchmarks._worker JSON``; prints one JSON object on stdout.
 """
 
 from __future__ import annotations
@@ -152,7 +152,7 @@ def run_child(args: dict[str, Any], timeout: float) -> dict[str, Any]:
         If the child fails or exceeds ``timeout`` seconds (it is killed).
     """
     proc = subprocess.Popen(
-        [sys.executable, "-m", "accord.bench._worker", json.dumps(args)],
+        [sys.executable, "-m", "benchmarks._worker", json.dumps(args)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

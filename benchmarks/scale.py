@@ -105,7 +105,7 @@ def run(*, quick: bool, time_limit: float) -> str:
         "",
         "`accord.random_consistency_graph(n, inlier_ratio=k/n, density=p)`: a planted clique of "
         "k = min(5 % of n, 200) inliers, every other pair an edge with probability p "
-        f"(seed {SEED}+n). Each run is a fresh subprocess (`python -m accord.bench._worker`), "
+        f"(seed {SEED}+n). Each run is a fresh subprocess (`python -m benchmarks._worker`), "
         "so the peak memory is that solver's: the process peak RSS (VmHWM) in MiB, and in "
         "brackets the growth during the solve alone (VmHWM reset after building the graph). "
         f"All threads (default `threads`), {time_limit:g} s limit, one run per cell. "

@@ -12,7 +12,7 @@
 * Open3D's FPFH + RANSAC on the same raw pairs in the same run, when ``open3d`` imports
   (optional; ``pip install open3d``).
 
-Run ``python -m accord.bench.registration [--runs 5] [--out FILE]``.
+Run ``python -m benchmarks.registration [--runs 5] [--out FILE]``.
 """
 
 from __future__ import annotations
@@ -454,19 +454,19 @@ def _consistency_section(root: Path, runs: int) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``python -m accord.bench.registration``."""
-    ap = argparse.ArgumentParser(prog="python -m accord.bench.registration", description=__doc__)
+    """Command line: ``python -m benchmarks.registration``."""
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.registration", description=__doc__)
     ap.add_argument("--runs", type=int, default=5, help="repetitions per measurement (default 5)")
     ap.add_argument("--data", help="data folder (default $ACCORD_DATA or ../shared/data)")
     ap.add_argument("--out", default="-", help="markdown file to write ('-' = stdout)")
     args = ap.parse_args(argv)
     if args.runs < 1:
         ap.error("--runs must be >= 1")
-    command = shlex.join(["python", "-m", "accord.bench.registration", *(argv or sys.argv[1:])])
+    command = shlex.join(["python", "-m", "benchmarks.registration", *(argv or sys.argv[1:])])
     try:
         report = run(args.data, args.runs, command)
     except DataMissingError as e:
-        print(f"accord.bench.registration: {e}", file=sys.stderr)
+        print(f"benchmarks.registration: {e}", file=sys.stderr)
         return 2
     if args.out == "-":
         sys.stdout.write(report)

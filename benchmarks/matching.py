@@ -14,7 +14,7 @@ pairs per gap; a 30-node pair is a PSD block of side 901), a CPU-time comparison
 pygmtools on the same ``K`` (when it is installed), and a 1,000-node sparse run with its peak
 memory. ``--out FILE.md`` writes the markdown section, ``--plots DIR`` the PNGs (matplotlib).
 
-Run ``python -m accord.bench.matching [--data DIR] [--sequence house,hotel] [--out MD]
+Run ``python -m benchmarks.matching [--data DIR] [--sequence house,hotel] [--out MD]
 [--plots DIR] [--pygmtools] [--schellewald] [--json OUT]``.
 """
 
@@ -382,7 +382,7 @@ def _reproduction(res: dict[str, Any], sequence: str) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
-    p = argparse.ArgumentParser(prog="python -m accord.bench.matching", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m benchmarks.matching", description=__doc__)
     p.add_argument("--data", default=os.environ.get("ACCORD_DATA", "../shared/data"))
     p.add_argument("--sequence", default="house,hotel", help="comma-separated: house, hotel")
     p.add_argument("--methods", default=",".join(CLASSIC))
@@ -402,7 +402,7 @@ def main(argv: list[str] | None = None) -> int:
     for q in sequences:
         if q not in ("house", "hotel"):
             p.error(f"unknown sequence {q!r}")
-    command = "python -m accord.bench.matching " + " ".join(
+    command = "python -m benchmarks.matching " + " ".join(
         argv if argv is not None else sys.argv[1:]
     )
     md = [f"## {args.title}", ""]
