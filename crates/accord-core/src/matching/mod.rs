@@ -26,7 +26,7 @@ pub mod ga;
 pub mod ipfp;
 mod method;
 pub mod pm;
-mod power;
+mod lanczos;
 pub mod rrwm;
 pub mod sgm;
 pub mod sinkhorn;

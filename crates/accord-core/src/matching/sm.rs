@@ -2,19 +2,20 @@
 //! soft assignment, discretised by linear assignment.
 //!
 //! FGM and pygmtools take the eigenvector (MATLAB `eigs`; pygmtools 50 power steps) and
-//! discretise it with the Hungarian method; so does this. The eigenvector is found by power
-//! iteration from the all-ones vector (deterministic), run to `tol`.
+//! discretise it with the Hungarian method; so does this. The eigenvector is found, like
+//! `eigs` does, by restarted Lanczos from the all-ones vector (deterministic), run until its
+//! residual is below `tol`.
 use super::method::{check, check_count, impl_settings};
-use super::power::{leading_eigenvector, Power};
+use super::lanczos::{leading_eigenvector, Eigen};
 use super::{AffinityOp, SolverOutput};
 
 /// Settings of [`run`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SmSettings {
-    /// Most power-iteration steps. Default 1000; at least 1.
+    /// Most products `K x` of the Lanczos eigensolver. Default 1000; at least 1.
     pub max_iter: usize,
-    /// Stop when the ℓ2 change of the unit eigenvector estimate is below this. Default 1e-6
-    /// (on CMU House, 1e-6 and 1e-10 give the same matchings at half the steps); in [0, 1].
+    /// Stop when the eigenvector estimate `x` (unit norm, Rayleigh quotient `θ`) has
+    /// `‖K x − θ x‖ ≤ tol · |θ|`. Default 1e-6; in [0, 1].
     pub tol: f64,
 }
 
@@ -28,8 +29,8 @@ impl Default for SmSettings {
 }
 
 impl_settings!(SmSettings, "sm", [
-    max_iter: int, "most power-iteration steps";
-    tol: float, "stop when the l2 change of the eigenvector is below tol";
+    max_iter: int, "most products K x of the Lanczos eigensolver";
+    tol: float, "stop when the eigenvector's residual |Kx - theta x| is below tol |theta|";
 ], |s| {
     check_count("max_iter", s.max_iter)?;
     check("tol", s.tol, 0.0, false, 1.0, "must be in [0, 1]")
@@ -47,7 +48,7 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmSettings) -> SolverOutput {
         |v, out| k.matvec(v, out),
         &mut x,
         &mut tmp,
-        &Power {
+        &Eigen {
             max_iter: s.max_iter,
             tol: s.tol,
         },

@@ -9,16 +9,16 @@
 //! Cour et al.'s optional normalisation of `K` is not applied (FGM's wrapper does not expose
 //! it either).
 use super::method::{check, check_count, impl_settings};
-use super::power::{leading_eigenvector, Power};
+use super::lanczos::{leading_eigenvector, Eigen};
 use super::{AffinityOp, SolverOutput};
 
 /// Settings of [`run`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SmacSettings {
-    /// Most power-iteration steps. Default 1000; at least 1.
+    /// Most products `K x` of the Lanczos eigensolver. Default 1000; at least 1.
     pub max_iter: usize,
-    /// Stop when the ℓ2 change of the unit eigenvector estimate is below this. Default 1e-6
-    /// (on CMU House, 1e-6 and 1e-10 give the same matchings at half the steps); in [0, 1].
+    /// Stop when the eigenvector estimate `x` (unit norm, Rayleigh quotient `θ`) has
+    /// `‖K x − θ x‖ ≤ tol · |θ|`. Default 1e-6; in [0, 1].
     pub tol: f64,
 }
 
@@ -32,8 +32,8 @@ impl Default for SmacSettings {
 }
 
 impl_settings!(SmacSettings, "smac", [
-    max_iter: int, "most power-iteration steps";
-    tol: float, "stop when the l2 change of the eigenvector is below tol";
+    max_iter: int, "most products K x of the Lanczos eigensolver";
+    tol: float, "stop when the eigenvector's residual |Kx - theta x| is below tol |theta|";
 ], |s| {
     check_count("max_iter", s.max_iter)?;
     check("tol", s.tol, 0.0, false, 1.0, "must be in [0, 1]")
@@ -90,7 +90,7 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmacSettings) -> SolverOutput {
         },
         &mut x,
         &mut tmp,
-        &Power {
+        &Eigen {
             max_iter: s.max_iter,
             tol: s.tol,
         },

@@ -1,5 +1,5 @@
 //! The dense form of `K`.
-use super::{check_dense, checked_dim, AffinityOp, SparseAffinity, PAR_ROWS};
+use super::{check_dense, checked_dim, dot_rows, AffinityOp, SparseAffinity, PAR_ROWS};
 use crate::matching::error::{check_finite, check_len};
 use crate::matching::MatchingError;
 use rayon::prelude::*;
@@ -100,16 +100,62 @@ impl AffinityOp for DenseAffinity {
     }
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
         let dim = self.dim();
-        let row = |(r, out): (usize, &mut f64)| {
-            *out = super::dot(&self.values[r * dim..(r + 1) * dim], x);
+        let x = &x[..dim];
+        // Blocks of ROWS rows share each load of x; within a row, LANES independent partial
+        // sums let the compiler keep several vector registers busy. The summation order is
+        // fixed by the row alone, so the product does not depend on the thread count.
+        let block = |(b, out): (usize, &mut [f64])| {
+            let r0 = b * ROWS;
+            if out.len() == ROWS {
+                let rows: [&[f64]; ROWS] =
+                    std::array::from_fn(|k| &self.values[(r0 + k) * dim..(r0 + k + 1) * dim]);
+                out.copy_from_slice(&dot_rows(rows, x));
+            } else {
+                for (k, o) in out.iter_mut().enumerate() {
+                    *o = dot_rows([&self.values[(r0 + k) * dim..(r0 + k + 1) * dim]], x)[0];
+                }
+            }
         };
         if dim >= PAR_ROWS {
-            y.par_iter_mut().enumerate().for_each(row);
+            y[..dim].par_chunks_mut(ROWS).enumerate().for_each(block);
         } else {
-            y.iter_mut().enumerate().for_each(row);
+            y[..dim].chunks_mut(ROWS).enumerate().for_each(block);
         }
     }
     fn entry(&self, r: usize, c: usize) -> f64 {
         self.values[r * self.dim() + c]
+    }
+}
+
+/// Rows per block of the dense product.
+const ROWS: usize = 4;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The blocked product equals the plain one on every row-count remainder and row length
+    /// (up to rounding: the partial sums are added in another order).
+    #[test]
+    fn blocked_product_matches_the_plain_one() {
+        for (n1, n2) in [(1, 1), (1, 3), (2, 3), (3, 3), (3, 5), (7, 6)] {
+            let dim = n1 * n2;
+            let mut v = vec![0.0; dim * dim];
+            for r in 0..dim {
+                for c in r..dim {
+                    let e = ((r * 31 + c * 17) % 13) as f64 - 6.0;
+                    v[r * dim + c] = e;
+                    v[c * dim + r] = e;
+                }
+            }
+            let k = DenseAffinity::new(n1, n2, v.clone()).unwrap();
+            let x: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.37).sin()).collect();
+            let mut y = vec![f64::NAN; dim];
+            k.matvec(&x, &mut y);
+            for r in 0..dim {
+                let want: f64 = (0..dim).map(|c| v[r * dim + c] * x[c]).sum();
+                assert!((y[r] - want).abs() <= 1e-12 * (1.0 + want.abs()), "{n1}x{n2} row {r}");
+            }
+        }
     }
 }
