@@ -20,6 +20,7 @@ from __future__ import annotations
 __all__ = [
     "AccordError",
     "ConsistencyError",
+    "DuplicatePointError",
     "FeatureError",
     "GeometryError",
     "GraphFormatError",
@@ -49,6 +50,10 @@ class InvalidGraphError(AccordError, ValueError):
 
 class MatchingInputError(AccordError, ValueError):
     """Invalid graph-matching input (bad shape, non-finite value, asymmetric K, bad edge)."""
+
+
+class DuplicatePointError(MatchingInputError):
+    """Two points of a set given to a Delaunay graph coincide; the message names both indices."""
 
 
 class SolverSettingError(AccordError, ValueError):

@@ -18,6 +18,7 @@ pub fn matching_error(py: Python<'_>, e: MatchingError) -> PyErr {
         | MatchingError::UnknownSetting { .. }
         | MatchingError::InvalidSetting { .. } => "SolverSettingError",
         MatchingError::TooLarge { .. } => "ProblemTooLargeError",
+        MatchingError::DuplicatePoint { .. } => "DuplicatePointError",
         MatchingError::Shape { .. }
         | MatchingError::NotFinite { .. }
         | MatchingError::NotSymmetric { .. }

@@ -10,10 +10,14 @@ use delaunator::{triangulate, Point};
 ///
 /// Degenerate inputs: when all points are collinear (or there are fewer than three), the
 /// triangulation is empty and the points are joined along the line instead (the limit of
-/// Delaunay for collinear points). A point that repeats an earlier one gets no edge.
+/// Delaunay for collinear points). Repeated points are refused: a triangulation can give
+/// only one of two coincident points edges, so the other would silently become an isolated
+/// node (which one depending on the input order), and a set of identical points has no
+/// graph at all. Merge them before matching if they stand for one thing.
 ///
 /// # Errors
-/// [`MatchingError::NotFinite`] for NaN or infinite coordinates.
+/// [`MatchingError::NotFinite`] for NaN or infinite coordinates,
+/// [`MatchingError::DuplicatePoint`] for two points with the same coordinates.
 ///
 /// # Complexity
 /// `O(n log n)` expected.
@@ -25,7 +29,12 @@ use delaunator::{triangulate, Point};
 /// assert_eq!(delaunay_edges(&square).unwrap().len(), 5); // 4 sides + 1 diagonal
 /// ```
 pub fn delaunay_edges(points: &[[f64; 2]]) -> Result<Vec<[i64; 2]>, MatchingError> {
-    check_finite("points", points.as_flattened())?;
+    edges_of("points", points)
+}
+
+fn edges_of(what: &'static str, points: &[[f64; 2]]) -> Result<Vec<[i64; 2]>, MatchingError> {
+    check_finite(what, points.as_flattened())?;
+    check_distinct(what, points)?;
     let pts: Vec<Point> = points.iter().map(|p| Point { x: p[0], y: p[1] }).collect();
     let tri = triangulate(&pts);
     let mut edges: Vec<[i64; 2]> = Vec::with_capacity(3 * points.len());
@@ -44,7 +53,44 @@ pub fn delaunay_edges(points: &[[f64; 2]]) -> Result<Vec<[i64; 2]>, MatchingErro
     Ok(edges)
 }
 
-/// Joins collinear points in order along their line, skipping repeated points.
+/// [`MatchingError::DuplicatePoint`] for the repeat with the smallest index, naming the first
+/// point it repeats and how many points repeat another in all (`-0.0` equals `0.0`).
+fn check_distinct(what: &'static str, points: &[[f64; 2]]) -> Result<(), MatchingError> {
+    let key = |i: usize| [points[i][0] + 0.0, points[i][1] + 0.0];
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (p, q) = (key(a), key(b));
+        p[0].total_cmp(&q[0])
+            .then(p[1].total_cmp(&q[1]))
+            .then(a.cmp(&b))
+    });
+    // within a run of equal points the first in `order` has the smallest index
+    let (mut worst, mut repeats, mut start) = (None::<(usize, usize)>, 0, 0);
+    for k in 1..order.len() {
+        if key(order[k]) == key(order[start]) {
+            repeats += 1;
+            if worst.is_none_or(|(_, second)| order[k] < second) {
+                worst = Some((order[start], order[k]));
+            }
+        } else {
+            start = k;
+        }
+    }
+    match worst {
+        None => Ok(()),
+        Some((first, second)) => Err(MatchingError::DuplicatePoint {
+            what,
+            first,
+            second,
+            x: points[first][0],
+            y: points[first][1],
+            repeats,
+            n: points.len(),
+        }),
+    }
+}
+
+/// Joins collinear (distinct) points in order along their line.
 fn collinear_path(points: &[[f64; 2]], edges: &mut Vec<[i64; 2]>) {
     if points.len() < 2 {
         return;
@@ -63,12 +109,8 @@ fn collinear_path(points: &[[f64; 2]], edges: &mut Vec<[i64; 2]>) {
             .then(points[a][1 - axis].total_cmp(&points[b][1 - axis]))
             .then(a.cmp(&b))
     });
-    let mut prev = order[0];
-    for &v in &order[1..] {
-        if points[v] != points[prev] {
-            edges.push([prev.min(v) as i64, prev.max(v) as i64]);
-            prev = v;
-        }
+    for w in order.windows(2) {
+        edges.push([w[0].min(w[1]) as i64, w[0].max(w[1]) as i64]);
     }
 }
 
@@ -88,7 +130,8 @@ fn lengths(points: &[[f64; 2]], edges: &[[i64; 2]]) -> Vec<f64> {
 /// `scale` is σ²; FGM and 002_…txt use 2500 (pixels²).
 ///
 /// # Errors
-/// [`MatchingError::NotFinite`] for bad coordinates, [`MatchingError::InvalidSetting`] for
+/// [`MatchingError::NotFinite`] for bad coordinates, [`MatchingError::DuplicatePoint`] for
+/// coincident points in either set (see [`delaunay_edges`]), [`MatchingError::InvalidSetting`] for
 /// a `scale` that is not positive and finite, [`MatchingError::TooLarge`] when
 /// `n1·n2 > u32::MAX`.
 ///
@@ -171,7 +214,54 @@ fn delaunay_parts(p1: &[[f64; 2]], p2: &[[f64; 2]], scale: f64) -> Result<Parts,
             reason: "must be positive and finite",
         });
     }
-    let (e1, e2) = (delaunay_edges(p1)?, delaunay_edges(p2)?);
+    let (e1, e2) = (edges_of("P1", p1)?, edges_of("P2", p2)?);
     let (l1, l2) = (lengths(p1, &e1), lengths(p2, &e2));
     Ok((e1, e2, l1, l2, 1.0 / scale))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_repeated_point_is_refused_with_both_indices() {
+        let p = [[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 0.0], [5.0, 7.0]];
+        let e = delaunay_edges(&p).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                MatchingError::DuplicatePoint {
+                    what: "points",
+                    first: 1,
+                    second: 3,
+                    repeats: 1,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        // the same whatever the order of the copies, and -0.0 is 0.0
+        let q = [[-0.0, 1.0], [3.0, 3.0], [0.0, 1.0], [4.0, 0.0]];
+        let e = delaunay_affinity(&p[..3], &q, 2500.0).unwrap_err();
+        assert!(e.to_string().starts_with("P2: point 2 repeats point 0"), "{e}");
+    }
+
+    #[test]
+    fn identical_points_are_refused() {
+        let p = [[2.5, -1.0]; 4];
+        let msg = delaunay_factorized(&p, &p, 2500.0).unwrap_err().to_string();
+        assert!(msg.contains("P1: point 1 repeats point 0"), "{msg}");
+        assert!(msg.contains("all 4 points are identical"), "{msg}");
+        // collinear sets (the path fallback) are checked too
+        let line = [[0.0, 0.0], [1.0, 1.0], [3.0, 3.0], [1.0, 1.0], [0.0, 0.0]];
+        let msg = delaunay_edges(&line).unwrap_err().to_string();
+        assert!(msg.contains("point 3 repeats point 1") && msg.contains("1 more"), "{msg}");
+    }
+
+    #[test]
+    fn distinct_points_still_triangulate() {
+        let line = [[0.0, 0.0], [2.0, 2.0], [1.0, 1.0]];
+        assert_eq!(delaunay_edges(&line).unwrap(), vec![[0, 2], [1, 2]]);
+        assert!(delaunay_edges(&[[1.0, 1.0]]).unwrap().is_empty());
+    }
 }

@@ -55,6 +55,35 @@ pub enum MatchingError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// Two points of a set have the same coordinates (a Delaunay graph would leave one of
+    /// them isolated).
+    #[error(
+        "{what}: point {second} repeats point {first} ({x}, {y}){more}; the Delaunay graph needs \
+         distinct points (remove or merge the repeats)",
+        more = if *repeats + 1 == *n {
+            format!(" and all {n} points are identical")
+        } else if *repeats > 1 {
+            format!(", and {} more points repeat others", repeats - 1)
+        } else {
+            String::new()
+        }
+    )]
+    DuplicatePoint {
+        /// Which argument (`"P1"`, `"P2"` or `"points"`).
+        what: &'static str,
+        /// The first point of the pair.
+        first: usize,
+        /// The smallest index of a point that repeats an earlier one.
+        second: usize,
+        /// Its x coordinate.
+        x: f64,
+        /// Its y coordinate.
+        y: f64,
+        /// How many points repeat an earlier one in all.
+        repeats: usize,
+        /// Points in the set.
+        n: usize,
+    },
     /// A CSR matrix whose index arrays are inconsistent.
     #[error("invalid sparse affinity matrix: {0}")]
     BadSparse(String),
