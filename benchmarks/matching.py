@@ -15,7 +15,8 @@ pygmtools on the same ``K`` (when it is installed), and a 1,000-node sparse run 
 memory. ``--out FILE.md`` writes the markdown section, ``--plots DIR`` the PNGs (matplotlib).
 
 Run ``python -m benchmarks.matching [--data DIR] [--sequence house,hotel] [--out MD]
-[--plots DIR] [--pygmtools] [--schellewald] [--json OUT]``.
+[--plots DIR] [--pygmtools [--runs N]] [--schellewald] [--large N [--large-methods M,..]
+[--large-forms sparse,factorized]] [--json OUT]``; ``--sequence ""`` skips the CMU tables.
 """
 
 from __future__ import annotations
@@ -226,13 +227,18 @@ def _peak_rss_mb() -> float:
 
 
 def large_benchmark(
-    n: int, methods: list[str], seed: int = 0, factorized: bool = False
+    n: int,
+    methods: list[str],
+    seed: int = 0,
+    factorized: bool = False,
+    forms: list[str] | None = None,
 ) -> dict[str, Any]:
     """Match ``n`` random points (Delaunay, sparse K) to a permuted, jittered copy.
 
-    ``factorized=True`` also runs the methods on the factorized form of the same ``K``.
-    ``peak_rss_mb`` is the process's peak RSS after each stage (an upper bound on the stage's
-    own use: it includes everything the process did before).
+    ``forms`` lists the forms of the same ``K`` to run the methods on (``"sparse"``,
+    ``"factorized"``; default the sparse one, and the factorized one too when
+    ``factorized=True``). ``peak_rss_mb`` is the process's peak RSS after each stage (an
+    upper bound on the stage's own use: it includes everything the process did before).
     """
     rng = np.random.default_rng(seed)
     side = 30.0 * np.sqrt(n)  # keeps the mean edge length near CMU's (~50 px) scale
@@ -240,57 +246,67 @@ def large_benchmark(
     perm = rng.permutation(n)
     Q = P[perm] + rng.normal(0, 0.5, (n, 2))
     truth = np.argsort(perm)
-    forms = ["sparse", "factorized"] if factorized else ["sparse"]
-    res: dict[str, Any] = {"n": n, "forms": {}}
+    if forms is None:
+        forms = ["sparse", "factorized"] if factorized else ["sparse"]
+    res: dict[str, Any] = {"n": n, "forms": {}, "seed": seed}
     for form in forms:
         t0 = time.perf_counter()
         K = M.delaunay_affinity(P, Q, factorized=form == "factorized")
         build = time.perf_counter() - t0
         d: dict[str, Any] = {"build_s": build, "methods": {}, "rss_after_build_mb": _peak_rss_mb()}
-        if form == "sparse":
-            res["nnz"] = K.nnz
-            res["build_s"] = build
+        res.setdefault("nnz", K.nnz)
+        res.setdefault("build_s", build)
+        best = K.objective(truth)
         for m in methods:
             c0 = time.process_time()
             r = M.solve(K, method=m)
             d["methods"][m] = {
                 "acc": M.accuracy(r.assignment, truth),
+                "ratio": r.objective / best,
                 "seconds": r.seconds,
                 "cpu_s": time.process_time() - c0,
                 "iterations": r.iterations,
+                "converged": r.converged,
                 "peak_rss_mb": _peak_rss_mb(),
             }
+            log(f"{n} nodes, {form}, {m}: {d['methods'][m]}")
         res["forms"][form] = d
         del K
-    res["methods"] = res["forms"]["sparse"]["methods"]
+    res["methods"] = res["forms"][forms[0]]["methods"]
     return res
 
 
 def pygmtools_comparison(
-    frames: np.ndarray, gaps: list[int], pairs_per_gap: int = 10, seed: int = 0
+    frames: np.ndarray, gaps: list[int], pairs_per_gap: int = 10, seed: int = 0, runs: int = 5
 ) -> dict[str, Any]:
-    """CPU time of pygmtools (numpy backend) and accord on the same K, same pairs, same run.
+    """CPU and wall time of pygmtools (numpy backend) and accord on the same K, same run.
 
     Per pair and method, ``time.process_time`` (user + sys of the whole process, so BLAS
-    threads count) around the whole call: pygmtools' solver on the dense K followed by
-    ``pygm.hungarian`` (SM, RRWM; its IPFP returns a permutation), and
-    :func:`accord.matching.solve` on the sparse K (Python overhead and LAP included).
-    Each call is repeated 3 times and the fastest kept. Requires ``pygmtools``.
+    threads count) and ``time.perf_counter`` around the whole call: pygmtools' solver on the
+    dense K followed by ``pygm.hungarian`` (SM, RRWM; its IPFP returns a permutation), and
+    :func:`accord.matching.solve` (Python overhead and LAP included) on the sparse K and, for
+    SM, on the same K held dense (``sm-dense``: every one of the 900 x 900 entries is read per
+    product, as BLAS does). Each call is repeated ``runs`` times; the per-pair median is
+    kept, and the table shows the median over pairs. Requires ``pygmtools``.
     """
     pygm: Any = importlib.import_module("pygmtools")
     pygm.set_backend("numpy")
     rng = np.random.default_rng(seed)
-    names = {"sm": pygm.sm, "ipfp": pygm.ipfp, "rrwm": pygm.rrwm}
-    ms: dict[str, dict[str, list[float]]] = {m: {"pygmtools": [], "accord": []} for m in names}
-    acc: dict[str, dict[str, list[float]]] = {m: {"pygmtools": [], "accord": []} for m in names}
+    names = {"sm": pygm.sm, "sm-dense": pygm.sm, "ipfp": pygm.ipfp, "rrwm": pygm.rrwm}
+    keys = ("pygmtools", "accord")
+    cpu: dict[str, dict[str, list[float]]] = {m: {k: [] for k in keys} for m in names}
+    wall: dict[str, dict[str, list[float]]] = {m: {k: [] for k in keys} for m in names}
+    acc: dict[str, dict[str, list[float]]] = {m: {k: [] for k in keys} for m in names}
+    iters: list[int] = []
 
-    def cpu_ms(fn: Any, *fargs: Any) -> tuple[float, Any]:
-        best, out = float("inf"), None
-        for _ in range(3):
-            c0 = time.process_time()
+    def timed(fn: Any, *fargs: Any) -> tuple[float, float, Any]:
+        c, w, out = [], [], None
+        for _ in range(runs):
+            c0, w0 = time.process_time(), time.perf_counter()
             out = fn(*fargs)
-            best = min(best, time.process_time() - c0)
-        return best * 1e3, out
+            c.append(time.process_time() - c0)
+            w.append(time.perf_counter() - w0)
+        return statistics.median(c) * 1e3, statistics.median(w) * 1e3, out
 
     for gap in gaps:
         for i in range(min(pairs_per_gap, len(frames) - gap)):
@@ -298,27 +314,48 @@ def pygmtools_comparison(
             perm = rng.permutation(n)
             truth = np.argsort(perm)
             K = M.delaunay_affinity(frames[i], frames[i + gap][perm])
-            Kd = K.to_dense()[None]
+            Kd = K.to_dense()
+            KD = M.Affinity.from_dense(Kd, n, n)
             nn = np.array([n])
             for m, fn in names.items():
                 if m == "ipfp":
-                    t, X = cpu_ms(fn, Kd, nn, nn)
+                    c, w, X = timed(fn, Kd[None], nn, nn)
                 else:
-                    t, X = cpu_ms(lambda k, a, b, f=fn: pygm.hungarian(f(k, a, b)), Kd, nn, nn)
-                ms[m]["pygmtools"].append(t)
+                    c, w, X = timed(
+                        lambda k, a, b, f=fn: pygm.hungarian(f(k, a, b)), Kd[None], nn, nn
+                    )
+                cpu[m]["pygmtools"].append(c)
+                wall[m]["pygmtools"].append(w)
                 acc[m]["pygmtools"].append(M.accuracy(np.argmax(X[0], axis=1), truth))
-                t, r = cpu_ms(M.solve, K, None, None, m)
-                ms[m]["accord"].append(t)
+                Ka = KD if m == "sm-dense" else K
+                c, w, r = timed(M.solve, Ka, None, None, m.removesuffix("-dense"))
+                cpu[m]["accord"].append(c)
+                wall[m]["accord"].append(w)
                 acc[m]["accord"].append(M.accuracy(r.assignment, truth))
+                if m == "sm-dense":
+                    iters.append(r.iterations)
     return {
         m: {
-            "median_cpu_ms": {k: float(statistics.median(v)) for k, v in ms[m].items()},
-            "speedup": statistics.median(ms[m]["pygmtools"]) / statistics.median(ms[m]["accord"]),
+            "median_cpu_ms": {k: float(statistics.median(v)) for k, v in cpu[m].items()},
+            "median_wall_ms": {k: float(statistics.median(v)) for k, v in wall[m].items()},
+            "speedup": statistics.median(cpu[m]["pygmtools"]) / statistics.median(cpu[m]["accord"]),
             "mean_acc": {k: float(np.mean(v)) for k, v in acc[m].items()},
-            "pairs": len(ms[m]["accord"]),
+            "pairs": len(cpu[m]["accord"]),
+            **({"median_products": float(statistics.median(iters))} if m == "sm-dense" else {}),
         }
         for m in names
     }
+
+
+_BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+"""Environment variables that bound numpy's BLAS threads (quoted in the report)."""
+
+
+def _load() -> str:
+    try:
+        return ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "n/a"
 
 
 def plot_cmu(res: dict[str, Any], sequence: str, path: Path) -> None:
@@ -388,6 +425,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--methods", default=",".join(CLASSIC))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--large", type=int, default=1000, help="nodes of the sparse run (0: skip)")
+    p.add_argument("--large-methods", default="sm,ipfp,rrwm", help="methods of the sparse run")
+    p.add_argument(
+        "--large-forms", default="sparse,factorized", help="forms of K in the sparse run"
+    )
+    p.add_argument("--runs", type=int, default=5, help="calls per pair in the pygmtools timing")
     p.add_argument("--pygmtools", action="store_true", help="also time pygmtools on the same K")
     p.add_argument(
         "--schellewald", action="store_true", help="also run the SDP on 10-landmark sub-problems"
@@ -469,42 +511,62 @@ def main(argv: list[str] | None = None) -> int:
         else:
             frames = M.load_cmu("house", args.data)
             log("pygmtools comparison")
-            cmp = pygmtools_comparison(frames, gaps[:10], seed=args.seed)
+            cmp = pygmtools_comparison(frames, gaps[:10], seed=args.seed, runs=args.runs)
             res["pygmtools"] = cmp
             pyv = importlib.import_module("pygmtools").__version__
+            blas = {k: os.environ[k] for k in _BLAS_THREADS if k in os.environ}
             md += [
                 "### Speed against pygmtools (CMU House, first 10 pairs of gaps 0..90)",
                 "",
-                f"pygmtools {pyv}, numpy backend, dense K; accord on the sparse K. Median "
-                "CPU ms per 30-node pair (user + sys, best of 3 calls), same pairs, same "
-                "process; pygmtools includes its Hungarian step for SM and RRWM.",
+                f"pygmtools {pyv}, numpy {np.__version__} backend, dense K; accord on the "
+                "sparse K (`sm`, `ipfp`, `rrwm`) and on the same K held dense (`sm-dense`: "
+                "all 900 x 900 entries are read per product, as numpy's BLAS does). Per "
+                f"pair, the median of {args.runs} calls; the table gives the median over the "
+                f"{cmp['sm']['pairs']} pairs, CPU ms (user + sys of the process, BLAS threads "
+                "included) and wall ms. pygmtools includes its Hungarian step for SM and RRWM, "
+                "accord its Python overhead and LAP. BLAS threads: "
+                + (", ".join(f"{k}={v}" for k, v in blas.items()) or "numpy's default")
+                + f"; load average after the section: {_load()}. accord's SM took a median "
+                f"of {cmp['sm-dense']['median_products']:.0f} products K x per pair "
+                "(pygmtools runs 50).",
                 "",
             ]
             rows = []
             for m, d in cmp.items():
-                t, a = d["median_cpu_ms"], d["mean_acc"]
+                t, w, a = d["median_cpu_ms"], d["median_wall_ms"], d["mean_acc"]
                 rows.append(
                     [
                         m,
                         f"{t['pygmtools']:.2f}",
                         f"{t['accord']:.3f}",
-                        f"{d['speedup']:.0f}x",
+                        f"{w['pygmtools']:.2f}",
+                        f"{w['accord']:.3f}",
+                        f"{d['speedup']:.1f}x",
                         f"{a['pygmtools']:.3f}",
                         f"{a['accord']:.3f}",
                     ]
                 )
-            headers = ["method", "pygmtools ms", "accord ms", "speed-up"]
-            md += [md_table([*headers, "m-acc pygmtools", "m-acc accord"], rows), ""]
+            headers = ["method", "pygmtools CPU ms", "accord CPU ms", "pygmtools wall ms"]
+            headers += ["accord wall ms", "CPU speed-up", "m-acc pygmtools", "m-acc accord"]
+            md += [md_table(headers, rows), ""]
     if args.large:
         log(f"{args.large}-node sparse run")
-        big = large_benchmark(args.large, ["ipfp", "rrwm"], seed=args.seed, factorized=True)
+        big = large_benchmark(
+            args.large,
+            args.large_methods.split(","),
+            seed=args.seed,
+            forms=args.large_forms.split(","),
+        )
         res["large"] = big
         md += [
             f"### {big['n']} nodes, sparse K (Delaunay of random points, jittered copy)",
             "",
-            f"K has {big['nnz']:,} non-zeros (a dense K would have {big['n'] ** 4:,} entries, "
-            f"{big['n'] ** 4 * 8 / 2**40:.1f} TiB); CSR built in {big['build_s']:.2f} s. Peak "
-            "RSS is the process's (cumulative) maximum after each step.",
+            f"Seed {big['seed']}. K has {big['nnz']:,} non-zeros (a dense K would have "
+            f"{big['n'] ** 4:,} entries, {big['n'] ** 4 * 8 / 2**40:.1f} TiB); built in "
+            f"{big['build_s']:.2f} s. Default settings; converged = the method met its "
+            "stopping test before its iteration limit; objective ratio = the answer's over "
+            "the ground truth's. Peak RSS is the process's (cumulative) maximum after each "
+            f"step. Load average after the section: {_load()}.",
             "",
         ]
         rows = []
@@ -515,14 +577,16 @@ def main(argv: list[str] | None = None) -> int:
                         form,
                         m,
                         f"{r['acc']:.3f}",
+                        f"{r['ratio']:.3f}",
+                        "yes" if r["converged"] else "no",
+                        r["iterations"],
                         f"{r['seconds']:.2f}",
                         f"{r['cpu_s']:.2f}",
-                        r["iterations"],
                         f"{r['peak_rss_mb']:.0f}",
                     ]
                 )
-        headers = ["K form", "method", "m-acc", "wall s", "CPU s", "iterations"]
-        md += [md_table([*headers, "peak RSS MiB"], rows), ""]
+        headers = ["K form", "method", "m-acc", "objective ratio", "converged", "iterations"]
+        md += [md_table([*headers, "wall s", "CPU s", "peak RSS MiB"], rows), ""]
     text = "\n".join(md) + "\n"
     print(text)
     if args.out:

@@ -225,7 +225,13 @@ mod tests {
 
     #[test]
     fn a_repeated_point_is_refused_with_both_indices() {
-        let p = [[0.0, 0.0], [10.0, 0.0], [0.0, 10.0], [10.0, 0.0], [5.0, 7.0]];
+        let p = [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [0.0, 10.0],
+            [10.0, 0.0],
+            [5.0, 7.0],
+        ];
         let e = delaunay_edges(&p).unwrap_err();
         assert!(
             matches!(
@@ -243,7 +249,10 @@ mod tests {
         // the same whatever the order of the copies, and -0.0 is 0.0
         let q = [[-0.0, 1.0], [3.0, 3.0], [0.0, 1.0], [4.0, 0.0]];
         let e = delaunay_affinity(&p[..3], &q, 2500.0).unwrap_err();
-        assert!(e.to_string().starts_with("P2: point 2 repeats point 0"), "{e}");
+        assert!(
+            e.to_string().starts_with("P2: point 2 repeats point 0"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -255,7 +264,10 @@ mod tests {
         // collinear sets (the path fallback) are checked too
         let line = [[0.0, 0.0], [1.0, 1.0], [3.0, 3.0], [1.0, 1.0], [0.0, 0.0]];
         let msg = delaunay_edges(&line).unwrap_err().to_string();
-        assert!(msg.contains("point 3 repeats point 1") && msg.contains("1 more"), "{msg}");
+        assert!(
+            msg.contains("point 3 repeats point 1") && msg.contains("1 more"),
+            "{msg}"
+        );
     }
 
     #[test]

@@ -116,7 +116,11 @@ pub(crate) fn leading_eigenvector(
                 x.iter_mut().zip(v).for_each(|(o, &e)| *o += c * e);
             }
             let norm = dot(x, x).sqrt();
-            let sign = if x.iter().sum::<f64>() < 0.0 { -1.0 } else { 1.0 };
+            let sign = if x.iter().sum::<f64>() < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
             x.iter_mut().for_each(|v| *v *= sign / norm);
             return (products, converged);
         }
@@ -254,7 +258,11 @@ mod tests {
             assert!((v - want).abs() < 1e-6, "entry {i}: {v} vs {want}");
         }
         apply_dense(&a, n)(&x, &mut w);
-        let res: f64 = w.iter().zip(&x).map(|(y, v)| (y - lambda * v).powi(2)).sum();
+        let res: f64 = w
+            .iter()
+            .zip(&x)
+            .map(|(y, v)| (y - lambda * v).powi(2))
+            .sum();
         assert!(res.sqrt() <= 1e-9);
     }
 

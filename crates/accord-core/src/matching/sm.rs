@@ -5,8 +5,8 @@
 //! discretise it with the Hungarian method; so does this. The eigenvector is found, like
 //! `eigs` does, by restarted Lanczos from the all-ones vector (deterministic), run until its
 //! residual is below `tol`.
-use super::method::{check, check_count, impl_settings};
 use super::lanczos::{leading_eigenvector, Eigen};
+use super::method::{check, check_count, impl_settings};
 use super::{AffinityOp, SolverOutput};
 
 /// Settings of [`run`].

@@ -8,8 +8,8 @@
 //! constrained (`P(X) = X - (r - r̄1)1ᵀ/n2`, `r = X1`), and symmetrically for `n1 > n2`.
 //! Cour et al.'s optional normalisation of `K` is not applied (FGM's wrapper does not expose
 //! it either).
-use super::method::{check, check_count, impl_settings};
 use super::lanczos::{leading_eigenvector, Eigen};
+use super::method::{check, check_count, impl_settings};
 use super::{AffinityOp, SolverOutput};
 
 /// Settings of [`run`].

@@ -101,9 +101,11 @@ impl AffinityOp for DenseAffinity {
     fn matvec(&self, x: &[f64], y: &mut [f64]) {
         let dim = self.dim();
         let x = &x[..dim];
-        // Blocks of ROWS rows share each load of x; within a row, LANES independent partial
-        // sums let the compiler keep several vector registers busy. The summation order is
-        // fixed by the row alone, so the product does not depend on the thread count.
+        // Blocks of ROWS rows share each load of x; within a row, LANES partial sums fill
+        // the vector registers (`kernels`). The summation order is fixed by the row alone,
+        // so the product does not depend on the thread count. (Reading only the upper
+        // triangle, a fused dot and axpy per row, halves the memory read but measured
+        // slower than these plain row dots.)
         let block = |(b, out): (usize, &mut [f64])| {
             let r0 = b * ROWS;
             if out.len() == ROWS {

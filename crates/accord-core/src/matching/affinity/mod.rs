@@ -17,12 +17,15 @@
 mod dense;
 mod factorized;
 mod kb;
+mod kernels;
 mod sparse;
 
 pub use dense::DenseAffinity;
 pub use factorized::FactorizedAffinity;
 pub use kb::KoopmansBeckmann;
 pub use sparse::SparseAffinity;
+
+pub(crate) use kernels::dot_rows;
 
 use super::MatchingError;
 
@@ -192,38 +195,6 @@ pub(crate) fn check_dense(dim: usize) -> Result<usize, MatchingError> {
 /// `Σ aᵢbᵢ`.
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Independent partial sums per row.
-const LANES: usize = 8;
-
-/// `[rows[k] · x for k]` (each row at least as long as `x`) with `LANES` partial sums per
-/// row, added pairwise at the end: unlike [`dot`], whose single chain of additions the
-/// compiler may not reorder, this vectorises, and several rows share each load of `x`.
-#[inline]
-pub(crate) fn dot_rows<const R: usize>(rows: [&[f64]; R], x: &[f64]) -> [f64; R] {
-    let n = x.len();
-    let full = n - n % LANES;
-    let mut acc = [[0.0f64; LANES]; R];
-    let mut c = 0;
-    while c < full {
-        let xs: &[f64; LANES] = x[c..c + LANES].try_into().expect("LANES entries");
-        for (k, row) in rows.iter().enumerate() {
-            let rs: &[f64; LANES] = row[c..c + LANES].try_into().expect("LANES entries");
-            for l in 0..LANES {
-                acc[k][l] += rs[l] * xs[l];
-            }
-        }
-        c += LANES;
-    }
-    std::array::from_fn(|k| {
-        let a = &acc[k];
-        let mut s = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-        for (v, w) in rows[k][full..].iter().zip(&x[full..]) {
-            s += v * w;
-        }
-        s
-    })
 }
 
 /// `n1 · n2`, or [`MatchingError::TooLarge`] when the index does not fit `u32` (the CSR
