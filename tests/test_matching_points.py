@@ -7,6 +7,7 @@ import pytest
 
 import accord.matching as M
 from accord.errors import DuplicatePointError, MatchingInputError
+from conftest import needs
 
 
 def jittered(n: int, seed: int, noise: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -66,9 +67,12 @@ def test_sm_eigenvector_converges_on_dense_and_sparse_k() -> None:
     assert rs.converged and rd.converged
     assert np.array_equal(rs.assignment, rd.assignment)
     assert _residual(Ks, rs.X) <= 1e-6 and _residual(Ks, rd.X) <= 1e-6
-    # it is the leading eigenvector: numpy's agrees up to sign
-    V = np.linalg.eigh(Ks.to_dense())[1]
-    top = V[:, -1] * np.sign(V[:, -1].sum())
+    # it is the leading eigenvector: ARPACK's agrees up to sign
+    needs("scipy")
+    from scipy.sparse.linalg import eigsh
+
+    V = eigsh(Ks.to_scipy(), k=1, which="LA", tol=1e-12)[1]
+    top = V[:, 0] * np.sign(V[:, 0].sum())
     x = rs.X.ravel(order="F")
     assert abs(float(x @ top)) / np.linalg.norm(x) > 1 - 1e-9
     # and SM's answer is that eigenvector's linear assignment
@@ -76,14 +80,14 @@ def test_sm_eigenvector_converges_on_dense_and_sparse_k() -> None:
     assert np.array_equal(rs.assignment, best)
 
 
-def test_sm_converges_where_power_iteration_stalled() -> None:
-    # 150 nodes: the top two eigenvalues of K are close, so plain power iteration needed far
-    # more than 1,000 products; restarted Lanczos converges within the default limit
+def test_sm_converges_in_fewer_products_than_power_iteration() -> None:
+    # 150 nodes: K's top eigenvalues are 31.30 and 29.94 (ratio 0.957, from ARPACK), so power
+    # iteration needs about 310 products to reach 1e-6; restarted Lanczos needs far fewer
     P, Q, _ = jittered(150, 2, 0.5)
     K = M.delaunay_affinity(P, Q)
     for method in ("sm", "smac"):
         r = M.solve(K, method=method)
-        assert r.converged and r.iterations < 1000, (method, r.iterations)
+        assert r.converged and r.iterations < 150, (method, r.iterations)
     r = M.solve(K, method="sm")
     assert _residual(K, r.X) <= 1e-6
     # the limit is honoured and reported
