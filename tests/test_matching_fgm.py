@@ -179,6 +179,7 @@ def test_schellewald_bad_inputs() -> None:
         M.schellewald(np.eye(16))
     with pytest.raises(accord.MatchingInputError, match="symmetric"):
         M.schellewald(np.triu(np.ones((16, 16))), 4, 4)
-    big = M.delaunay_affinity(np.random.default_rng(0).random((31, 2)), np.zeros((30, 2)) + 1)
+    rng = np.random.default_rng(0)
+    big = M.delaunay_affinity(rng.random((31, 2)), rng.random((30, 2)))
     with pytest.raises(accord.ProblemTooLargeError, match="PSD"):
         M.schellewald(big)
