@@ -156,7 +156,10 @@ mod tests {
             k.matvec(&x, &mut y);
             for r in 0..dim {
                 let want: f64 = (0..dim).map(|c| v[r * dim + c] * x[c]).sum();
-                assert!((y[r] - want).abs() <= 1e-12 * (1.0 + want.abs()), "{n1}x{n2} row {r}");
+                assert!(
+                    (y[r] - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                    "{n1}x{n2} row {r}"
+                );
             }
         }
     }
