@@ -26,6 +26,7 @@ import importlib
 import json
 import os
 import resource
+import shlex
 import statistics
 import sys
 import time
@@ -444,7 +445,7 @@ def main(argv: list[str] | None = None) -> int:
     for q in sequences:
         if q not in ("house", "hotel"):
             p.error(f"unknown sequence {q!r}")
-    command = "python -m benchmarks.matching " + " ".join(
+    command = "python -m benchmarks.matching " + shlex.join(
         argv if argv is not None else sys.argv[1:]
     )
     md = [f"## {args.title}", ""]
@@ -528,7 +529,7 @@ def main(argv: list[str] | None = None) -> int:
                 + (", ".join(f"{k}={v}" for k, v in blas.items()) or "numpy's default")
                 + f"; load average after the section: {_load()}. accord's SM took a median "
                 f"of {cmp['sm-dense']['median_products']:.0f} products K x per pair "
-                "(pygmtools runs 50).",
+                "(pygmtools: at most 50 power steps, stopping when the step changes x by < 1e-5).",
                 "",
             ]
             rows = []
