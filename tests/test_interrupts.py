@@ -97,6 +97,65 @@ def test_ctrl_c_stops_every_exact_solver_the_graph_build_and_the_features() -> N
     assert all(seconds < 10.0 for _, seconds in outcomes), outcomes
 
 
+#: Reading, refining and matching, each on inputs that take many seconds uninterrupted on
+#: one thread: a gzip "bomb" (300 members of 1 MiB of ``e 1 2`` lines, 2 MB on disk, 300 MiB
+#: of text), a 150 MB xyz file, ICP of 3 M source points, RANSAC and GNC on 300,000 random
+#: pairs, and brute-force matching of 20,000 by 20,000 FPFH-wide descriptors.
+CHILD_IO = """
+import gzip, sys, numpy as np, accord
+d = sys.argv[1]
+member = gzip.compress(b"e 1 2\\n" * ((1 << 20) // 6), 1)
+with open(d + "/bomb.clq.gz", "wb") as f:
+    f.write(gzip.compress(b"p edge 2 1\\n") + member * 300)
+with open(d + "/big.xyz", "wb") as f:
+    f.write(b"0.125 0.25 0.5\\n" * 10_000_000)
+rng = np.random.default_rng(0)
+src, tgt = rng.random((3_000_000, 3)), rng.random((100_000, 3))
+a, b = rng.random((300_000, 3)), rng.random((300_000, 3))
+da, db = rng.random((20_000, 33)), rng.random((20_000, 33))
+
+def attempt(what, call):
+    print("ready", what, flush=True)
+    try:
+        call()
+        print("finished", what, flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", what, flush=True)
+
+attempt("read_graph", lambda: accord.read_graph(d + "/bomb.clq.gz"))
+attempt("read_point_cloud", lambda: accord.read_point_cloud(d + "/big.xyz"))
+attempt("icp", lambda: accord.refine_icp(src, tgt, max_distance=1.0, threads=1, max_iterations=1000,
+                                        rotation_tolerance=0.0, translation_tolerance=0.0))
+attempt("ransac", lambda: accord.ransac(a, b, inlier_threshold=1e-4, precheck=False))
+attempt("gnc", lambda: accord.refine_gnc(a, b, noise_bound=1e-3, max_iterations=100_000,
+                                        gnc_factor=1.0001, cost_threshold=0.0))
+attempt("match_features", lambda: accord.match_features(da, db, method="brute", threads=1))
+print("done", flush=True)
+"""
+
+
+def test_ctrl_c_stops_the_readers_icp_ransac_gnc_and_descriptor_matching(tmp_path: Path) -> None:
+    p = subprocess.Popen(
+        [sys.executable, "-c", CHILD_IO, str(tmp_path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    watchdog = threading.Timer(120.0, p.kill)
+    watchdog.start()
+    try:
+        outcomes = _interrupt_each(p, delay=0.3)
+        _, err = p.communicate(timeout=60)
+    finally:
+        watchdog.cancel()
+        p.kill()
+    assert p.returncode == 0, err
+    assert "PanicException" not in err and "Traceback" not in err, err
+    names = ["read_graph", "read_point_cloud", "icp", "ransac", "gnc", "match_features"]
+    assert [o for o, _ in outcomes] == [f"interrupted {n}" for n in names], outcomes
+    assert all(seconds < 10.0 for _, seconds in outcomes), outcomes  # hang detection only
+
+
 def _wait_for_worker(pid: int, timeout: float = 60.0) -> None:
     """Waits until process ``pid`` runs a core call: the binding's worker thread exists."""
     tasks = Path(f"/proc/{pid}/task")
@@ -154,7 +213,7 @@ sys.exit(main(["maxclique", "no-such-file.clq"]))
 
 def test_ctrl_c_during_start_up_is_one_line() -> None:
     # The command imports its modules inside main (accord.cli itself imports no numpy), so a
-    # Ctrl-C there is one line; the few ms of `import accord.cli` before main are not covered.
+    # Ctrl-C there is one line; `import accord.cli` itself is covered by accord._entry (below).
     p = subprocess.run(
         [sys.executable, "-c", textwrap.dedent(START_UP)],
         capture_output=True,
@@ -162,6 +221,49 @@ def test_ctrl_c_during_start_up_is_one_line() -> None:
         timeout=60,
     )
     assert (p.returncode, p.stdout, p.stderr) == (130, "", "accord: interrupted\n")
+
+
+ENTRY = """
+import importlib.abc, sys, time
+
+class SlowImport(importlib.abc.MetaPathFinder):
+    # the command line's own modules take long to import (a cold disk, say)
+    def find_spec(self, name, path, target=None):
+        if name == "accord.cli":
+            print("importing", flush=True)
+            time.sleep(30)
+        return None
+
+sys.meta_path.insert(0, SlowImport())
+sys.argv = ["accord", "solvers"]
+from accord._entry import main  # what the `accord` console script runs
+sys.exit(main())
+"""
+
+
+def test_ctrl_c_while_the_command_line_is_imported_is_one_line() -> None:
+    # a real SIGINT while `accord.cli` is being imported, before its main() runs
+    p = subprocess.Popen(
+        [sys.executable, "-c", textwrap.dedent(ENTRY)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert p.stdout is not None
+        assert p.stdout.readline() == "importing\n"
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=20)
+    finally:
+        p.kill()
+    assert (p.returncode, out, err) == (130, "", "accord: interrupted\n")
+
+
+def test_the_console_script_and_python_m_accord_go_through_the_entry_point() -> None:
+    project = (Path(__file__).parents[1] / "pyproject.toml").read_text()
+    assert '\naccord = "accord._entry:main"\n' in project
+    main = (Path(__file__).parents[1] / "python" / "accord" / "__main__.py").read_text()
+    assert "from accord._entry import main" in main
 
 
 def _medium_graphs() -> list[accord.Graph]:

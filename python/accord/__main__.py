@@ -1,5 +1,5 @@
 """``python -m accord``: the same as the ``accord`` command."""
 
-from accord.cli import main
+from accord._entry import main
 
 raise SystemExit(main())

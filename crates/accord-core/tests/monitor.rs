@@ -111,3 +111,98 @@ fn a_stop_request_ends_normals_and_fpfh() {
         accord_core::features::estimate_normals(&p, &NormalSettings::default()).unwrap()
     );
 }
+
+#[test]
+fn a_stop_request_ends_the_readers() {
+    use accord_core::graph::{read_graph_monitored, ReadError};
+    use accord_core::pointcloud::{read_point_cloud_monitored, PointCloudError, ReadOptions};
+    let dir = std::env::temp_dir().join(format!("accord-stop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let graph = dir.join("g.clq");
+    std::fs::write(&graph, "p edge 3 2\ne 1 2\ne 2 3\n").unwrap();
+    let cloud = dir.join("c.xyz");
+    std::fs::write(&cloud, "0 0 0\n1 0 0\n0 1 0\n").unwrap();
+    let stopped = Monitor::new();
+    stopped.stop();
+    let live = Monitor::new();
+    let err = read_graph_monitored(&graph, None, &stopped).unwrap_err();
+    assert!(matches!(err, ReadError::Stopped { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "{}: reading stopped before the end of the file",
+            graph.display()
+        )
+    );
+    assert_eq!(
+        read_graph_monitored(&graph, None, &live).unwrap().graph.m(),
+        2
+    );
+    let options = ReadOptions::default();
+    let err = read_point_cloud_monitored(&cloud, &options, &stopped).unwrap_err();
+    assert!(matches!(err, PointCloudError::Stopped { .. }), "{err}");
+    let read = read_point_cloud_monitored(&cloud, &options, &live).unwrap();
+    assert_eq!(read.cloud.points.len(), 3);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_stop_request_ends_icp_ransac_gnc_and_descriptor_matching() {
+    use accord_core::features::{match_descriptors_monitored, FeatureError, MatchSettings};
+    use accord_core::geometry::{
+        ransac_monitored, refine_gnc_monitored, refine_icp_monitored, GeometryError, GncSettings,
+        IcpSettings, RansacSettings, Rigid,
+    };
+    let p = cloud(500, 4);
+    let t = Rigid::from_axis_angle([0.0, 0.0, 1.0], 0.1, [0.01, 0.0, 0.0]);
+    let q = t.apply_all(&p);
+    let stopped = Monitor::new();
+    stopped.stop();
+    let live = Monitor::new();
+    let id = Rigid::identity();
+    let icp = IcpSettings::new(0.5);
+    assert_eq!(
+        refine_icp_monitored(&p, &q, None, &id, &icp, &stopped).map(|_| ()),
+        Err(GeometryError::Stopped)
+    );
+    assert!(refine_icp_monitored(&p, &q, None, &id, &icp, &live).is_ok());
+    let ransac = RansacSettings::new(1e-6);
+    assert_eq!(
+        ransac_monitored(&p, &q, &ransac, &stopped).map(|_| ()),
+        Err(GeometryError::Stopped)
+    );
+    assert_eq!(
+        ransac_monitored(&p, &q, &ransac, &live)
+            .unwrap()
+            .inliers
+            .len(),
+        500
+    );
+    // GNC polls between iterations: make the first fit leave outliers so that it iterates
+    let mut q_out = q.clone();
+    for x in q_out.iter_mut().step_by(5) {
+        x[2] += 1.0;
+    }
+    let gnc = GncSettings::new(1e-3);
+    assert_eq!(
+        refine_gnc_monitored(&p, &q_out, None, &gnc, &stopped).map(|_| ()),
+        Err(GeometryError::Stopped)
+    );
+    assert_eq!(
+        refine_gnc_monitored(&p, &q_out, None, &gnc, &live)
+            .unwrap()
+            .inliers
+            .len(),
+        400
+    );
+    let flat: Vec<f64> = p.iter().flatten().copied().collect();
+    let m = MatchSettings::default();
+    assert_eq!(
+        match_descriptors_monitored(&flat, &flat, 3, &m, &stopped).map(|_| ()),
+        Err(FeatureError::Stopped)
+    );
+    let pairs = match_descriptors_monitored(&flat, &flat, 3, &m, &live)
+        .unwrap()
+        .pairs;
+    assert_eq!(pairs.len(), 500);
+}

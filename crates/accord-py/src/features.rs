@@ -106,7 +106,7 @@ pub fn fpfh<'py>(
 
 type RawMatches<'py> = (Bound<'py, PyArray2<i64>>, Bound<'py, PyArray1<f64>>);
 
-/// `(pairs (m, 2), distances (m,))` of descriptor matching.
+/// `(pairs (m, 2), distances (m,))` of descriptor matching (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, k, mutual, ratio, method, threads))]
 #[allow(clippy::too_many_arguments)]
@@ -149,9 +149,12 @@ pub fn match_features<'py>(
         method,
         threads,
     };
-    let m = py
-        .detach(|| features::match_descriptors(&a, &b, ds, &settings))
-        .map_err(|e| feature_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let m = run_interruptible(py, &monitor, || {
+        features::match_descriptors_monitored(&a, &b, ds, &settings, &worker)
+    })?
+    .map_err(|e| feature_error(py, e))?;
     let flat: Vec<i64> = m
         .pairs
         .iter()

@@ -2,10 +2,12 @@
 //! evaluation against ground truth.
 use crate::args::{matrix, points3};
 use crate::errors::raise;
+use crate::interrupt::run_interruptible;
 use accord_core::geometry::{
     self, GeometryError, GncSettings, IcpMethod, IcpSettings, RansacSettings, Rigid,
     SuccessCriteria,
 };
+use accord_core::monitor::Monitor;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -13,7 +15,7 @@ use pyo3::prelude::*;
 /// `GeometryError` -> `GeometryError` (bad input or setting) or `InternalError` (threads).
 pub fn geometry_error(py: Python<'_>, e: GeometryError) -> PyErr {
     let class = match e {
-        GeometryError::ThreadPool { .. } => "InternalError",
+        GeometryError::ThreadPool { .. } | GeometryError::Stopped => "InternalError",
         _ => "GeometryError",
     };
     raise(py, class, e.to_string())
@@ -60,7 +62,7 @@ fn rigid_out<'py>(py: Python<'py>, t: &Rigid) -> Bound<'py, PyArray2<f64>> {
     PyArray2::from_owned_array(py, a)
 }
 
-/// `T_target_source` (4x4) minimising the weighted squared distances (GIL released).
+/// `T_target_source` (4x4) minimising the weighted squared distances (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, weights))]
 pub fn estimate_rigid<'py>(
@@ -110,7 +112,7 @@ type GncRaw<'py> = (
     f64,
 );
 
-/// `(T, inliers, weights, iterations, converged, cost, seconds)` of GNC-TLS (GIL released).
+/// `(T, inliers, weights, iterations, converged, cost, seconds)` of GNC-TLS (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, t0, noise_bound, gnc_factor, max_iterations, cost_threshold, warm_start_bound))]
 #[allow(clippy::too_many_arguments)]
@@ -134,9 +136,12 @@ pub fn refine_gnc<'py>(
         cost_threshold,
         warm_start_bound,
     };
-    let r = py
-        .detach(|| geometry::refine_gnc(&s, &d, t0.as_ref(), &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::refine_gnc_monitored(&s, &d, t0.as_ref(), &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
     Ok((
         rigid_out(py, &r.transform),
@@ -161,7 +166,7 @@ type IcpRaw<'py> = (
 );
 
 /// `(T, method, iterations, converged, correspondences, fitness, rmse, seconds)` of ICP
-/// (GIL released).
+/// (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (source, target, t0, target_normals, max_distance, max_iterations, rotation_tolerance, translation_tolerance, threads))]
 #[allow(clippy::too_many_arguments)]
@@ -192,9 +197,12 @@ pub fn refine_icp<'py>(
         translation_tolerance,
         threads,
     };
-    let r = py
-        .detach(|| geometry::refine_icp(&s, &t, n.as_deref(), &t0, &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::refine_icp_monitored(&s, &t, n.as_deref(), &t0, &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
     let method = match r.method {
         IcpMethod::PointToPlane => "point_to_plane",
         IcpMethod::PointToPoint => "point_to_point",
@@ -232,7 +240,7 @@ type RansacRaw<'py> = (
     f64,
 );
 
-/// `(T, inliers, iterations, models, converged, seconds)` of RANSAC (GIL released).
+/// `(T, inliers, iterations, models, converged, seconds)` of RANSAC (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, inlier_threshold, confidence, max_iterations, seed, precheck))]
 #[allow(clippy::too_many_arguments)]
@@ -254,9 +262,12 @@ pub fn ransac<'py>(
         seed,
         precheck,
     };
-    let r = py
-        .detach(|| geometry::ransac(&s, &d, &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::ransac_monitored(&s, &d, &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
     Ok((
         rigid_out(py, &r.transform),

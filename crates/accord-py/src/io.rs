@@ -1,7 +1,9 @@
 //! Binding of the graph readers and writers (`accord_core::graph::{read_graph, write_graph}`).
 use crate::errors::raise;
 use crate::graph::PyGraph;
+use crate::interrupt::run_interruptible;
 use accord_core::graph::{self, GraphFormat, ReadError, WriteError};
+use accord_core::monitor::Monitor;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -38,7 +40,7 @@ fn write_error(e: WriteError) -> PyErr {
     os_error(&e.file, &e.source)
 }
 
-/// `(graph, warnings, format name)` read from `path` (GIL released).
+/// `(graph, warnings, format name)` read from `path` (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (path, format))]
 pub fn read_graph(
@@ -47,9 +49,12 @@ pub fn read_graph(
     format: Option<&str>,
 ) -> PyResult<(PyGraph, Vec<String>, &'static str)> {
     let format = parse_format(py, format)?;
-    let read = py
-        .detach(|| graph::read_graph(&path, format))
-        .map_err(|e| read_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let read = run_interruptible(py, &monitor, move || {
+        graph::read_graph_monitored(&path, format, &worker)
+    })?
+    .map_err(|e| read_error(py, e))?;
     Ok((PyGraph::new(read.graph), read.warnings, read.format.name()))
 }
 

@@ -2,6 +2,7 @@
 use crate::errors::raise;
 use crate::geometry::{points_in, points_out};
 use crate::io::os_error;
+use accord_core::monitor::Monitor;
 use accord_core::pointcloud::{
     self, NonFinite, PointCloud, PointCloudError, PointCloudFormat, ReadOptions,
 };
@@ -63,7 +64,8 @@ type ReadRaw<'py> = (
     usize,
 );
 
-/// `(points, normals or None, format name, dropped)` read from `path` (GIL released).
+/// `(points, normals or None, format name, dropped)` read from `path` (GIL released; Ctrl-C
+/// stops it).
 #[pyfunction]
 #[pyo3(signature = (path, format, drop_non_finite))]
 pub fn read_point_cloud<'py>(
@@ -80,9 +82,12 @@ pub fn read_point_cloud<'py>(
             NonFinite::Error
         },
     };
-    let read = py
-        .detach(|| pointcloud::read_point_cloud(&path, &options))
-        .map_err(|e| pointcloud_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let read = crate::interrupt::run_interruptible(py, &monitor, move || {
+        pointcloud::read_point_cloud_monitored(&path, &options, &worker)
+    })?
+    .map_err(|e| pointcloud_error(py, e))?;
     crate::interrupt::settle(py)?;
     let (points, normals) = cloud_out(py, read.cloud)?;
     Ok((points, normals, read.format.name(), read.dropped))

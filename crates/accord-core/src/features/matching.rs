@@ -1,6 +1,7 @@
 //! Nearest-neighbour matching of descriptors: top-k, mutual, Lowe's ratio test.
 
 use super::{in_pool, invalid, FeatureError};
+use crate::monitor::Monitor;
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
 use rayon::prelude::*;
@@ -116,6 +117,22 @@ pub fn match_descriptors(
     dim: usize,
     settings: &MatchSettings,
 ) -> Result<Matches, FeatureError> {
+    match_descriptors_monitored(src, dst, dim, settings, &Monitor::new())
+}
+
+/// [`match_descriptors`] that gives up with [`FeatureError::Stopped`] when `monitor` is
+/// stopped (polled for every query descriptor with the k-d tree, for every block of rows
+/// exhaustively; building the tree is not interrupted).
+///
+/// # Errors
+/// As [`match_descriptors`], and [`FeatureError::Stopped`].
+pub fn match_descriptors_monitored(
+    src: &[f64],
+    dst: &[f64],
+    dim: usize,
+    settings: &MatchSettings,
+    monitor: &Monitor,
+) -> Result<Matches, FeatureError> {
     settings.validate()?;
     if dim == 0 || src.len() % dim != 0 || dst.len() % dim != 0 {
         return Err(FeatureError::DimensionMismatch {
@@ -169,14 +186,20 @@ pub fn match_descriptors(
         }
         MatchMethod::BruteForce => false,
     };
-    in_pool(settings.threads, || {
+    let matches = in_pool(settings.threads, || {
         let k_bwd = if settings.mutual { k.min(ns) } else { 0 };
         let (forward, backward) = if use_tree {
-            let f = knn_tree(src, dst, want.min(nt));
-            (f, settings.mutual.then(|| knn_tree(dst, src, k_bwd)))
+            let f = knn_tree(src, dst, want.min(nt), monitor);
+            (
+                f,
+                settings.mutual.then(|| knn_tree(dst, src, k_bwd, monitor)),
+            )
         } else {
-            knn_exhaustive(src, dst, dim, want.min(nt), k_bwd)
+            knn_exhaustive(src, dst, dim, want.min(nt), k_bwd, monitor)
         };
+        if monitor.is_stopped() {
+            return None; // the lists are incomplete
+        }
         let mut pairs = Vec::new();
         let mut distances = Vec::new();
         for (s, nb) in forward.iter().enumerate() {
@@ -194,13 +217,14 @@ pub fn match_descriptors(
                 distances.push(d2.sqrt());
             }
         }
-        Matches { pairs, distances }
-    })
+        Some(Matches { pairs, distances })
+    })?;
+    matches.ok_or(FeatureError::Stopped)
 }
 
 /// The `k` nearest rows of `to` for every row of `from` with a k-d tree, as
 /// `(index, squared distance)`, nearest first, ties by index.
-fn knn_tree(from: &[f64], to: &[f64], k: usize) -> Vec<Vec<(u32, f64)>> {
+fn knn_tree(from: &[f64], to: &[f64], k: usize, monitor: &Monitor) -> Vec<Vec<(u32, f64)>> {
     let rows: Vec<[f64; KD_DIM]> = to
         .chunks_exact(KD_DIM)
         .map(|c| c.try_into().expect("chunks of 33"))
@@ -209,6 +233,9 @@ fn knn_tree(from: &[f64], to: &[f64], k: usize) -> Vec<Vec<(u32, f64)>> {
     let k = NonZeroUsize::new(k).expect("k >= 1");
     from.par_chunks_exact(KD_DIM)
         .map(|q| {
+            if monitor.is_stopped() {
+                return Vec::new(); // discarded by the caller
+            }
             let q: &[f64; KD_DIM] = q.try_into().expect("chunks of 33");
             let mut v: Vec<(u32, f64)> = t
                 .nearest_n::<SquaredEuclidean>(q, k)
@@ -407,6 +434,7 @@ fn knn_exhaustive(
     dim: usize,
     k_fwd: usize,
     k_bwd: usize,
+    monitor: &Monitor,
 ) -> (Lists, Option<Lists>) {
     let (a, width) = padded(src, dim);
     let (b, _) = padded(dst, dim);
@@ -417,6 +445,9 @@ fn knn_exhaustive(
         .fold(
             || (Vec::new(), (k_bwd > 0).then(|| vec![TopK::new(k_bwd); nt])),
             |(mut rows, mut cols), (i, block)| {
+                if monitor.is_stopped() {
+                    return (rows, cols); // discarded by the caller
+                }
                 let r = scan_block_dispatch(block, i * ROW_BLOCK, &b, width, k_fwd, &mut cols);
                 rows.push((i, r));
                 (rows, cols)

@@ -17,7 +17,9 @@ mod matching;
 mod normals;
 
 pub use fpfh::{fpfh, fpfh_monitored, pair_features, FpfhSettings, FpfhWeight, FPFH_BINS};
-pub use matching::{match_descriptors, MatchMethod, MatchSettings, Matches};
+pub use matching::{
+    match_descriptors, match_descriptors_monitored, MatchMethod, MatchSettings, Matches,
+};
 pub use normals::{
     estimate_normals, estimate_normals_monitored, Neighborhood, NormalSettings, Orientation,
 };

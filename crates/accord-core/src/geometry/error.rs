@@ -61,6 +61,10 @@ pub enum GeometryError {
         /// The valid range.
         expected: &'static str,
     },
+    /// The computation was stopped through the [`Monitor`](crate::monitor::Monitor) passed
+    /// to a `*_monitored` function (e.g. on Ctrl-C) before it had an answer.
+    #[error("stopped before the end")]
+    Stopped,
     /// A rayon pool with the requested number of threads could not be built.
     #[error("cannot start {threads} threads: {reason}")]
     ThreadPool {

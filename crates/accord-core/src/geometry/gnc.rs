@@ -28,6 +28,7 @@
 
 use super::procrustes::{check_pairs, fit};
 use super::{GeometryError, Rigid};
+use crate::monitor::Monitor;
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -171,6 +172,21 @@ pub fn refine_gnc(
     t0: Option<&Rigid>,
     settings: &GncSettings,
 ) -> Result<GncResult, GeometryError> {
+    refine_gnc_monitored(src, dst, t0, settings, &Monitor::new())
+}
+
+/// [`refine_gnc`] that gives up with [`GeometryError::Stopped`] when `monitor` is stopped
+/// (polled before every iteration).
+///
+/// # Errors
+/// As [`refine_gnc`], and [`GeometryError::Stopped`].
+pub fn refine_gnc_monitored(
+    src: &[[f64; 3]],
+    dst: &[[f64; 3]],
+    t0: Option<&Rigid>,
+    settings: &GncSettings,
+    monitor: &Monitor,
+) -> Result<GncResult, GeometryError> {
     let start = Instant::now();
     settings.validate()?;
     check_pairs(src, dst)?;
@@ -194,6 +210,9 @@ pub fn refine_gnc(
         }
         let mut prev_cost = f64::INFINITY;
         while iterations < settings.max_iterations {
+            if monitor.is_stopped() {
+                return Err(GeometryError::Stopped);
+            }
             iterations += 1;
             let mut binary_unchanged = true;
             for (w, &r) in weights.iter_mut().zip(&r2) {

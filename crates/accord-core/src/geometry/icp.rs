@@ -11,6 +11,7 @@
 
 use super::procrustes::{check_finite, fit};
 use super::{GeometryError, Rigid};
+use crate::monitor::Monitor;
 use kiddo::immutable::float::kdtree::ImmutableKdTree;
 use kiddo::SquaredEuclidean;
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -120,15 +121,23 @@ fn correspond(
     source: &[[f64; 3]],
     t: &Rigid,
     max2: f64,
-) -> Vec<Option<(f64, usize)>> {
-    source
+    monitor: &Monitor,
+) -> Result<Vec<Option<(f64, usize)>>, GeometryError> {
+    let pairs = source
         .par_iter()
         .with_min_len(CHUNK)
         .map(|&p| {
+            if monitor.is_stopped() {
+                return None; // the result is discarded below
+            }
             let nn = tree.nearest_one::<SquaredEuclidean>(&t.apply(p));
             (nn.distance <= max2).then_some((nn.distance, nn.item as usize))
         })
-        .collect()
+        .collect();
+    if monitor.is_stopped() {
+        return Err(GeometryError::Stopped);
+    }
+    Ok(pairs)
 }
 
 /// Refines `T_target_source` so that `source`, mapped into the target frame, lies on
@@ -158,6 +167,30 @@ pub fn refine_icp(
     t0: &Rigid,
     settings: &IcpSettings,
 ) -> Result<IcpResult, GeometryError> {
+    refine_icp_monitored(
+        source,
+        target,
+        target_normals,
+        t0,
+        settings,
+        &Monitor::new(),
+    )
+}
+
+/// [`refine_icp`] that gives up with [`GeometryError::Stopped`] when `monitor` is stopped
+/// (polled for every source point while matching, so within one point's nearest-neighbour
+/// query; building the target's tree is not interrupted).
+///
+/// # Errors
+/// As [`refine_icp`], and [`GeometryError::Stopped`].
+pub fn refine_icp_monitored(
+    source: &[[f64; 3]],
+    target: &[[f64; 3]],
+    target_normals: Option<&[[f64; 3]]>,
+    t0: &Rigid,
+    settings: &IcpSettings,
+    monitor: &Monitor,
+) -> Result<IcpResult, GeometryError> {
     let start = Instant::now();
     settings.validate()?;
     check_finite(source, "source point")?;
@@ -183,7 +216,7 @@ pub fn refine_icp(
             found: 0,
         });
     }
-    let run = || icp(source, target, target_normals, t0, settings, start);
+    let run = || icp(source, target, target_normals, t0, settings, start, monitor);
     crate::parallel::with_threads(settings.threads, run).map_err(|e| GeometryError::ThreadPool {
         threads: settings.threads.unwrap_or(0),
         reason: e.to_string(),
@@ -197,7 +230,11 @@ fn icp(
     t0: &Rigid,
     settings: &IcpSettings,
     start: Instant,
+    monitor: &Monitor,
 ) -> Result<IcpResult, GeometryError> {
+    if monitor.is_stopped() {
+        return Err(GeometryError::Stopped);
+    }
     let tree: ImmutableKdTree<f64, u64, 3, 32> = ImmutableKdTree::new_from_slice(target);
     let d = settings.max_correspondence_distance;
     let max2 = d * d;
@@ -212,7 +249,7 @@ fn icp(
     let mut iterations = 0;
     while iterations < settings.max_iterations {
         iterations += 1;
-        let pairs = correspond(&tree, source, &t, max2);
+        let pairs = correspond(&tree, source, &t, max2, monitor)?;
         let found = pairs.iter().flatten().count();
         if found < needed {
             return Err(GeometryError::TooFew {
@@ -240,7 +277,7 @@ fn icp(
             break;
         }
     }
-    let pairs = correspond(&tree, source, &t, max2);
+    let pairs = correspond(&tree, source, &t, max2, monitor)?;
     let (count, sum2) = pairs
         .iter()
         .flatten()

@@ -15,8 +15,8 @@ mod rigid;
 
 pub use error::GeometryError;
 pub use eval::{rotation_error_deg, translation_error, SuccessCriteria};
-pub use gnc::{refine_gnc, GncResult, GncSettings};
-pub use icp::{refine_icp, IcpMethod, IcpResult, IcpSettings};
+pub use gnc::{refine_gnc, refine_gnc_monitored, GncResult, GncSettings};
+pub use icp::{refine_icp, refine_icp_monitored, IcpMethod, IcpResult, IcpSettings};
 pub use procrustes::estimate_rigid;
-pub use ransac::{ransac, RansacResult, RansacSettings};
+pub use ransac::{ransac, ransac_monitored, RansacResult, RansacSettings};
 pub use rigid::{rotation_angle, Rigid, RIGID_TOLERANCE};

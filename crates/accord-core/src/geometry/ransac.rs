@@ -24,6 +24,7 @@
 use super::procrustes::{check_pairs, fit};
 use super::{GeometryError, Rigid};
 use crate::clique::SplitMix64;
+use crate::monitor::Monitor;
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -188,6 +189,20 @@ pub fn ransac(
     dst: &[[f64; 3]],
     settings: &RansacSettings,
 ) -> Result<RansacResult, GeometryError> {
+    ransac_monitored(src, dst, settings, &Monitor::new())
+}
+
+/// [`ransac`] that gives up with [`GeometryError::Stopped`] when `monitor` is stopped (polled
+/// before every sample).
+///
+/// # Errors
+/// As [`ransac`], and [`GeometryError::Stopped`].
+pub fn ransac_monitored(
+    src: &[[f64; 3]],
+    dst: &[[f64; 3]],
+    settings: &RansacSettings,
+    monitor: &Monitor,
+) -> Result<RansacResult, GeometryError> {
     let start = Instant::now();
     settings.validate()?;
     check_pairs(src, dst)?;
@@ -199,6 +214,9 @@ pub fn ransac(
     let mut needed = settings.max_iterations;
     let (mut iterations, mut models) = (0, 0);
     while iterations < needed.min(settings.max_iterations) {
+        if monitor.is_stopped() {
+            return Err(GeometryError::Stopped);
+        }
         iterations += 1;
         let sample = sample3(&mut rng, n);
         let [a, b, c] = sample;

@@ -10,8 +10,8 @@ pub mod io;
 
 pub use bitgraph::{BitGraph, BitSet};
 pub use io::{
-    read_graph, read_graph_from_reader, write_graph, write_graph_to_writer, GraphFormat, ReadError,
-    ReadGraph, UnknownFormat, WriteError,
+    read_graph, read_graph_from_reader, read_graph_monitored, write_graph, write_graph_to_writer,
+    GraphFormat, ReadError, ReadGraph, UnknownFormat, WriteError,
 };
 
 use thiserror::Error;

@@ -93,6 +93,13 @@ pub enum PointCloudError {
         /// Bytes requested.
         bytes: u128,
     },
+    /// Reading was stopped through the [`Monitor`](crate::monitor::Monitor) passed to
+    /// [`read_point_cloud_monitored`](super::read_point_cloud_monitored) (e.g. on Ctrl-C).
+    #[error("{file}: reading stopped before the end of the file")]
+    Stopped {
+        /// The file.
+        file: String,
+    },
     /// The cloud cannot be stored in the requested format (e.g. normals in `.xyz`).
     #[error("{file}: {problem}")]
     CannotStore {
@@ -117,7 +124,8 @@ impl PointCloudError {
             | PointCloudError::Unsupported { file, .. }
             | PointCloudError::NonFinite { file, .. }
             | PointCloudError::CannotStore { file, .. }
-            | PointCloudError::OutOfMemory { file, .. } => Some(file),
+            | PointCloudError::OutOfMemory { file, .. }
+            | PointCloudError::Stopped { file } => Some(file),
             PointCloudError::InvalidInput(_) => None,
         }
     }

@@ -44,6 +44,7 @@ mod voxel;
 pub use error::{Location, PointCloudError};
 pub use voxel::voxel_downsample;
 
+use crate::monitor::Monitor;
 use std::fmt;
 use std::path::Path;
 
@@ -247,16 +248,78 @@ impl std::str::FromStr for PointCloudFormat {
 /// # Complexity
 /// O(file size) time; the file is held in memory while it is parsed.
 pub fn read_point_cloud(path: &Path, options: &ReadOptions) -> Result<ReadCloud, PointCloudError> {
+    read_point_cloud_monitored(path, options, &Monitor::new())
+}
+
+/// [`read_point_cloud`] that gives up with [`PointCloudError::Stopped`] when `monitor` is
+/// stopped: checked between blocks of the file while it is loaded and every 65,536 points
+/// while it is parsed.
+///
+/// # Errors
+/// As [`read_point_cloud`], [`PointCloudError::Stopped`], and
+/// [`PointCloudError::OutOfMemory`] when the file itself does not fit in memory.
+pub fn read_point_cloud_monitored(
+    path: &Path,
+    options: &ReadOptions,
+    monitor: &Monitor,
+) -> Result<ReadCloud, PointCloudError> {
     let file = path.display().to_string();
     let format = match options.format {
         Some(f) => f,
         None => PointCloudFormat::from_path(path).ok_or_else(|| unknown_format(path))?,
     };
-    let bytes = std::fs::read(path).map_err(|source| PointCloudError::Io {
-        file: file.clone(),
+    let bytes = load(path, &file, monitor)?;
+    let mut sink = Sink::new(&file, options.non_finite);
+    sink.monitor = Some(monitor);
+    parse(&bytes, format, sink)
+}
+
+/// The whole file, read in blocks (checking `monitor` between them) into a buffer reserved
+/// fallibly, so that a file larger than memory is an error rather than an abort.
+fn load(path: &Path, file: &str, monitor: &Monitor) -> Result<Vec<u8>, PointCloudError> {
+    use std::io::Read;
+    const BLOCK: usize = 4 << 20;
+    let io_error = |source| PointCloudError::Io {
+        file: file.to_string(),
         source,
-    })?;
-    read_point_cloud_from_bytes(&bytes, &file, format, options.non_finite)
+    };
+    let mut handle = std::fs::File::open(path).map_err(io_error)?;
+    let size = handle.metadata().map(|m| m.len()).unwrap_or(0);
+    let mut bytes = Vec::new();
+    let oom = |bytes: u128| PointCloudError::OutOfMemory {
+        file: file.to_string(),
+        what: "the file's contents",
+        bytes,
+    };
+    let hint = usize::try_from(size).map_err(|_| oom(u128::from(size)))?;
+    bytes
+        .try_reserve_exact(hint)
+        .map_err(|_| oom(u128::from(size)))?;
+    loop {
+        if monitor.is_stopped() {
+            return Err(PointCloudError::Stopped {
+                file: file.to_string(),
+            });
+        }
+        if bytes.capacity() - bytes.len() < BLOCK {
+            // the file grew, or its size was unknown: grow by blocks
+            bytes
+                .try_reserve(BLOCK)
+                .map_err(|_| oom(bytes.len() as u128 + BLOCK as u128))?;
+        }
+        let at = bytes.len();
+        let room = (bytes.capacity() - at).min(BLOCK);
+        bytes.resize(at + room, 0);
+        match handle.read(&mut bytes[at..]) {
+            Ok(0) => {
+                bytes.truncate(at);
+                return Ok(bytes);
+            }
+            Ok(k) => bytes.truncate(at + k),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => bytes.truncate(at),
+            Err(e) => return Err(io_error(e)),
+        }
+    }
 }
 
 /// [`read_point_cloud`] on bytes already in memory; `file` is the name used in errors.
@@ -269,7 +332,15 @@ pub fn read_point_cloud_from_bytes(
     format: PointCloudFormat,
     non_finite: NonFinite,
 ) -> Result<ReadCloud, PointCloudError> {
-    let mut sink = Sink::new(file, non_finite);
+    parse(bytes, format, Sink::new(file, non_finite))
+}
+
+/// Parses `bytes` as `format` into `sink`.
+fn parse(
+    bytes: &[u8],
+    format: PointCloudFormat,
+    mut sink: Sink<'_>,
+) -> Result<ReadCloud, PointCloudError> {
     let format = match format {
         PointCloudFormat::Ply(_) => PointCloudFormat::Ply(ply::read(bytes, &mut sink)?),
         PointCloudFormat::Pcd(_) => PointCloudFormat::Pcd(pcd::read(bytes, &mut sink)?),
@@ -382,6 +453,8 @@ pub(crate) struct Sink<'a> {
     normals: Option<Vec<[f64; 3]>>,
     seen: usize,
     dropped: usize,
+    /// Polled every 65,536 points.
+    monitor: Option<&'a Monitor>,
 }
 
 impl<'a> Sink<'a> {
@@ -393,6 +466,7 @@ impl<'a> Sink<'a> {
             normals: None,
             seen: 0,
             dropped: 0,
+            monitor: None,
         }
     }
 
@@ -438,6 +512,11 @@ impl<'a> Sink<'a> {
     ) -> Result<(), PointCloudError> {
         let index = self.seen;
         self.seen += 1;
+        if index & 0xffff == 0 && self.monitor.is_some_and(Monitor::is_stopped) {
+            return Err(PointCloudError::Stopped {
+                file: self.file.to_string(),
+            });
+        }
         let bad = if !p.iter().all(|x| x.is_finite()) {
             Some(("coordinate", p))
         } else {

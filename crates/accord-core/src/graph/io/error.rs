@@ -177,6 +177,13 @@ pub enum ReadError {
         /// Entries present.
         found: u64,
     },
+    /// Reading was stopped through the [`Monitor`](crate::monitor::Monitor) passed to
+    /// [`read_graph_monitored`](super::read_graph_monitored) (e.g. on Ctrl-C).
+    #[error("{file}: reading stopped before the end of the file")]
+    Stopped {
+        /// The file.
+        file: String,
+    },
     /// A MatrixMarket file has more entries than its size line declares.
     #[error("{file}:{line}: more entries than the {expected} declared in the size line")]
     TooManyEntries {
@@ -208,7 +215,8 @@ impl ReadError {
             | ReadError::TooManyEntries { file, .. }
             | ReadError::HeaderExceedsData { file, .. }
             | ReadError::IdsExceedData { file, .. }
-            | ReadError::OutOfMemory { file, .. } => file,
+            | ReadError::OutOfMemory { file, .. }
+            | ReadError::Stopped { file } => file,
         }
     }
 
@@ -218,6 +226,7 @@ impl ReadError {
             ReadError::Io { .. }
             | ReadError::Empty { .. }
             | ReadError::OutOfMemory { .. }
+            | ReadError::Stopped { .. }
             | ReadError::IdsExceedData { .. } => None,
             ReadError::Stream { line, .. }
             | ReadError::Binary { line, .. }

@@ -73,6 +73,7 @@ pub use format::{GraphFormat, UnknownFormat};
 
 use super::build::EdgeBuffer;
 use super::{Graph, MAX_VERTICES};
+use crate::monitor::Monitor;
 use flate2::read::MultiGzDecoder;
 use lines::LineReader;
 use std::fs::File;
@@ -129,17 +130,55 @@ pub fn read_graph(
     path: impl AsRef<Path>,
     format: Option<GraphFormat>,
 ) -> Result<ReadGraph, ReadError> {
+    read_graph_monitored(path, format, &Monitor::new())
+}
+
+/// [`read_graph`] that gives up with [`ReadError::Stopped`] when `monitor` is stopped: checked
+/// before every block read from the file (at most 1 MiB of decompressed text apart), so a
+/// stop takes effect within milliseconds however large the file or its gzip expansion.
+///
+/// # Errors
+/// As [`read_graph`], and [`ReadError::Stopped`].
+pub fn read_graph_monitored(
+    path: impl AsRef<Path>,
+    format: Option<GraphFormat>,
+    monitor: &Monitor,
+) -> Result<ReadGraph, ReadError> {
     let path = path.as_ref();
     let file = path.display().to_string();
     let handle = File::open(path).map_err(|source| ReadError::Io {
         file: file.clone(),
         source,
     })?;
-    read_any(
-        handle,
+    let watched = Watched {
+        inner: handle,
+        monitor,
+    };
+    let read = read_any(
+        watched,
         format.or_else(|| GraphFormat::from_path(path)),
         &file,
-    )
+    );
+    if monitor.is_stopped() {
+        return Err(ReadError::Stopped { file });
+    }
+    read
+}
+
+/// A byte stream that fails once its monitor is stopped (the readers then unwind with a
+/// stream error, which [`read_graph_monitored`] reports as [`ReadError::Stopped`]).
+struct Watched<'a, R> {
+    inner: R,
+    monitor: &'a Monitor,
+}
+
+impl<R: Read> Read for Watched<'_, R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        if self.monitor.is_stopped() {
+            return Err(io::Error::other("stopped"));
+        }
+        self.inner.read(buf)
+    }
 }
 
 /// Reads a graph from any byte stream (plain or gzip-compressed).
