@@ -1,4 +1,7 @@
-"""CLIPPER+ Figs. 3-5: the Stanford-bunny outlier sweep of 000_…txt, Sec. V-B.
+"""CLIPPER+ Figs. 3-5: the Stanford-bunny outlier sweep of its Sec. V-B.
+
+CLIPPER+ is Fathian & Summers, "CLIPPER+: A Fast Maximal Clique Algorithm for Robust
+Global Registration", IEEE RA-L 2024.
 
 Protocol (the paper's text, with the choices it leaves open stated):
 
@@ -338,7 +341,8 @@ def report(
         "## CLIPPER+ Figs. 3-5: Stanford-bunny outlier sweep",
         "",
         *(f"- {k}: {v}" for k, v in header),
-        f"- protocol: 000_…txt Sec. V-B; {POINTS} bunny points (eps = mean NN distance = "
+        "- protocol: CLIPPER+ (Fathian & Summers 2024) Sec. V-B; "
+        f"{POINTS} bunny points (eps = mean NN distance = "
         f"{1e3 * res.eps:.2f} mm), noise U[-eps/2, eps/2] per coordinate, {CLUTTER} clutter "
         f"points in a {CLUTTER_RADIUS:g} m ball, {ASSOCIATIONS} associations, outlier ratio "
         f"{pct[0]}-{pct[-1]} % ({len(pct)} ratios), {res.runs} Monte Carlo runs each; "
@@ -416,7 +420,8 @@ def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the exit code."""
     p = argparse.ArgumentParser(
         prog="python -m benchmarks.bunny_sweep",
-        description="CLIPPER+ Figs. 3-5: the Stanford-bunny outlier sweep (000_…txt Sec. V-B).",
+        description="CLIPPER+ Figs. 3-5: the Stanford-bunny outlier sweep "
+        "(Fathian & Summers 2024, Sec. V-B).",
     )
     p.add_argument("--data", help="data folder (default $ACCORD_DATA or <repo>/../shared/data)")
     p.add_argument("--quick", action="store_true", help="5 runs, outlier ratios in 10 %% steps")

@@ -1,4 +1,7 @@
-"""Joint matching + clustering benchmarks of 002_…txt: Figs. 6-7 and the joint rows of Fig. 5.
+"""Joint matching + clustering benchmarks: Figs. 6-7 and the joint rows of Fig. 5.
+
+The figures are those of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and
+Clustering via Semidefinite Relaxations", 3DV 2021.
 
 * **Figs. 6-7, synthetic.** Two primitives in 3-D, their corners as nodes (11 nodes: a
   triangular prism and a square pyramid; 28 nodes: a heptagonal prism and a 13-gon
@@ -908,7 +911,7 @@ def main(argv: list[str] | None = None) -> int:
         frames = None
 
     parts = [
-        "## Joint graph matching and clustering (002_…txt Figs. 5-7)",
+        "## Joint graph matching and clustering (Krahn et al. 2021, Figs. 5-7)",
         "",
         f"Command: `python -m benchmarks.joint{' --quick' if quick else ''}"
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"

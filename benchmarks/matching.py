@@ -1,6 +1,8 @@
 """CMU House/Hotel graph-matching benchmark (the FGM protocol) and a 1,000-node sparse run.
 
-Protocol (FGM ``cmumAsgPair`` tag 1, and 002_…txt §5): 30 landmarks, every frame pair
+Protocol (FGM ``cmumAsgPair`` tag 1, and §5 of Krahn, Bernard & Golyanik, "Convex Joint
+Graph Matching and Clustering via Semidefinite Relaxations", 3DV 2021): 30 landmarks,
+every frame pair
 ``(i, i + gap)`` for ``gap = 0, 10, ..., 100``, the node order of the second frame randomly
 permuted (seeded), Delaunay graphs, edge affinity ``exp(-(d1 - d2)^2 / 2500)``, no node
 affinity. Reported per gap and method: the mean matching accuracy over all pairs (and over
@@ -62,7 +64,7 @@ CLASSIC = [
 ]
 """The Fig. 5 methods (the paper's list, plus SGM and the variants FGM's benchmark runs)."""
 
-TITLE = "Graph matching: CMU House/Hotel (Fig. 5 of 002_…txt, FGM protocol)"
+TITLE = "Graph matching: CMU House/Hotel (Fig. 5 of Krahn et al. 2021, FGM protocol)"
 
 VARIANTS: dict[str, tuple[str, dict[str, float]]] = {
     # FGM's benchmark GA (Cour's gmPosCGrad) scales K to entries summing to n1 n2 first;

@@ -1,6 +1,8 @@
-"""Maximum clique as a mixed-integer program: the MIP-MC and MIP-MVC baselines of 001_…txt.
+"""Maximum clique as a mixed-integer program: the MIP-MC and MIP-MVC baselines.
 
-Parra Bustos et al. 2019, Sec. 2.1, write the maximum clique of the consistency graph
+Parra Bustos, Chin, Neumann, Friedrich & Katzmann, "A Practical Maximum Clique Algorithm
+for Matching with Pairwise Constraints" (2019), Sec. 2.1, write the maximum clique of the
+consistency graph
 ``G = (V, E)`` as
 
 - **MIP-MC**, eq. (6): maximise ``sum_i x_i`` subject to ``x_i + x_j <= 1`` for every

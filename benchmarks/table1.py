@@ -1,4 +1,8 @@
-"""Section 1: the DIMACS comparison of Table I of the CLIPPER+ paper (Fathian et al.)."""
+"""Section 1: the DIMACS comparison of Table I of the CLIPPER+ paper.
+
+Fathian & Summers, "CLIPPER+: A Fast Maximal Clique Algorithm for Robust Global
+Registration", IEEE RA-L 2024.
+"""
 
 from __future__ import annotations
 
@@ -35,7 +39,7 @@ SOLVERS = (
 )
 
 PAPER_CLIPPERPLUS_SIZE = dict(zip(GRAPHS, (34, 42, 10, 16, 39, 55, 9, 8, 25)))
-"""ω̂ of CLIPPER+ in Table I of the paper (``papers/000_05daa552c920c90d.txt``), r x ω_gt."""
+"""ω̂ of CLIPPER+ in Table I of the paper (Fathian & Summers 2024), r x ω_gt."""
 
 PAPER_CLIPPERPLUS_MS = dict(zip(GRAPHS, (1.6, 8.7, 3.8, 3.6, 6.4, 3.7, 5.8, 10.7, 10.1)))
 """CLIPPER+ run times (ms) in Table I of the paper (Intel Core i9, C++ through MATLAB MEX)."""

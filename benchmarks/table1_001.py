@@ -1,4 +1,7 @@
-"""Table 1 of 001_…txt (Parra Bustos et al. 2019) on the Stanford-bunny scan pairs.
+"""Table 1 of Parra Bustos et al. (2019) on the Stanford-bunny scan pairs.
+
+Parra Bustos, Chin, Neumann, Friedrich & Katzmann, "A Practical Maximum Clique Algorithm
+for Matching with Pairwise Constraints", 2019.
 
 The paper registers two scans per object from its N best keypoint correspondences,
 N in {1000, 3000, 5000}, and reports the consistency / inconsistency graph sizes, the optimum
@@ -278,7 +281,7 @@ def main(argv: list[str] | None = None) -> int:
     """Command-line entry point; returns the exit code."""
     p = argparse.ArgumentParser(
         prog="python -m benchmarks.table1_001",
-        description="Table 1 of 001_…txt on the Stanford-bunny scan pairs.",
+        description="Table 1 of Parra Bustos et al. (2019) on the Stanford-bunny scan pairs.",
     )
     p.add_argument("--data", help="data folder (default $ACCORD_DATA or <repo>/../shared/data)")
     p.add_argument("--quick", action="store_true", help="first pair, N = 1000, short limits")
@@ -338,7 +341,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"benchmarks.table1_001: {e}", file=sys.stderr)
         return 2
     lines = [
-        "## Table 1 of 001_…txt (Parra Bustos et al.) on the Stanford-bunny scan pairs",
+        "## Table 1 of Parra Bustos et al. (2019) on the Stanford-bunny scan pairs",
         "",
         *(f"- {k}: {v}" for k, v in header),
         f"- time limits: exact {args.exact_limit:g} s, mcq and parra_bustos "

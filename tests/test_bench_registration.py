@@ -1,4 +1,4 @@
-"""The registration benchmarks: the bunny sweep's instances and CLI, Table 1 of 001's pieces."""
+"""The registration benchmarks: the bunny sweep's instances and CLI, Parra Bustos et al. Table 1."""
 
 from __future__ import annotations
 

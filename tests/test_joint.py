@@ -1,4 +1,4 @@
-"""The joint matching + clustering SDP (002_…txt §3): KPSVD, HOPE, MAX-CUT, PM-SDP, joint."""
+"""The joint SDP (Krahn, Bernard & Golyanik 2021, §3): KPSVD, HOPE, MAX-CUT, PM-SDP, joint."""
 
 from __future__ import annotations
 

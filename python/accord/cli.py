@@ -131,7 +131,8 @@ def _parser() -> argparse.ArgumentParser:
         "match",
         help="match two 2-D point sets (Delaunay graphs)",
         description="Match the Delaunay graphs of two point sets. --method joint runs the "
-        "joint matching + two-way clustering SDP of 002 (2-D or 3-D points; settings by "
+        "joint matching + two-way clustering SDP of Krahn et al. 2021 (2-D or 3-D points; "
+        "settings by "
         "--set: numbers k, max_dim, threshold, band, cluster_weight, tries, seed, support, "
         "eps; true/false refine, decompose, split; names solver (clarabel, scs, mosek), "
         "coupling (joint, paper, none), relaxation (embedding, schellewald)), joint-match "

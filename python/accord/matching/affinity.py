@@ -292,7 +292,7 @@ def delaunay_affinity(
 
     Edge weights are Euclidean lengths, and the affinity of edges of lengths ``d1`` and
     ``d2`` is ``exp(-(d1 - d2)^2 / sigma)``; there is no node affinity. ``sigma`` is the
-    scale σ² itself (2500 pixels² in FGM and in 002_…txt), not its square root.
+    scale σ² itself (2500 pixels² in FGM and in Krahn et al. 2021), not its square root.
 
     Parameters
     ----------

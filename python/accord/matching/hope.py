@@ -1,4 +1,7 @@
-"""HOPE node embeddings with the common-neighbour proximity (Ou et al. 2016; 002_…txt §A).
+"""HOPE node embeddings with the common-neighbour proximity (Ou et al. 2016).
+
+As used in §A of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and Clustering via
+Semidefinite Relaxations", 3DV 2021.
 
 ``S = A A`` is factorised by a truncated SVD ``S ≈ U_d Σ_d V_dᵀ``; the left embedding is
 ``U_d Σ_d^{1/2}`` and the right one ``V_d Σ_d^{1/2}`` (Eq. 18), one point per node. The

@@ -1,6 +1,7 @@
 """Joint graph matching and two-way clustering by one SDP (Krahn, Bernard & Golyanik 2021).
 
-Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``n2``):
+Pipeline of Alg. 1 of "Convex Joint Graph Matching and Clustering via Semidefinite
+Relaxations" (3DV 2021), for two point sets ``P1`` (``n1``) and ``P2`` (``n2``):
 
 1. ``K``: the Lawler affinity of their Delaunay graphs (edge affinity
    ``exp(-(l1 - l2)² / sigma)``, no node affinity; 2-D through
@@ -741,7 +742,7 @@ def joint_match(
     support: int | None = None,
     verbose: bool = False,
 ) -> JointResult:
-    """Graph matching alone by the embedding SDP of 002_…txt (§3.2, no clustering).
+    """Graph matching alone by the embedding SDP of Krahn et al. 2021 (§3.2, no clustering).
 
     The parameters are those of :func:`joint` without the clustering ones; the default
     ``k = 4`` (the paper uses 7): on CMU House (first 10 pairs of every gap) the polished
@@ -834,7 +835,7 @@ def joint(
     sigma : float, default 2500.0
         Edge-affinity scale s² (pixels² for CMU).
     k : int, default 4
-        Kronecker terms kept (002_…txt: 7 for CMU and 28 nodes, 6 for 11 nodes). With the
+        Kronecker terms kept (the paper: 7 for CMU and 28 nodes, 6 for 11 nodes). With the
         default polish 4 is as accurate as the paper's counts at a fraction of the time:
         11 nodes, 50 instances: m-acc 0.707 (k = 4) against 0.691 (k = 6) in 0.46 s
         against 0.57 s; 28 nodes, 10 instances: 0.636 with k = 7 in 9.4 s, 0.707 with

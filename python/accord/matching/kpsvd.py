@@ -1,4 +1,7 @@
-"""Kronecker-product SVD of a Lawler affinity (Van Loan & Pitsianis 1993; 002_…txt Eq. 8).
+"""Kronecker-product SVD of a Lawler affinity (Van Loan & Pitsianis 1993).
+
+As in Eq. 8 of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and Clustering via
+Semidefinite Relaxations", 3DV 2021.
 
 ``K = Σ_c A_c ⊗ B_c`` with ``A_c`` over the nodes of G2 (``n2 x n2``) and ``B_c`` over
 those of G1 (``n1 x n1``), so that ``vec(X)ᵀ K vec(X) = Σ_c tr(Xᵀ B_c X A_cᵀ)`` for the
@@ -89,7 +92,7 @@ def kpsvd(
     n1, n2 : int, optional
         Node counts; required for arrays.
     k : int, default 7
-        Terms to keep (002_…txt uses 7 on CMU House); fewer when ``K`` has lower rank.
+        Terms to keep (Krahn et al. 2021 use 7 on CMU House); fewer when ``K`` has lower rank.
 
     Returns
     -------

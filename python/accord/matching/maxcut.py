@@ -1,4 +1,7 @@
-"""Two-way clustering by the Goemans-Williamson MAX-CUT SDP (002_…txt Eqs. 3, 5, 11).
+"""Two-way clustering by the Goemans-Williamson MAX-CUT SDP.
+
+As in Eqs. 3, 5 and 11 of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and
+Clustering via Semidefinite Relaxations", 3DV 2021.
 
 ``max Σ_{u,v} W_uv (1 - y_u y_v)`` over ``y ∈ {-1, 1}^n`` is relaxed to a Gram matrix
 ``G ≈ y yᵀ``: ``[[1, yᵀ], [y, G]] ⪰ 0``, ``diag(G) = 1``, ``-1 ≤ y ≤ 1`` (the paper's form;

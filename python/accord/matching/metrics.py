@@ -68,7 +68,7 @@ def _labels(a: npt.ArrayLike, what: str) -> npt.NDArray[np.int64]:
 
 
 def fscore(labels: npt.ArrayLike, truth: npt.ArrayLike) -> float:
-    """Pairwise clustering F-score ``TP / (TP + (FP + FN) / 2)`` (002_…txt Eq. 20).
+    """Pairwise clustering F-score ``TP / (TP + (FP + FN) / 2)`` (Krahn et al. 2021, Eq. 20).
 
     Over all node pairs: TP pairs share a cluster in both ``labels`` and ``truth``, FP share
     one only in ``labels``, FN only in ``truth``. Invariant to renaming clusters; 1.0 when
@@ -102,7 +102,7 @@ def fscore(labels: npt.ArrayLike, truth: npt.ArrayLike) -> float:
 def cluster_accuracy(
     labels1: npt.ArrayLike, truth1: npt.ArrayLike, labels2: npt.ArrayLike, truth2: npt.ArrayLike
 ) -> float:
-    """c-acc ``sqrt(F1 · F2)`` of two graphs' clusterings (002_…txt Eq. 17).
+    """c-acc ``sqrt(F1 · F2)`` of two graphs' clusterings (Krahn et al. 2021, Eq. 17).
 
     Example
     -------
@@ -121,7 +121,7 @@ def joint_accuracy(
     labels2: npt.ArrayLike,
     truth2: npt.ArrayLike,
 ) -> float:
-    """m&c-acc ``(m-acc · F1 · F2)^(1/3)`` (002_…txt Eq. 16).
+    """m&c-acc ``(m-acc · F1 · F2)^(1/3)`` (Krahn et al. 2021, Eq. 16).
 
     Example
     -------

@@ -1,4 +1,7 @@
-"""The point-registration SDP of Maron et al. (2016) as 002_…txt Eq. 10 uses it.
+"""The point-registration SDP of Maron et al. (2016) as Krahn et al. (2021) use it.
+
+Eq. 10 of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and Clustering via
+Semidefinite Relaxations", 3DV 2021.
 
 One embedding pair: G1 points ``P`` (``d x n``) and G2 points ``Q`` (``d x n``), a
 permutation ``X`` (``X[i, j] = 1`` when node ``i`` of G1 goes to node ``j`` of G2) and an

@@ -1,11 +1,13 @@
-//! Shared pieces of the list-based solvers of 001_…txt (`mcq`, `parra_bustos`): the whole
-//! graph as a bitset matrix in the initial degree order, and MCQ's NUMBER-SORT colouring.
+//! Shared pieces of the list-based solvers (`mcq`, `parra_bustos`) of Parra Bustos, Chin,
+//! Neumann, Friedrich & Katzmann, "A Practical Maximum Clique Algorithm for Matching with
+//! Pairwise Constraints" (2019): the whole graph as a bitset matrix in the initial degree
+//! order, and MCQ's NUMBER-SORT colouring.
 
 use super::{CliqueError, RawClique, SolveStats};
 use crate::graph::{BitGraph, Graph};
 
 /// The graph relabelled so that vertex `i` is the `i`-th in decreasing degree (ties by id),
-/// as a bitset matrix for O(1) adjacency tests (Alg. 2 line 3 of 001_…txt).
+/// as a bitset matrix for O(1) adjacency tests (Alg. 2 line 3 of Parra Bustos et al. 2019).
 pub(crate) struct Ordered {
     pub bits: BitGraph,
     /// `original[i]`: the vertex of the input graph that became `i`.

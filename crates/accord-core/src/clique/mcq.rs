@@ -1,5 +1,7 @@
-//! `mcq`: Tomita & Seki (2003), as summarised in Alg. 2 of 001_…txt — branch and bound over
-//! the whole graph with greedy colouring bounds, vertices expanded from the highest colour.
+//! `mcq`: Tomita & Seki (2003), as summarised in Alg. 2 of Parra Bustos, Chin, Neumann,
+//! Friedrich & Katzmann, "A Practical Maximum Clique Algorithm for Matching with Pairwise
+//! Constraints" (2019) — branch and bound over the whole graph with greedy colouring bounds,
+//! vertices expanded from the highest colour.
 //!
 //! Kept as the paper's baseline: no core pruning, no decomposition, no initial heuristic,
 //! single-threaded. The graph is held as an `n × n` bitset matrix, so memory is `n² / 8`

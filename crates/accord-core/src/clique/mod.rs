@@ -119,9 +119,10 @@ pub enum CliqueError {
 pub enum Solver {
     /// Exact branch and bound with degeneracy decomposition (the default).
     Exact,
-    /// MCQ (Tomita & Seki 2003), the baseline of 001_…txt.
+    /// MCQ (Tomita & Seki 2003), the baseline of Parra Bustos et al. 2019.
     Mcq,
-    /// Alg. 3 of 001_…txt (Parra Bustos et al. 2019): MCQ plus the extra pruning step.
+    /// Alg. 3 of Parra Bustos et al., "A Practical Maximum Clique Algorithm for Matching with
+    /// Pairwise Constraints" (2019): MCQ plus the extra pruning step.
     ParraBustos,
     /// Degeneracy-ordered greedy (CLIPPER+ Alg. 1).
     Greedy,

@@ -1,5 +1,6 @@
-//! `parra_bustos`: Alg. 3 of 001_…txt ("PMC", Parra Bustos, Chin, Neumann, Friedrich &
-//! Katzmann 2019) exactly as written — MCQ plus the extra pruning step of their Theorem 1.
+//! `parra_bustos`: Alg. 3 ("PMC") of Parra Bustos, Chin, Neumann, Friedrich & Katzmann,
+//! "A Practical Maximum Clique Algorithm for Matching with Pairwise Constraints" (2019),
+//! exactly as written — MCQ plus the extra pruning step of their Theorem 1.
 //!
 //! Each node keeps its candidates S (in increasing colour), the set F of vertices already
 //! expanded and removed (F' = F ∩ Γ(v) for a child, line 15) and picks

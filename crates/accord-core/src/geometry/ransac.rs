@@ -1,5 +1,6 @@
 //! RANSAC for a rigid transform from putative correspondences: the robust-fitting baseline of
-//! Parra Bustos et al. 2019 (001_…txt, Sec. 5, "Comparison against RANSAC").
+//! Parra Bustos et al., "A Practical Maximum Clique Algorithm for Matching with Pairwise
+//! Constraints" (2019), Sec. 5, "Comparison against RANSAC".
 //!
 //! Fischler & Bolles, "Random Sample Consensus", CACM 1981, specialised to 3-D rigid motion:
 //! - a minimal sample is 3 distinct pairs, drawn uniformly (SplitMix64 from `seed`, so the
@@ -34,7 +35,7 @@ pub struct RansacSettings {
     /// depends on the data); finite and > 0.
     pub inlier_threshold: f64,
     /// Probability `p` that at least one all-inlier sample is drawn, for the adaptive stop.
-    /// Default 0.99 (001_…txt Sec. 5); in (0, 1).
+    /// Default 0.99 (Parra Bustos et al. 2019, Sec. 5); in (0, 1).
     pub confidence: f64,
     /// Most samples drawn, whatever the stopping rule asks. Default 1,000,000; ≥ 1.
     pub max_iterations: usize,

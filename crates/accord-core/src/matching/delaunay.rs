@@ -1,4 +1,6 @@
-//! The CMU House/Hotel setting of FGM (Zhou & De la Torre 2012) and of 002_…txt §5:
+//! The CMU House/Hotel setting of FGM (Zhou & De la Torre 2012) and of §5 of Krahn, Bernard
+//! & Golyanik, "Convex Joint Graph Matching and Clustering via Semidefinite Relaxations"
+//! (3DV 2021):
 //! Delaunay graphs of 2-D landmarks, edge weight = Euclidean length, edge affinity
 //! `exp(-(e₁ - e₂)² / σ²)` with `σ² = 2500`, no node affinity.
 use super::error::check_finite;
@@ -85,7 +87,7 @@ fn lengths(points: &[[f64; 2]], edges: &[[i64; 2]]) -> Vec<f64> {
 /// The sparse Lawler affinity of the Delaunay graphs of `p1` and `p2` in the CMU setting:
 /// undirected edges, `K[(i,a),(j,b)] = exp(-(‖pᵢ - pⱼ‖ - ‖qₐ - q_b‖)² / scale)` for every
 /// pair of edges {i, j} ∈ G₁, {a, b} ∈ G₂ (both orientations), zero diagonal.
-/// `scale` is σ²; FGM and 002_…txt use 2500 (pixels²).
+/// `scale` is σ²; FGM and Krahn et al. 2021 use 2500 (pixels²).
 ///
 /// # Errors
 /// [`MatchingError::NotFinite`] for bad coordinates, [`MatchingError::InvalidSetting`] for

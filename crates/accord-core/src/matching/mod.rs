@@ -1,7 +1,8 @@
 //! Graph matching: the Lawler quadratic assignment problem, its affinity matrices, linear
 //! assignment, Sinkhorn normalisation and the classic solvers.
 //!
-//! Problem (Lawler QAP, eq. (2) of 002_…txt): given an affinity matrix `K` of size
+//! Problem (Lawler QAP, eq. (2) of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching
+//! and Clustering via Semidefinite Relaxations", 3DV 2021): given an affinity matrix `K` of size
 //! `n1·n2 × n1·n2`, find a partial permutation matrix `X` (`n1 × n2`) maximising
 //! `vec(X)ᵀ K vec(X)`. `vec` is column-major: the pair (i ∈ G₁, a ∈ G₂) has index
 //! `a·n1 + i` (the convention of FGM and pygmtools). `K[(i,a),(i,a)]` is the node affinity of

@@ -5,7 +5,8 @@ use crate::matching::MatchingError;
 use std::sync::Mutex;
 
 /// `K = A₂ ⊗ A₁ + diag(vec N)`, so that `vec(X)ᵀ K vec(X) = tr(Xᵀ A₁ X A₂ᵀ) + ⟨N, X⟩`
-/// (the Koopmans–Beckmann QAP as a Lawler QAP, eq. (1)–(2) of 002_…txt).
+/// (the Koopmans–Beckmann QAP as a Lawler QAP, eq. (1)–(2) of Krahn, Bernard & Golyanik,
+/// "Convex Joint Graph Matching and Clustering via Semidefinite Relaxations", 3DV 2021).
 ///
 /// `K` is never formed: a product costs `O(n1 n2 (n1 + n2))` instead of `O((n1n2)²)`.
 #[derive(Debug)]

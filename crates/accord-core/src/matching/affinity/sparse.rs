@@ -113,8 +113,10 @@ impl SparseAffinity {
         Ok(())
     }
 
-    /// The Lawler affinity of two graphs from node and edge affinities (eq. (2) of
-    /// 002_…txt, FGM's `K = diag(vec Kp) + (H₂ ⊗ H₁) diag(vec Kq) (H₂ ⊗ H₁)ᵀ` without the
+    /// The Lawler affinity of two graphs from node and edge affinities (eq. (2) of Krahn,
+    /// Bernard & Golyanik, "Convex Joint Graph Matching and Clustering via Semidefinite
+    /// Relaxations", 3DV 2021; FGM's `K = diag(vec Kp) + (H₂ ⊗ H₁) diag(vec Kq) (H₂ ⊗ H₁)ᵀ`
+    /// without the
     /// incidence matrices).
     ///
     /// Arguments: `edges1` (`m1` pairs of G₁'s nodes) and `edges2` (`m2`); `node_aff`, when
