@@ -87,16 +87,26 @@ def test_public_names_resolve_lazily() -> None:
         _ = accord.nonexistent  # type: ignore[attr-defined]
 
 
-def test_maxclique_command_does_not_import_numpy(tmp_path: Path) -> None:
-    graph = tmp_path / "k4.clq"
-    graph.write_text("p edge 4 6\ne 1 2\ne 1 3\ne 1 4\ne 2 3\ne 2 4\ne 3 4\n")
+@pytest.mark.parametrize(
+    ("command", "expected"),
+    [
+        (["maxclique", "--json", "--threads", "1"], '"vertices": [0, 1, 2, 3]'),
+        (["cores", "--json"], '"core_histogram": {"1": 1, "3": 4}'),
+    ],
+)
+def test_graph_commands_do_not_import_numpy(
+    tmp_path: Path, command: list[str], expected: str
+) -> None:
+    graph = tmp_path / "k4.clq"  # K4 and a pendant vertex
+    graph.write_text("p edge 5 7\ne 1 2\ne 1 3\ne 1 4\ne 2 3\ne 2 4\ne 3 4\ne 4 5\n")
+    argv = [command[0], str(graph), *command[1:]]
     code = (
         "import sys\n"
         "from accord.cli import main\n"
-        f"code = main(['maxclique', {str(graph)!r}, '--json', '--threads', '1'])\n"
+        f"code = main({argv!r})\n"
         "assert code == 0, code\n"
-        "assert 'numpy' not in sys.modules, 'accord maxclique imported numpy'\n"
+        f"assert 'numpy' not in sys.modules, 'accord {command[0]} imported numpy'\n"
     )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
-    assert '"vertices": [0, 1, 2, 3]' in p.stdout
+    assert expected in p.stdout

@@ -16,7 +16,6 @@ import os
 import sys
 import time
 import warnings
-from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
@@ -399,23 +398,25 @@ def _match_joint(args: argparse.Namespace) -> int:
 
 
 def _cores(args: argparse.Namespace) -> int:
+    from accord.cores import core_summary  # numpy-free
+
     g = _read(args)
-    c = accord.core_decomposition(g)
-    histogram = sorted(Counter(c.core.tolist()).items())
+    c = core_summary(g)
+    histogram = c["core_histogram"].items()
     if args.json:
         _print_json(
             {
                 "n": g.n,
                 "m": g.m,
-                "degeneracy": c.degeneracy,
-                "clique_tail": c.clique_tail,
+                "degeneracy": c["degeneracy"],
+                "clique_tail": c["clique_tail"],
                 "core_histogram": {str(k): count for k, count in histogram},
             }
         )
     else:
         print(f"graph: n = {g.n}, m = {g.m}")
-        print(f"degeneracy: {c.degeneracy} (clique number <= {c.degeneracy + 1})")
-        print(f"clique found while peeling: {c.clique_tail} vertices")
+        print(f"degeneracy: {c['degeneracy']} (clique number <= {c['degeneracy'] + 1})")
+        print(f"clique found while peeling: {c['clique_tail']} vertices")
         print("core  vertices")
         for k, count in histogram:
             print(f"{k:>4}  {count}")

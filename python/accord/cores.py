@@ -3,14 +3,22 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-import numpy as np
-import numpy.typing as npt
+from typing import TYPE_CHECKING, Any
 
 from . import _core
 from .graph import Graph, core_graph
 
-__all__ = ["CoreDecomposition", "core_decomposition", "core_numbers", "degeneracy_order"]
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
+__all__ = [
+    "CoreDecomposition",
+    "core_decomposition",
+    "core_numbers",
+    "core_summary",
+    "degeneracy_order",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,3 +116,31 @@ def degeneracy_order(g: Graph) -> npt.NDArray[np.int64]:
     3
     """
     return _core.core_decomposition(core_graph(g))[1]
+
+
+def core_summary(g: Graph) -> dict[str, Any]:
+    """The degeneracy, the peeling clique and the number of vertices of each core number.
+
+    What ``accord cores`` prints, computed without importing numpy (the command starts
+    faster); :func:`core_decomposition` gives the per-vertex arrays.
+
+    Returns
+    -------
+    dict
+        ``degeneracy`` (int), ``clique_tail`` (int, as in :class:`CoreDecomposition`) and
+        ``core_histogram``: ``{core number: vertices}`` for every core number that occurs, in
+        increasing order.
+
+    Example
+    -------
+    >>> import accord
+    >>> g = accord.Graph.from_edges(4, [(0, 1), (1, 2), (2, 0)])
+    >>> accord.cores.core_summary(g)
+    {'degeneracy': 2, 'clique_tail': 3, 'core_histogram': {0: 1, 2: 3}}
+    """
+    degeneracy, tail, histogram = _core.core_summary(core_graph(g))
+    return {
+        "degeneracy": degeneracy,
+        "clique_tail": tail,
+        "core_histogram": dict(histogram),
+    }

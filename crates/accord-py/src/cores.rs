@@ -34,3 +34,24 @@ pub fn core_decomposition<'py>(
         c.clique_tail,
     ))
 }
+
+/// `(degeneracy, clique_tail, [(core number, vertices with it), ...])` of `g`, without numpy:
+/// `accord cores` prints this and starts without importing numpy.
+#[pyfunction]
+pub fn core_summary(
+    py: Python<'_>,
+    g: &Bound<'_, PyGraph>,
+) -> PyResult<(u32, usize, Vec<(u32, usize)>)> {
+    let graph = &g.get().inner;
+    let summary = py.detach(|| {
+        let c = cores::core_decomposition(graph);
+        let mut counts = vec![0usize; c.degeneracy as usize + 1];
+        for &k in &c.core {
+            counts[k as usize] += 1;
+        }
+        let histogram = (0..).zip(counts).filter(|&(_, count)| count > 0).collect();
+        (c.degeneracy, c.clique_tail, histogram)
+    });
+    py.check_signals()?;
+    Ok(summary)
+}

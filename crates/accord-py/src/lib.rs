@@ -26,6 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<graph::PyGraph>()?;
     m.add_function(wrap_pyfunction!(args::check_threads, m)?)?;
     m.add_function(wrap_pyfunction!(cores::core_decomposition, m)?)?;
+    m.add_function(wrap_pyfunction!(cores::core_summary, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solvers, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solver_is_exact, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solver_settings, m)?)?;
