@@ -35,13 +35,13 @@ pub fn core_decomposition<'py>(
     ))
 }
 
+/// `(degeneracy, clique_tail, [(core number, vertices with it), ...])`.
+type CoreSummary = (u32, usize, Vec<(u32, usize)>);
+
 /// `(degeneracy, clique_tail, [(core number, vertices with it), ...])` of `g`, without numpy:
 /// `accord cores` prints this and starts without importing numpy.
 #[pyfunction]
-pub fn core_summary(
-    py: Python<'_>,
-    g: &Bound<'_, PyGraph>,
-) -> PyResult<(u32, usize, Vec<(u32, usize)>)> {
+pub fn core_summary(py: Python<'_>, g: &Bound<'_, PyGraph>) -> PyResult<CoreSummary> {
     let graph = &g.get().inner;
     let summary = py.detach(|| {
         let c = cores::core_decomposition(graph);
