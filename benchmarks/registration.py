@@ -12,7 +12,15 @@
 * Open3D's FPFH + RANSAC on the same raw pairs in the same run, when ``open3d`` imports
   (optional; ``pip install open3d``).
 
-Run ``python -m benchmarks.registration [--runs 5] [--out FILE]``.
+Every registration is a job of :mod:`accord.batch` (``register`` from the scan files,
+``register_correspondences`` from a correspondence file), stored in a result store as it
+finishes: ``--db FILE`` keeps the store, so a rerun resumes and re-reports without recomputing,
+and ``--scheduler ADDRESS`` runs the jobs on a Dask cluster. The times of a job are those its
+worker measured; by default the jobs run one at a time (``--workers 1``), so that they do not
+compete for the cores they are timed on.
+
+Run ``python -m benchmarks.registration [--runs 5] [--out FILE] [--db FILE]
+[--scheduler ADDRESS | --workers N] [--quick]``.
 """
 
 from __future__ import annotations
@@ -29,6 +37,7 @@ from typing import Any
 import numpy as np
 
 import accord
+import accord.batch
 
 from ._common import DataMissingError, data_dir, log, machine_info, md_table, require
 from ._worker import run_child
@@ -96,50 +105,88 @@ def _median(xs: list[float]) -> float:
     return float(statistics.median(xs))
 
 
-def _end_to_end(p: dict[str, Any], runs: int) -> dict[str, Any]:
-    src = accord.read_point_cloud(p["source"])
-    dst = accord.read_point_cloud(p["target"])
-    times: dict[str, list[float]] = {k: [] for k in (*STAGES, "total")}
-    cpu: list[float] = []
-    r = None
-    for _ in range(runs):
-        c0 = time.process_time()
-        r = accord.register(p["source"], p["target"], voxel=p["voxel"])
-        cpu.append(time.process_time() - c0)
-        for k in times:
-            times[k].append(r.timings.get(k, 0.0))
-    assert r is not None
-    one = accord.register(src, dst, voxel=p["voxel"], threads=1)
-    T, G = r.T_target_source, p["gt"]
+def _jobs(
+    pairs: list[dict[str, Any]], corr_3dmatch: Path, runs: int, folder: Path
+) -> list[accord.batch.Job]:
+    """The registrations of the report as batch jobs.
+
+    The Open3D sets carry a 7th (inlier) column: their 6-column copies go into ``folder``.
+    """
+    Job = accord.batch.Job
+    jobs = []
+    folder.mkdir(parents=True, exist_ok=True)
+    for p in pairs:
+        common = {
+            "source": str(p["source"]),
+            "target": str(p["target"]),
+            "voxel": p["voxel"],
+            "ground_truth": p["gt"].tolist(),
+        }
+        jobs += [Job(f"{p['name']}/run{k}", "register", common) for k in range(runs)]
+        jobs.append(Job(f"{p['name']}/1 thread", "register", {**common, "threads": 1}))
+        rows = np.loadtxt(p["corr"])
+        six = folder / f"{Path(p['corr']).stem}.xyz6.txt"
+        np.savetxt(six, rows[:, :6], fmt="%.17g")
+        p["corr_inlier"] = rows[:, 6].astype(bool)
+        given = {
+            "correspondences": str(six),
+            "noise_bound": p["voxel"],
+            "ground_truth": p["gt"].tolist(),
+        }
+        jobs.append(Job(f"{p['name']}/given", "register_correspondences", given))
+    gt = np.loadtxt(corr_3dmatch.with_name("GTmat.txt")).tolist()
+    for tau in TARGETS_3DMATCH:
+        params = {"correspondences": str(corr_3dmatch), "noise_bound": tau, "ground_truth": gt}
+        jobs += [
+            Job(f"3DMatch tau={tau}/run{k}", "register_correspondences", params)
+            for k in range(runs)
+        ]
+    return jobs
+
+
+def _ok(row: dict[str, Any], what: str) -> dict[str, Any]:
+    if row["status"] != "ok":
+        raise accord.InternalError(f"{what}: {row['error']}")
+    return row
+
+
+def _end_to_end(p: dict[str, Any], rows: dict[str, Any], runs: int) -> dict[str, Any]:
+    done = [_ok(rows[f"{p['name']}/run{k}"], p["name"]) for k in range(runs)]
+    one = _ok(rows[f"{p['name']}/1 thread"], p["name"])
+    times = {k: [float(r["timings"].get(k, 0.0)) for r in done] for k in (*STAGES, "total")}
+    last = done[-1]
+    T, G = np.asarray(last["result"]["T_target_source"]), p["gt"]
+    m = last["metrics"]
     return {
-        "re": accord.rotation_error_deg(T, G),
-        "te": accord.translation_error(T, G),
+        "re": m["rotation_error_deg"],
+        "te": m["translation_error"],
         "ok": accord.registration_success(T, G, p["preset"]),
-        "clique": r.clique.size,
-        "optimal": r.clique.optimal,
-        "corr": len(r.correspondences),
-        "inliers": len(r.inliers),
+        "clique": m["clique_size"],
+        "optimal": m["clique_optimal"],
+        "corr": m["correspondences"],
+        "inliers": m["inliers"],
         "stages": {k: _median(v) for k, v in times.items()},
-        "cpu": _median(cpu),
-        "same_on_1_thread": bool(np.array_equal(one.T_target_source, T)),
+        "cpu": _median([r["cpu_seconds"] for r in done]),
+        "same_on_1_thread": one["result"]["T_target_source"] == last["result"]["T_target_source"],
     }
 
 
-def _given_correspondences(p: dict[str, Any]) -> dict[str, Any]:
-    rows = np.loadtxt(p["corr"])
-    G = p["gt"]
-    try:
-        r = accord.register_correspondences(rows[:, :3], rows[:, 3:6], p["voxel"])
-    except accord.RegistrationError as e:
-        return {"n": len(rows), "inliers": int(rows[:, 6].sum()), "error": str(e)}
-    T = r.T_target_source
+def _given_correspondences(p: dict[str, Any], rows: dict[str, Any]) -> dict[str, Any]:
+    row = rows[f"{p['name']}/given"]
+    inlier = p["corr_inlier"]
+    if row["status"] != "ok":
+        if not row["error"].startswith("RegistrationError"):
+            raise accord.InternalError(f"{p['name']} (given): {row['error']}")
+        return {"n": len(inlier), "inliers": int(inlier.sum()), "error": row["error"]}
+    T, G = np.asarray(row["result"]["T_target_source"]), p["gt"]
+    m = row["metrics"]
     return {
-        "n": len(rows),
-        "inliers": int(rows[:, 6].sum()),
-        "clique": r.clique.size,
-        "clique_inliers": int(rows[r.clique.vertices, 6].sum()),
-        "re": accord.rotation_error_deg(T, G),
-        "te": accord.translation_error(T, G),
+        "n": len(inlier),
+        "inliers": int(inlier.sum()),
+        "clique": m["clique_size"],
+        "clique_inliers": int(inlier[row["result"]["clique"]["vertices"]].sum()),
+        "re": m["rotation_error_deg"],
+        "te": m["translation_error"],
         "ok": accord.registration_success(T, G, p["preset"]),
     }
 
@@ -189,29 +236,29 @@ def _open3d(p: dict[str, Any], o3d: Any, runs: int) -> dict[str, Any]:
     }
 
 
-def _threedmatch(data: Path, runs: int) -> list[dict[str, Any]]:
-    d = data / "registration" / "3dmatch_mac_correspondences"
-    c = np.loadtxt(require(d / "corr_data.txt"))
-    G = np.loadtxt(require(d / "GTmat.txt"))
+def _threedmatch(rows: dict[str, Any], runs: int) -> list[dict[str, Any]]:
     out = []
     for tau in TARGETS_3DMATCH:
-        times: dict[str, list[float]] = {"graph": [], "clique": [], "estimate": [], "total": []}
-        r = None
-        for _ in range(runs):
-            r = accord.register_correspondences(c[:, :3], c[:, 3:], tau)
-            for k in times:
-                times[k].append(r.timings[k])
-        assert r is not None
-        T = r.T_target_source
+        done = [_ok(rows[f"3DMatch tau={tau}/run{k}"], "3DMatch") for k in range(runs)]
+        keys = ("graph", "clique", "estimate")
+        times = {k: [float(r["timings"][k]) for r in done] for k in keys}
+        # the registration's own stages: the job's total also reads the correspondence file
+        times["total"] = [
+            sum(float(v) for k, v in r["timings"].items() if k != "total") for r in done
+        ]
+        r = done[-1]
+        T = np.asarray(r["result"]["T_target_source"])
+        G = np.asarray(r["params"]["ground_truth"])
+        m = r["metrics"]
         out.append(
             {
                 "tau": tau,
-                "m": r.graph_edges,
-                "clique": r.clique.size,
-                "optimal": r.clique.optimal,
-                "inliers": len(r.inliers),
-                "re": accord.rotation_error_deg(T, G),
-                "te": accord.translation_error(T, G),
+                "m": m["graph_edges"],
+                "clique": m["clique_size"],
+                "optimal": m["clique_optimal"],
+                "inliers": m["inliers"],
+                "re": m["rotation_error_deg"],
+                "te": m["translation_error"],
                 "ok": accord.registration_success(T, G, "3dmatch"),
                 "stages": {k: _median(v) for k, v in times.items()},
             }
@@ -219,17 +266,48 @@ def _threedmatch(data: Path, runs: int) -> list[dict[str, Any]]:
     return out
 
 
-def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
-    """Run every section and return the markdown report."""
+def run(
+    data: str | None = None,
+    runs: int = 5,
+    command: str = "",
+    *,
+    db: Path | None = None,
+    client: Any = None,
+    workers: int | None = 1,
+    quick: bool = False,
+    progress: bool = True,
+) -> str:
+    """Run every section and return the markdown report.
+
+    The registrations run as :mod:`accord.batch` jobs (``workers`` local processes, or the
+    Dask cluster ``client``) stored in ``db`` (default: a temporary store), so a rerun with
+    the same ``db`` only runs what is missing. ``quick``: the first bunny pair and the 3DMatch
+    set only, no Open3D and no consistency-graph section (a smoke test).
+    """
+    import tempfile
+
     root = data_dir(data)
-    pairs = _pairs(root)
-    try:
-        o3d: Any = importlib.import_module("open3d")
-    except ImportError:
-        o3d = None
+    pairs = _pairs(root)[:1] if quick else _pairs(root)
+    o3d: Any = None
+    if not quick:
+        try:
+            o3d = importlib.import_module("open3d")
+        except ImportError:
+            pass
+    corr_3dmatch = require(root / "registration" / "3dmatch_mac_correspondences" / "corr_data.txt")
+    with tempfile.TemporaryDirectory(prefix="accord-registration-") as tmp:
+        store = Path(tmp, "registration.sqlite") if db is None else db
+        jobs = _jobs(pairs, corr_3dmatch, runs, store.with_name(store.name + ".inputs"))
+        log(f"{len(jobs)} registration jobs through accord.batch")
+        batch = accord.batch.run(jobs, store, client=client, workers=workers, progress=progress)
+        stored = {r["job_id"]: r for r in accord.batch.results(store, [j.id for j in jobs])}
+    where = "(temporary)" if db is None else str(db)
     lines = ["## Registration: real pairs, end to end", ""]
     lines += [f"- {k}: {v}" for k, v in machine_info(command)]
     lines += [
+        f"- jobs: {batch.jobs} registrations as `accord.batch` jobs on {batch.engine} "
+        f"({batch.ran} run now, {batch.skipped} found in the store {where}); "
+        "each job's times are those its worker measured",
         f"- runs: median of {runs} (wall-clock per stage, default threads = all cores)",
         "- success: bunny RE < 5° and TE < 1 cm; LiDAR RE < 5° and TE < 60 cm; "
         "3DMatch RE < 15° and TE < 30 cm",
@@ -242,8 +320,7 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
     given_rows = []
     wins = 0
     for p in pairs:
-        log(f"registration: {p['name']}")
-        e = _end_to_end(p, runs)
+        e = _end_to_end(p, stored, runs)
         wins += e["ok"]
         st = e["stages"]
         rows.append(
@@ -261,7 +338,7 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
                 "yes" if e["same_on_1_thread"] else "no",
             ]
         )
-        g = _given_correspondences(p)
+        g = _given_correspondences(p, stored)
         if "error" in g:
             given_rows.append([p["name"], g["n"], g["inliers"], "-", "-", "-", "-", g["error"]])
         else:
@@ -300,8 +377,8 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
                 "clique",
                 "inliers",
                 *(f"{k} ms" for k in STAGES),
-                "total ms",
-                "CPU ms",
+                "job total ms",
+                "job CPU ms",
                 "same T on 1 thread",
             ],
             rows,
@@ -343,16 +420,17 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
             md_table(["pair", "success", "RE °", "TE cm", "total ms"], o3d_rows),
             "",
         ]
+    elif quick:
+        lines += ["Quick mode: the Open3D reference rows are skipped.", ""]
     else:
         lines += ["Open3D is not installed: its reference rows are skipped.", ""]
-    log("3DMatch correspondences")
     lines += [
         "### 3DMatch correspondence set (5,678 associations, 3.7 % inliers): "
         "`accord.register_correspondences`",
         "",
     ]
     tm = []
-    for r3 in _threedmatch(root, runs):
+    for r3 in _threedmatch(stored, runs):
         st = r3["stages"]
         tau = r3["tau"]
         tm.append(
@@ -393,7 +471,8 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
         )
     )
     lines.append("")
-    lines += _consistency_section(root, runs)
+    if not quick:
+        lines += _consistency_section(root, runs)
     return "\n".join(lines)
 
 
@@ -459,12 +538,33 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs", type=int, default=5, help="repetitions per measurement (default 5)")
     ap.add_argument("--data", help="data folder (default $ACCORD_DATA or ../shared/data)")
     ap.add_argument("--out", default="-", help="markdown file to write ('-' = stdout)")
+    ap.add_argument("--db", type=Path, help="accord.batch result store (a rerun resumes from it)")
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS", help="run the jobs on this Dask cluster")
+    where.add_argument(
+        "--workers",
+        type=int,
+        default=1,
+        help="local worker processes (default 1: jobs do not compete for the cores they are "
+        "timed on)",
+    )
+    ap.add_argument("--quick", action="store_true", help="one bunny pair and the 3DMatch set")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
-    if args.runs < 1:
-        ap.error("--runs must be >= 1")
+    if args.runs < 1 or args.workers < 1:
+        ap.error("--runs and --workers must be >= 1")
     command = shlex.join(["python", "-m", "benchmarks.registration", *(argv or sys.argv[1:])])
     try:
-        report = run(args.data, args.runs, command)
+        report = run(
+            args.data,
+            args.runs,
+            command,
+            db=args.db,
+            client=args.scheduler,
+            workers=None if args.scheduler else args.workers,
+            quick=args.quick,
+            progress=not args.quiet,
+        )
     except DataMissingError as e:
         print(f"benchmarks.registration: {e}", file=sys.stderr)
         return 2

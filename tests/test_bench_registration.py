@@ -12,6 +12,7 @@ import pytest
 from benchmarks import bunny_sweep, table1_001
 
 import accord
+import accord.batch
 
 
 def test_bunny_problem_follows_the_protocol() -> None:
@@ -97,3 +98,26 @@ def test_best_correspondences_register_a_bunny_pair(data_dir: Path) -> None:
     r = accord.max_clique(g, solver="exact")
     t = accord.estimate_rigid(src[r.vertices], dst[r.vertices])
     assert accord.registration_success(t, t_gt, "bunny")
+
+
+def test_registration_benchmark_runs_through_the_batch_store_and_resumes(
+    data_dir: Path, tmp_path: Path
+) -> None:
+    env = dict(os.environ, ACCORD_DATA=str(data_dir))
+    db = tmp_path / "reg.sqlite"
+    out = tmp_path / "reg.md"
+    cmd = [sys.executable, "-m", "benchmarks.registration", "--quick", "--runs", "1"]
+    cmd += ["--db", str(db), "--out", str(out), "--quiet"]
+    first = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+    assert first.returncode == 0, first.stderr
+    text = out.read_text(encoding="utf-8")
+    assert "5 run now, 0 found in the store" in text
+    rows = [line for line in text.splitlines() if line.startswith("| bun045→bun000 |")]
+    assert len(rows) == 2 and all(" | yes |" in row for row in rows), rows  # raw and given
+    assert "| 0.05 | 1,567,895 | 149 |" in text  # the 3DMatch set's graph and clique
+    # a rerun with the same store reports from it without registering again
+    again = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+    assert again.returncode == 0, again.stderr
+    assert "0 run now, 5 found in the store" in out.read_text(encoding="utf-8")
+    stored = accord.batch.results(db)
+    assert len(stored) == 5 and all(r["status"] == "ok" for r in stored)
