@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``accord._core`` (private; use ``accord``)."""
 
 from os import PathLike
-from typing import Callable, final
+from typing import Any, Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,6 +12,7 @@ __all__ = [
     "__version__",
     "all_to_all",
     "check_threads",
+    "consensus_refit",
     "core_decomposition",
     "core_summary",
     "delaunay_edges",
@@ -39,6 +40,7 @@ __all__ = [
     "refine_icp",
     "registration_success",
     "sinkhorn_normalize",
+    "solve_correspondences",
     "solver_is_exact",
     "solver_settings",
     "solvers",
@@ -77,6 +79,26 @@ class Graph:
 def core_decomposition(
     g: Graph,
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64], int, int]: ...
+def solve_correspondences(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    endpoints: npt.NDArray[np.int64] | None,
+    noise_bound: float,
+    min_distance: float,
+    solver: str,
+    settings: dict[str, bool | int | float],
+    time_limit: float | None,
+    refine: bool,
+    threads: int | None,
+    progress: Callable[[float], object] | None = None,
+) -> dict[str, Any]: ...
+def consensus_refit(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    t0: npt.NDArray[np.float64],
+    bound: float,
+    max_rounds: int,
+) -> dict[str, Any]: ...
 def core_summary(g: Graph) -> tuple[int, int, list[tuple[int, int]]]: ...
 def solvers() -> list[str]: ...
 def solver_is_exact(name: str) -> bool: ...

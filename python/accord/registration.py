@@ -37,12 +37,13 @@ from typing import Any, Callable, Union
 import numpy as np
 import numpy.typing as npt
 
+from . import _core
 from .acceptance import ALPHA, Acceptance, assess
-from .clique import CliqueResult, _time_limit, max_clique
-from .consistency import consistency_graph
-from .errors import AccordError, GeometryError, RegistrationError
+from .clique import CliqueResult, _time_limit
+from .consistency import _nonneg
+from .errors import GeometryError, RegistrationError, SolverSettingError
 from .features import estimate_normals, fpfh, match_features
-from .geometry import IcpResult, estimate_rigid, refine_gnc, refine_icp
+from .geometry import IcpResult, refine_icp
 from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
 
 __all__ = [
@@ -202,9 +203,14 @@ class _Stages:
 
         return tick
 
-    def done(self, stage: str, info: str) -> None:
+    def done(self, stage: str, info: str, seconds: float | None = None) -> None:
+        """Report ``stage`` as finished.
+
+        It took the time since the last stage ended, or ``seconds`` when a core call timed
+        it (several stages of one call).
+        """
         now = time.perf_counter()
-        self.timings[stage] = now - self.last
+        self.timings[stage] = now - self.last if seconds is None else seconds
         self.last = now
         if self.progress is not None:
             self.progress(stage, self.timings[stage], info)
@@ -406,28 +412,16 @@ def _consensus(
     has converged when a round selects the set it was fitted on (a fixed point). A sequence
     that returns to an earlier set (a cycle) or runs out of rounds has not: then the largest
     set met (the first of equal size) is refitted and returned, and ``converged`` is false.
+    (The core's ``registration::consensus_refit``, which :func:`_solve` runs in the core.)
     """
-    seen: list[npt.NDArray[np.int64]] = []
-    fits: list[npt.NDArray[np.float64]] = []
-    prev: npt.NDArray[np.int64] | None = None
-    for rounds in range(1, max_rounds + 1):
-        r = np.linalg.norm(src @ T[:3, :3].T + T[:3, 3] - dst, axis=1)
-        inl = np.flatnonzero(r <= bound).astype(np.int64)
-        if prev is not None and np.array_equal(inl, prev):
-            return _Refit(T, inl, rounds, True)
-        if len(inl) < 3 or any(np.array_equal(inl, s) for s in seen):
-            break
-        try:
-            T_next = estimate_rigid(src[inl], dst[inl])
-        except AccordError:
-            break
-        seen.append(inl)
-        fits.append(T_next)
-        prev, T = inl, T_next
-    if not seen:
-        return _Refit(T, inl, rounds, False)
-    best = max(range(len(seen)), key=lambda i: (len(seen[i]), -i))
-    return _Refit(fits[best], seen[best], rounds, False)
+    r = _core.consensus_refit(
+        np.ascontiguousarray(src, dtype=np.float64),
+        np.ascontiguousarray(dst, dtype=np.float64),
+        np.ascontiguousarray(T, dtype=np.float64),
+        float(bound),
+        int(max_rounds),
+    )
+    return _Refit(r["T"], r["inliers"], r["rounds"], r["converged"])
 
 
 def _solve(
@@ -443,52 +437,47 @@ def _solve(
     threads: int | None,
     stages: _Stages,
 ) -> tuple[_Refit, CliqueResult, int]:
-    limit = _time_limit(time_limit)
-    start = time.perf_counter()
-    g = consistency_graph(
-        src,
-        dst,
-        noise_bound,
-        min_distance=min_distance,
-        endpoints=pairs,
-        threads=threads,
-        time_limit=limit,
-        progress=stages.running("graph", "of the pairs tested"),
+    """The graph, clique, transform and refit, as one call of the core's pipeline.
+
+    That is ``accord_core::registration::solve_correspondences``; its stages are reported
+    when it returns.
+    """
+    if not isinstance(solver, str):
+        raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
+    out = _core.solve_correspondences(
+        np.ascontiguousarray(src, dtype=np.float64),
+        np.ascontiguousarray(dst, dtype=np.float64),
+        None if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64),
+        float(noise_bound),
+        _nonneg(min_distance, "min_distance"),
+        solver,
+        {},
+        _time_limit(time_limit),
+        bool(refine),
+        threads,
+        stages.running("graph", "of the pairs tested"),
     )
-    stages.done("graph", f"{g.n:,} associations, {g.m:,} edges (density {g.density:.4f})")
-    if limit is not None:
-        # One budget for both stages: the clique search gets what the graph left (a
-        # millisecond at least, so that a solver still returns its first clique).
-        limit = max(limit - (time.perf_counter() - start), 1e-3)
-    clique = max_clique(g, solver, time_limit=limit, threads=threads)
+    raw = out["clique"]
+    clique = CliqueResult(vertices=np.array(raw.pop("vertices"), dtype=np.int64), **raw)
+    seconds = out["seconds"]
+    n, m = len(src), out["graph_edges"]
+    density = 2.0 * m / (n * (n - 1)) if n > 1 else 0.0
+    stages.done(
+        "graph", f"{n:,} associations, {m:,} edges (density {density:.4f})", seconds["graph"]
+    )
     status = "optimal" if clique.optimal else f"not proven (upper bound {clique.upper_bound})"
-    stages.done("clique", f"{clique.size} associations, {clique.solver}, {status}")
-    if clique.size < 3:
-        raise RegistrationError(
-            f"the largest consistent set has {clique.size} association(s); at least 3 are "
-            "needed for a rigid transform (too few or too noisy correspondences, or a "
-            "noise bound that is too small)"
-        )
-    c = clique.vertices
-    try:
-        T = estimate_rigid(src[c], dst[c])
-    except AccordError as e:
-        raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
-    if refine:
-        try:
-            T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
-        except GeometryError:
-            # GNC dropped all but two associations: the clique's transform stands, and the
-            # acceptance test judges it
-            pass
-    refit = _consensus(src, dst, T, noise_bound)
+    stages.done(
+        "clique", f"{clique.size} associations, {clique.solver}, {status}", seconds["clique"]
+    )
+    refit = _Refit(out["T"], out["inliers"], out["refit_rounds"], out["refit_converged"])
     status = "fixed point" if refit.converged else "no fixed point"
     stages.done(
         "estimate",
         f"{len(refit.inliers)} inliers within {noise_bound:g} "
         f"(refit: {refit.rounds} rounds, {status})",
+        seconds["estimate"],
     )
-    return refit, clique, g.m
+    return refit, clique, m
 
 
 def _accept(

@@ -9,6 +9,7 @@
 //! - [`monitor`]: a stop request and a progress counter shared with a long call.
 //! - [`consistency`]: invariants and the parallel consistency-graph builder;
 //! - [`features`]: normals, FPFH descriptors, descriptor matching.
+//! - [`registration`]: the registration pipeline (correspondences or clouds to a transform);
 //! - [`matching`]: graph matching (Lawler QAP): affinities, assignment, SM/SMAC/IPFP/RRWM/GA/PM.
 #![warn(missing_docs)]
 // Index loops over several parallel arrays (bitset words, CSR rows) read better than zips.
@@ -25,3 +26,4 @@ pub mod matching;
 pub mod monitor;
 pub mod parallel;
 pub mod pointcloud;
+pub mod registration;

@@ -79,6 +79,25 @@ pub fn solver_settings(
         .collect()
 }
 
+/// Solver `solver` with the settings of the dict `settings` (`SolverSettingError` for an
+/// unknown solver, setting or value).
+pub fn solver_config(
+    py: Python<'_>,
+    solver: &str,
+    settings: &Bound<'_, PyDict>,
+) -> PyResult<SolverConfig> {
+    let mut config = SolverConfig::default_for(parse_solver(py, solver)?);
+    for (key, value) in settings.iter() {
+        let name: String = key.extract()?;
+        let value = setting_value(py, &name, &value)?;
+        config
+            .settings_mut()
+            .set(&name, value)
+            .map_err(|e| clique_error(py, e))?;
+    }
+    Ok(config)
+}
+
 /// Runs solver `solver` on `g` with the GIL released; Ctrl-C stops it (`KeyboardInterrupt`).
 #[pyfunction]
 #[pyo3(signature = (g, solver, time_limit, threads, settings))]
@@ -90,15 +109,7 @@ pub fn max_clique<'py>(
     threads: Option<Bound<'py, PyAny>>,
     settings: &Bound<'py, PyDict>,
 ) -> PyResult<RawResult> {
-    let mut config = SolverConfig::default_for(parse_solver(py, solver)?);
-    for (key, value) in settings.iter() {
-        let name: String = key.extract()?;
-        let value = setting_value(py, &name, &value)?;
-        config
-            .settings_mut()
-            .set(&name, value)
-            .map_err(|e| clique_error(py, e))?;
-    }
+    let config = solver_config(py, solver, settings)?;
     let time_limit = crate::args::time_limit(py, time_limit, "SolverSettingError")?;
     let threads = crate::args::threads(py, threads.as_ref(), "SolverSettingError")?;
     let options = SolveOptions {

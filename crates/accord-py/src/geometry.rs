@@ -42,7 +42,7 @@ pub fn points_out(py: Python<'_>, points: Vec<[f64; 3]>) -> PyResult<Bound<'_, P
     )
 }
 
-fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Rigid> {
+pub fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Rigid> {
     let shape = a.shape();
     if shape != [4, 4] {
         return Err(raise(
@@ -56,7 +56,7 @@ fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResu
     Rigid::from_matrix(&m).map_err(|e| raise(py, "GeometryError", format!("{what}: {e}")))
 }
 
-fn rigid_out<'py>(py: Python<'py>, t: &Rigid) -> Bound<'py, PyArray2<f64>> {
+pub fn rigid_out<'py>(py: Python<'py>, t: &Rigid) -> Bound<'py, PyArray2<f64>> {
     let m = t.to_matrix();
     let a = Array2::from_shape_fn((4, 4), |(i, j)| m[i][j]);
     PyArray2::from_owned_array(py, a)

@@ -18,6 +18,7 @@ mod interrupt;
 mod io;
 mod matching;
 mod pointcloud;
+mod registration;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -39,5 +40,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     consistency::register(m)?;
     features::register(m)?;
     matching::register(m)?;
+    registration::register(m)?;
     Ok(())
 }
