@@ -326,12 +326,17 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
         (11, "k=6, d<=3, auto, Clarabel, eps 1e-8", {"k": 6, "max_dim": 3, "eps": None}, False),
         (11, "k=3, d<=2, auto, Clarabel, eps 1e-5", {"k": 3}, False),
     ]
-    for nodes, k in ((11, 4), (28, 3)):  # KKT refinement, decomposition, both defaults
+    for nodes, k in ((11, 4), (28, 3)):  # KKT refinement, decomposition, default settings
         base = f"k={k}, d<=2, auto, Clarabel"
         synthetic += [
             (nodes, f"{base}, {refined}, coupled whole", {"k": k, "decompose": False}, True),
             (nodes, f"{base}, {refined}", {"k": k}, True),
-            (nodes, f"{base}, eps 1e-5 (default)", {"k": k}, False),
+            (
+                nodes,
+                f"{base}, eps 1e-5{' (default)' if k == 4 else ' (k: the default is 4)'}",
+                {"k": k},
+                False,
+            ),
         ]
     for nodes, label, kw, refine_kkt in synthetic[: 3 if quick else None]:
         inst = synthetic_instance(nodes, 2.0, 0)

@@ -5,10 +5,10 @@ thread, timed by the process CPU clock (user + sys of every thread, so a paralle
 helpers count). Medians are reported for reading, solving and both. The reader's pool is
 limited to one thread when ``RAYON_NUM_THREADS=1`` is set (as the command below does).
 
-The peers' column is quoted, not measured in this run: whole processes (start-up and reading
-their own input included), one thread, CPU seconds, median of 3, measured on this machine on
-2026-12-17 (``shared/notes/peers-2026-12-17.md``). accord's rows here exclude interpreter
-start-up (see the start-up section for whole ``accord`` processes).
+The peers' column is quoted, not measured in this run: the fastest of every peer in the
+sources of :data:`benchmarks.exact.PEER_SOURCES` (whole processes, start-up and reading their
+own input included, CPU seconds), with its source and date. accord's rows here exclude
+interpreter start-up (see the start-up section for whole ``accord`` processes).
 
 Run ``RAYON_NUM_THREADS=1 python -m benchmarks.readsolve [--runs 5] [--out FILE]``.
 """
@@ -31,17 +31,17 @@ from ._common import (
     require,
     runs_report_main,
 )
+from .exact import PEER_SOURCES, best_peer
 
 __all__ = ["main"]
 
-#: (graph, file under the data folder, best peer's whole-process CPU s, that peer), quoted
-#: from shared/notes/peers-2026-12-17.md (measured 2026-12-17 on this machine).
+#: (graph, file under the data folder)
 GRAPHS = [
-    ("ego-Twitter", "sparse/ego-Twitter.txt", 0.0905, "MC-BRB"),
-    ("soc-Slashdot0902", "sparse/soc-Slashdot0902.txt", 0.0563, "MC-BRB"),
-    ("cit-HepPh", "sparse/cit-HepPh.txt", 0.0472, "MC-BRB"),
-    ("gen200_p0.9_44", "dimacs/gen200_p0.9_44.clq", 0.469, "LMC"),
-    ("keller4", "dimacs/keller4.clq", 0.031, "PMC"),
+    ("ego-Twitter", "sparse/ego-Twitter.txt"),
+    ("soc-Slashdot0902", "sparse/soc-Slashdot0902.txt"),
+    ("cit-HepPh", "sparse/cit-HepPh.txt"),
+    ("gen200_p0.9_44", "dimacs/gen200_p0.9_44.clq"),
+    ("keller4", "dimacs/keller4.clq"),
 ]
 
 #: accord's read + solve CPU s at ef3c978 (the same notes), for the before/after comparison.
@@ -61,7 +61,11 @@ def run(runs: int, data: str | None) -> str:
     """Measure every graph and return the markdown report."""
     root = data_dir(data)
     rows = []
-    for name, rel, peer_cpu, peer in GRAPHS:
+    for name, rel in GRAPHS:
+        peer = best_peer(name)
+        if peer is None:
+            raise ValueError(f"no quoted peer time for {name}")
+        peer_cpu = peer[0]
         path = require(root / rel)
         _one(path)  # warm-up: page cache
         reads, solves, totals = [], [], []
@@ -81,7 +85,7 @@ def run(runs: int, data: str | None) -> str:
                 f"{statistics.median(solves):.4f}",
                 f"{total:.4f}",
                 "" if before is None else f"{before:.3f}",
-                f"{peer_cpu:.4f} ({peer})",
+                f"{peer_cpu:.4f} {peer[1]} [{peer[2].tag}]",
                 "✓" if total <= peer_cpu else "✗",
             ]
         )
@@ -94,7 +98,7 @@ def run(runs: int, data: str | None) -> str:
         "exact solve, 1 thread, CPU s (this run)",
         "read + solve, CPU s (this run, in process)",
         "accord at ef3c978, read + solve (quoted)",
-        "best peer, whole process, CPU s (quoted 2026-12-17)",
+        "best peer, quoted: whole process incl. reading, CPU s [source]",
         "at or below the peer",
     ]
     lines = [
@@ -105,9 +109,18 @@ def run(runs: int, data: str | None) -> str:
         "",
         f"Medians of {runs} runs after one warm-up. accord's columns exclude interpreter",
         "start-up; the peers' include their start-up and reading of their own input format",
-        "(MC-BRB a binary one). The quoted columns were not measured in this run.",
+        "(MC-BRB a binary one). The quoted columns were not measured in this run: the best",
+        "peer is the fastest of every peer of every source below.",
         "",
         md_table(headers, rows),
+        "",
+        "Sources of the quoted peer numbers: "
+        + "; ".join(
+            f"[{src.tag}] `{src.path}`, measured {src.date}: {src.includes}; peers: "
+            + ", ".join(src.peers)
+            for src in PEER_SOURCES
+        )
+        + ". The accord column at ef3c978 is quoted from [A].",
     ]
     return "\n".join(lines) + "\n"
 

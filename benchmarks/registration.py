@@ -387,7 +387,7 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
                 "estimate ms",
                 "total s",
                 "target s",
-                "peers (quoted from issue 3, not run here)",
+                "peers, quoted: issue 3 (filed before 2026-12-17), not run here",
             ],
             tm,
         )

@@ -44,9 +44,13 @@ PAPER_CLIPPERPLUS_SIZE = dict(zip(GRAPHS, (34, 42, 10, 16, 39, 55, 9, 8, 25)))
 PAPER_CLIPPERPLUS_MS = dict(zip(GRAPHS, (1.6, 8.7, 3.8, 3.6, 6.4, 3.7, 5.8, 10.7, 10.1)))
 """CLIPPER+ run times (ms) in Table I of the paper (Intel Core i9, C++ through MATLAB MEX)."""
 
-REFERENCE_CPP_MS = "1.7-17.5"
-"""Range of the reference C++ CLIPPER+ (ariarobotics/clipperp) times on these nine graphs,
-measured earlier on this machine; only the range was recorded, not a per-graph breakdown."""
+CLIPPERP_MS = dict(zip(GRAPHS, (8.8, 35.6, 19.6, 18.9, 24.6, 19.7, 24.8, 28.6, 53.2)))
+"""The reference C++ CLIPPER+ (``ariarobotics/clipperp`` a524943, one thread): CPU ms of the
+whole process, reading its input included, median of 3, quoted from
+``shared/notes/peers-2026-12-17.md`` (measured 2026-12-17 on the 2-core machine)."""
+
+CLIPPERP_HEADING = "clipperp C++, quoted 2026-12-17 (whole process incl. reading, CPU ms)"
+"""Column heading of the quoted reference times (not measured in the run)."""
 
 
 def run(data: Path, runner: Runner, *, quick: bool) -> str:
@@ -88,7 +92,9 @@ def run(data: Path, runner: Runner, *, quick: bool) -> str:
             + [f"{paper} ({paper / optima[name]:.2f})"]
         )
         time_rows.append(
-            [name] + [cell_time(name, s) for s in solvers] + [PAPER_CLIPPERPLUS_MS[name]]
+            [name]
+            + [cell_time(name, s) for s in solvers]
+            + [PAPER_CLIPPERPLUS_MS[name], CLIPPERP_MS[name]]
         )
     mean_r = [
         f"**{statistics.mean(results[g, s].size / optima[g] for g in graphs):.3f}**"
@@ -98,7 +104,10 @@ def run(data: Path, runner: Runner, *, quick: bool) -> str:
     size_rows.append(["**mean r**", "", "", "", *mean_r, f"**{paper_r:.3f}**"])
     total_ms = [f"**{fmt_ms(sum(results[g, s].median for g in graphs))}**" for s in solvers]
     paper_total = sum(PAPER_CLIPPERPLUS_MS[g] for g in graphs)
-    time_rows.append(["**total**", *total_ms, f"**{paper_total:.1f}**"])
+    clipperp_total = sum(CLIPPERP_MS[g] for g in graphs)
+    time_rows.append(
+        ["**total**", *total_ms, f"**{paper_total:.1f}**", f"**{clipperp_total:.1f}**"]
+    )
 
     out = [
         "## 1. CLIPPER+ Table I: DIMACS accuracy and time",
@@ -126,13 +135,18 @@ def run(data: Path, runner: Runner, *, quick: bool) -> str:
         "",
         "### Median solve time (ms, `result.seconds`)",
         "",
-        md_table(["graph", *solvers, "paper CLIPPER+ (i9, MEX)"], time_rows),
+        md_table(
+            ["graph", *solvers, "paper CLIPPER+, quoted (i9, MEX)", CLIPPERP_HEADING],
+            time_rows,
+        ),
         "",
-        f"Reference C++ CLIPPER+ (`ariarobotics/clipperp`) measured on this machine took "
-        f"{REFERENCE_CPP_MS} ms per graph on these nine graphs; only that range was recorded, "
-        "no per-graph breakdown is available. The paper's times are from a different machine "
-        "(Intel Core i9) and include the MATLAB MEX call; compare the accord columns with each "
-        "other, which were measured in the same run.",
+        "The last two columns are quoted, not measured in this run: the paper's times are from "
+        "a different machine (Intel Core i9) and include the MATLAB MEX call; the reference C++ "
+        "CLIPPER+ (`ariarobotics/clipperp` a524943, one thread) is quoted from "
+        "`shared/notes/peers-2026-12-17.md`, measured 2026-12-17 on the 2-core machine as the "
+        "CPU time of its whole process, reading its input included, while the accord columns "
+        "are the solve alone (`result.seconds`, wall clock, the graph already in memory). "
+        "Compare the accord columns with each other, which were measured in the same run.",
         "",
     ]
     return "\n".join(out)
