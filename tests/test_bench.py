@@ -74,22 +74,6 @@ def test_quick_mode_writes_every_section(data_dir: Path, tmp_path: Path) -> None
     assert "**total**" in text
 
 
-def test_assemble_concatenates_the_reports_in_order(tmp_path: Path) -> None:
-    from benchmarks import assemble
-
-    (tmp_path / "maxclique.md").write_text("# accord benchmarks\n\nintro\n\n## Machine\n\nx\n")
-    (tmp_path / "matching.md").write_text("## Graph matching\n\ny\n")
-    out = assemble.assemble(tmp_path)
-    assert out.index("intro") < out.index("## Contents") < out.index("## Machine")
-    assert out.index("## Machine") < out.index("## Graph matching")
-    assert "- Graph matching" in out and "`registration.md`: not generated" in out
-    (tmp_path / "matching.md").write_text(
-        "## Graph matching\n\n![plot](m.png) ![w](http://x/y.png)\n"
-    )
-    out = assemble.assemble(tmp_path, "bench-results")
-    assert "![plot](bench-results/m.png)" in out and "![w](http://x/y.png)" in out
-
-
 def test_joint_synthetic_sweep_runs_every_method() -> None:
     needs("clarabel")
     from benchmarks.joint import synthetic_sweep

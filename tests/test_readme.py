@@ -34,3 +34,22 @@ def test_ci_runs_the_readme_commands_as_written() -> None:
     others = commands[: -len(expected)]
     installers = re.compile(r"\b(pip|pip3|apt|apt-get|cargo|rustup|conda)\b")
     assert not [c for c in others if installers.search(c)], others
+
+
+def test_docs_python_blocks_run() -> None:
+    # the guides that left the README run as written too (docs/batch.md needs a cluster)
+    for name in ("registration.md", "matching.md"):
+        doc = README.parent / "docs" / name
+        for block in re.findall(r"```python\n(.*?)```", doc.read_text(), flags=re.S):
+            exec(compile(block, str(doc), "exec"), {})
+
+
+def test_readme_solver_table_lists_every_solver() -> None:
+    import accord
+
+    text = README.read_text()
+    section = text[text.index("\n## Solvers\n") :].split("\n## ", 2)[1]
+    rows = [ln.split("|")[1] for ln in section.splitlines() if ln.startswith("| `")]
+    listed = set(re.findall(r"`([a-z_]+)`", " ".join(rows)))
+    assert set(accord.solvers()) <= listed, set(accord.solvers()) - listed
+    assert len(README.read_text().splitlines()) <= 160  # a guide; numbers live in BENCHMARK.md
