@@ -2,8 +2,8 @@
 
 The joint SDP has thousands of small PSD blocks (one per candidate pair and Kronecker
 term, see :mod:`accord.matching.pmsdp`). cvxpy canonicalises each constraint in Python,
-which took 13 s for the 900 blocks of one 30-node embedding on this machine, longer than
-solving it. So the programs are assembled here with vectorised index arithmetic in the
+which for the 900 blocks of one 30-node embedding took longer than solving it. So the
+programs are assembled here with vectorised index arithmetic in the
 standard form both Clarabel and SCS take::
 
     minimise cᵀx  subject to  b - A x ∈ {0}^m0 x R_+^m1 x S_+^{s_1} x ... x S_+^{s_p}

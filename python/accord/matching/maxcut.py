@@ -131,7 +131,8 @@ def maxcut(W: npt.ArrayLike, *, solver: str = "scs", tries: int = 200, seed: int
         Symmetric non-negative weights (the paper's Euclidean distances: the cut separates
         far-apart nodes).
     solver : str, default "scs"
-        ``"scs"`` (first-order; 0.2 s at ``n = 100`` here where Clarabel takes ~30 s),
+        ``"scs"`` (first-order; on this one dense PSD block of side ``n`` it was far faster
+        than the interior-point Clarabel at ``n = 100``),
         ``"clarabel"``, ``"mosek"`` or ``"cvxpy:NAME"``.
     tries : int, default 200
         Random hyperplanes; the best cut is kept.

@@ -144,8 +144,8 @@ def split_pays(n: int, m: int) -> bool:
 
     Counting dense cone entries favours the split at every size, but the ``T_ij`` that tie
     each point's ``n`` small blocks to its ``B`` block cost fill-in. Measured with Clarabel
-    (``bench-results/joint.md``, CPU time): 11 nodes, ``m = 4``: unsplit 1.1 s, split 2.3 s;
-    30 nodes, ``m = 4``: split 2.5 s, unsplit 4.1 s. The rule splits past ``n > 4 (1 + m)``.
+    (the formulation choices of ``bench-results/joint.md``): at ``m = 4`` the unsplit form is
+    faster for 11 nodes and the split one for 30. The rule splits past ``n > 4 (1 + m)``.
     """
     return n > 4 * (1 + m)
 

@@ -24,8 +24,8 @@
 //! a run that ended on the greedy clique itself (the same vertex set): it started with zero
 //! weight on C and still converged onto C, so the all-ones start, which only adds weight on C,
 //! is drawn there too. This is what happens on the planted 30-clique in G(8000, 0.02), where
-//! skipping the restart took CLIPPER+ from 0.114 to 0.079 s of CPU time; on the Table I graphs
-//! every first run ends on a different clique, so their restarts are kept.
+//! skipping the restart saves about a third of CLIPPER+'s time; on the Table I graphs every
+//! first run ends on a different clique, so their restarts are kept.
 
 use super::bounds::greedy_coloring_until;
 use super::greedy::greedy_clique;

@@ -60,8 +60,8 @@ impl<'a> AdjOp<'a> {
     /// least a third of all pairs adjacent, not dense enough for the complement) gets a dense
     /// 0/1 copy of `A`: its products are straight-line SIMD loops over `n²` entries instead of
     /// an indexed gather over `2m ≥ n²/3`, and its memory, 8n² ≤ 12·(2m) bytes, stays O(m).
-    /// Measured (CLIPPER+ median thread CPU time, with the α rule of `relax`): keller4
-    /// 6.8 -> 5.5 ms, brock200_4 5.4 -> 4.4, brock200_2 4.1 -> 3.7, hamming8-4 3.3 -> 2.9.
+    /// It made CLIPPER+ faster on every DIMACS graph of that density tried (keller4, the
+    /// brock200 graphs, hamming8-4; `heuristics_bench` measures it).
     pub(crate) fn new_dense(g: &'a Graph) -> AdjOp<'a> {
         let n = g.n();
         match AdjOp::new(g) {

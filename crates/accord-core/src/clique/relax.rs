@@ -249,10 +249,9 @@ pub fn relax_from(
             // a scatter over the few support entries that α drives negative. A p is itself a
             // scatter over S once u is sparse, and F(u+) and the Armijo bound only involve
             // entries in S, so a trial costs O(|S| + Σ_{clipped} deg), not O(n + m).
-            // Measured (median thread CPU time of CLIPPER+, `heuristics_bench -- cplus`):
-            // with full-length trial loops brock200_2 27.6 -> 5.7 ms, keller4 36.3 -> 8.5 ms,
-            // p_hat300-2 36.1 -> 9.5 ms, planted G(8000, 0.02) 0.35 -> 0.11 s; the compact
-            // trial loops over S then gave brock200_2 4.1, keller4 6.7, p_hat300-2 8.4 ms.
+            // Against full-length trial loops this cut CLIPPER+'s time several-fold on the
+            // DIMACS graphs and on planted G(8000, 0.02); `heuristics_bench -- cplus`
+            // measures it.
             idx.clear();
             for i in 0..n {
                 p[i] = if u[i] > 0.0 || grad[i] > 0.0 {

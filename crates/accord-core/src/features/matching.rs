@@ -87,10 +87,10 @@ const KD_DIM: usize = 33;
 ///
 /// Why a k-d tree only for 33-D: kiddo's trees take the width as a compile-time constant, and
 /// FPFH is the descriptor the pipeline computes. In 33 dimensions a k-d tree prunes little:
-/// on the bunny scans (3,000 × 3,500 FPFH) the exhaustive kernel (AVX2 when the CPU has it,
-/// four targets per query at a time, both directions in one pass) took 121 ms CPU on one
-/// thread against the tree's 289 ms, so it is the default; both paths are offered and
-/// tested to agree.
+/// on the bunny scans (a few thousand FPFH per side) the exhaustive kernel (AVX2 when the CPU
+/// has it, four targets per query at a time, both directions in one pass) took less than half
+/// the tree's CPU time on one thread, so it is the default; both paths are offered and tested
+/// to agree.
 ///
 /// # Errors
 /// [`FeatureError::DimensionMismatch`] if `dim == 0` or a length is not a multiple of
