@@ -353,7 +353,8 @@ def _summary_row(target: Target, text: str, section: str, command: str) -> list[
         if not all(c in header for c in need):
             continue
         col = {c: header.index(c) for c in need}
-        met, missed = [], []
+        met: list[str] = []
+        missed: list[str] = []
         for row in rows:
             if len(row) != len(header):
                 continue

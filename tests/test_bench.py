@@ -186,5 +186,8 @@ def test_readsolve_section_reports_every_graph(data_dir: Path, tmp_path: Path) -
     text = out.read_text(encoding="utf-8")
     for name, *_ in readsolve.GRAPHS:
         assert any(line.startswith(f"| {name} |") for line in text.splitlines()), name
-    assert "| ego-Twitter | 71 |" in text and "quoted 2026-12-17" in text
+    assert "| ego-Twitter | 71 |" in text
+    # the best of every quoted peer, with its source: MC-BRB in the notes' section 3
+    row = next(line for line in text.splitlines() if line.startswith("| ego-Twitter |"))
+    assert "0.0583 MC-BRB [B]" in row and "measured 2026-12-17" in text
     assert readsolve.main(["--data", str(tmp_path / "absent")]) == 2

@@ -77,7 +77,7 @@ def test_headings_are_shifted_under_their_section_and_made_unique(tmp_path: Path
     assert (3, "Measured") in heads  # the report's own first heading gives way to the section's
     matching = next(s for s in assemble.SECTIONS if s.parts[0].file == "matching.md")
     assert (3, matching.parts[0].title) in heads and (4, "Table") in heads
-    assert (4, f"Table ({matching.parts[1].title})") in heads
+    assert (4, f"Table ({matching.parts[1].short})") in heads
     assert "# not a heading" in out and (1, "not a heading") not in heads
     assert "| start-up, whole process | 0 of 1 | `import accord`: 0.2 (target ≤ 0.15 ✗) |" in out
     assert "`registration.md`: not generated" in out

@@ -3,7 +3,10 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 import accord
@@ -82,3 +85,57 @@ def test_demo_json() -> None:
 )
 def test_bad_arguments_exit_2_with_one_line(args: list[str], needle: str) -> None:
     assert needle in one_line_error(run(*args))
+
+
+def test_register_json_uses_the_field_names_of_design(tmp_path: Path) -> None:
+    # DESIGN.md: {"T_target_source", "correspondences", "inliers", "accepted", "confidence",
+    # "reason", "seconds": {stage: s, ...}}
+    rng = np.random.default_rng(3)
+    src = rng.uniform(-1, 1, (80, 3))
+    dst = src + np.array([0.2, -0.1, 0.3])
+    dst[60:] = rng.uniform(-1, 1, (20, 3))
+    np.savetxt(tmp_path / "c.txt", np.c_[src, dst])
+    p = run("register", "--correspondences", str(tmp_path / "c.txt"), "--noise-bound", "0.01",
+            "--json")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    design = {"T_target_source", "correspondences", "inliers", "accepted", "confidence", "reason"}
+    assert design | {"seconds"} <= set(out) and "timings" not in out
+    assert np.asarray(out["T_target_source"]).shape == (4, 4)
+    assert isinstance(out["correspondences"], int) and out["inliers"] <= out["correspondences"]
+    stages = out["seconds"]
+    assert stages and all(isinstance(s, float) and s >= 0.0 for s in stages.values())
+    assert {"graph", "clique", "total"} <= set(stages), stages
+
+
+def test_maxclique_json_uses_the_field_names_of_design(tmp_path: Path) -> None:
+    (tmp_path / "g.clq").write_text("p edge 4 4\ne 1 2\ne 2 3\ne 1 3\ne 3 4\n")
+    out = json.loads(run("maxclique", str(tmp_path / "g.clq"), "--json").stdout)
+    design = {"n", "m", "solver", "size", "vertices", "optimal", "upper_bound", "seconds"}
+    assert design <= set(out)
+    assert out["vertices"] == [0, 1, 2] and out["optimal"] is True
+
+
+def test_exit_2_only_for_bad_input(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from accord.cli import main
+
+    (tmp_path / "g.clq").write_text("p edge 2 1\ne 1 2\n")
+    graph = str(tmp_path / "g.clq")
+
+    def failing(error: Exception) -> Any:
+        def read_graph(*args: object, **kwargs: object) -> None:
+            raise error
+
+        return read_graph
+
+    # accord's errors that blame the input: exit 2
+    monkeypatch.setattr(accord, "read_graph", failing(accord.GraphFormatError("g.clq:1: bad")))
+    assert main(["maxclique", graph]) == 2
+    # a plain ValueError is accord's own failure, not the input's: exit 1
+    monkeypatch.setattr(accord, "read_graph", failing(ValueError("an internal slip")))
+    assert main(["maxclique", graph]) == 1
+    monkeypatch.setattr(accord, "read_graph", failing(accord.InternalError("a bug")))
+    assert main(["maxclique", graph]) == 1
+    # a file that cannot be opened is bad input
+    monkeypatch.undo()
+    assert main(["maxclique", str(tmp_path / "absent.clq")]) == 2

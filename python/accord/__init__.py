@@ -42,6 +42,7 @@ if TYPE_CHECKING:
     from .cores import CoreDecomposition, core_decomposition, core_numbers, degeneracy_order
     from .errors import (
         AccordError,
+        ArgumentError,
         ConsistencyError,
         FeatureError,
         GeometryError,
@@ -86,6 +87,7 @@ if TYPE_CHECKING:
 # layers until a call needs them.
 _EXPORTS: dict[str, str] = {
     "AccordError": "errors",
+    "ArgumentError": "errors",
     "CliqueResult": "clique",
     "ConsistencyError": "errors",
     "CoreDecomposition": "cores",
@@ -172,6 +174,7 @@ def __dir__() -> list[str]:
 __all__ = [
     "SUCCESS_PRESETS",
     "AccordError",
+    "ArgumentError",
     "CliqueResult",
     "ConsistencyError",
     "CoreDecomposition",

@@ -78,6 +78,7 @@ import numpy.typing as npt
 
 from .clique import max_clique
 from .consistency import consistency_graph
+from .errors import ArgumentError
 
 __all__ = [
     "ALPHA",
@@ -298,9 +299,9 @@ def assess(
     Acceptance
     """
     if not (0.0 < alpha < 1.0):
-        raise ValueError(f"alpha must be in (0, 1), got {alpha!r}")
+        raise ArgumentError(f"alpha must be in (0, 1), got {alpha!r}")
     if resamples < 1:
-        raise ValueError(f"resamples must be >= 1, got {resamples!r}")
+        raise ArgumentError(f"resamples must be >= 1, got {resamples!r}")
     start = time.perf_counter()
     m = len(src)
     rng = np.random.default_rng(seed)

@@ -71,9 +71,12 @@ def _main(argv: list[str] | None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
-    except (OSError, ValueError, _BadArgument) as e:
+    except (OSError, _BadArgument) as e:
         return _fail(e, EXIT_BAD_INPUT)
     except accord.AccordError as e:
+        # accord's errors that blame the input are ValueErrors too (accord.errors)
+        return _fail(e, EXIT_BAD_INPUT if isinstance(e, ValueError) else EXIT_INTERNAL)
+    except ValueError as e:  # not one of accord's: a failure of accord, not of the input
         return _fail(e, EXIT_INTERNAL)
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 __all__ = [
     "AccordError",
+    "ArgumentError",
     "ConsistencyError",
     "FeatureError",
     "GeometryError",
@@ -37,6 +38,14 @@ __all__ = [
 
 class AccordError(Exception):
     """Base class of every error raised by accord."""
+
+
+class ArgumentError(AccordError, ValueError):
+    """An argument the call or command cannot use, where no module's own error applies.
+
+    Command-line options that conflict or are out of range, an export file type, an
+    acceptance threshold outside (0, 1). The ``accord`` command exits 2 on it.
+    """
 
 
 class GraphFormatError(AccordError, ValueError):

@@ -171,7 +171,7 @@ class Registration:
             "confidence": self.confidence,
             "reason": self.reason,
             "acceptance": None if self.acceptance is None else self.acceptance.to_dict(),
-            "timings": dict(self.timings),
+            "seconds": dict(self.timings),  # the name DESIGN.md gives the JSON field
         }
 
 
@@ -876,7 +876,10 @@ def load_correspondences(path: str | os.PathLike[str]) -> npt.NDArray[np.float64
     """
     name = os.fspath(path)
     if name.endswith(".npy"):
-        data = np.load(name, allow_pickle=False)
+        try:
+            data = np.load(name, allow_pickle=False)
+        except ValueError as e:  # not an .npy array (or an object array)
+            raise GeometryError(f"{name}: not a .npy array of numbers: {e}") from None
     else:
         try:
             data = np.loadtxt(name, dtype=np.float64, ndmin=2)

@@ -11,6 +11,8 @@ import json
 import sys
 from typing import Any
 
+from ..errors import ArgumentError
+
 __all__ = ["EXIT_JOBS_FAILED", "add_parser", "run"]
 
 #: Exit code when the batch ran but some jobs have a failed row (their errors are stored).
@@ -66,11 +68,13 @@ def run(args: argparse.Namespace) -> int:
     from . import run as run_batch
 
     if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers {args.workers}: must be at least 1")
+        raise ArgumentError(f"--workers {args.workers}: must be at least 1")
     if args.scheduler is not None and args.workers is not None:
-        raise ValueError("--workers sizes a local pool or LocalCluster, not --scheduler's cluster")
+        raise ArgumentError(
+            "--workers sizes a local pool or LocalCluster, not --scheduler's cluster"
+        )
     if args.export is not None and not args.export.lower().endswith((".csv", ".parquet")):
-        raise ValueError(f"--export {args.export}: the file must end in .csv or .parquet")
+        raise ArgumentError(f"--export {args.export}: the file must end in .csv or .parquet")
     jobs = read_manifest(args.manifest)
     try:
         r = run_batch(

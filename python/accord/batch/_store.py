@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from ..errors import AccordError
+from ..errors import AccordError, ArgumentError
 
 __all__ = ["SCHEMA_VERSION", "Store", "StoreError", "StoredRow", "export", "results"]
 
@@ -239,7 +239,7 @@ class Store:
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix not in (".csv", ".parquet"):
-            raise ValueError(f"{path}: export format must be .csv or .parquet")
+            raise ArgumentError(f"{path}: export format must be .csv or .parquet")
         if suffix == ".parquet":
             try:
                 pa: Any = importlib.import_module("pyarrow")
