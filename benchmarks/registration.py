@@ -444,8 +444,9 @@ def _consistency_section(root: Path, runs: int) -> list[str]:
         "### Consistency graphs: build time and memory",
         "",
         "Target: N = 5,678 in ≤ 100 ms on 2 threads; N = 30,000 without running out of memory "
-        "(TEASER++ stores all N(N-1)/2 pairwise vectors, ~50 GB reported at 30 k; MAC a dense "
-        "N x N matrix). Memory is the build's peak above the process's resident set, measured "
+        "(quoted from issue 3, filed before 2026-12-17, not measured here: TEASER++ stores all "
+        "N(N-1)/2 pairwise vectors, a user reports ~50 GB at 30 k; MAC a dense N x N matrix). "
+        "Memory is the build's peak above the process's resident set, measured "
         "in a fresh process (VmHWM).",
         "",
         md_table(["associations", "threads", "edges", "median ms", "build MiB"], rows),
