@@ -27,7 +27,7 @@ def test_no_duplicate_headings() -> None:
     assert not dupes, dupes
 
 
-def test_every_part_names_its_command_commit_machine_and_date() -> None:
+def test_every_part_names_its_command_commit_machine_date_and_load() -> None:
     text = _assembled()
     for section in assemble.SECTIONS:
         for part in section.parts:
@@ -40,6 +40,7 @@ def test_every_part_names_its_command_commit_machine_and_date() -> None:
                     ("commit", r"commit"),
                     ("machine", r"CPU|cores|machine"),
                     ("date", DATE.pattern),
+                    ("load", r"[Ll]oad"),
                 )
                 if not re.search(pattern, report)
             ]
