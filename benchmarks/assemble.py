@@ -255,7 +255,12 @@ TARGETS = (
         "met?",
     ),
 )
-"""The target tables summarised at the top of ``BENCHMARK.md``."""
+"""The target tables summarised at the top of ``BENCHMARK.md``.
+
+A report with a new table of targets adds its entry here (and a report of a new benchmark
+its :class:`Section` above); ``tests/test_benchmark_md.py`` checks that every entry finds its
+table.
+"""
 
 _FENCE = re.compile(r"^(```|~~~)")
 _HEADING = re.compile(r"^(#{1,6}) (.*)$")
