@@ -243,7 +243,7 @@ TARGETS = (
         "registration.md",
         "3DMatch correspondence set, end to end",
         "τ m",
-        "total s",
+        "total s (file read excluded)",
         "target s",
     ),
     Target(

@@ -385,9 +385,10 @@ def run(data: str | None = None, runs: int = 5, command: str = "") -> str:
                 "graph ms",
                 "clique ms",
                 "estimate ms",
-                "total s",
+                "total s (file read excluded)",
                 "target s",
-                "peers, quoted: issue 3 (filed before 2026-12-17), not run here",
+                "peers, quoted: issue 3 (filed before 2026-12-17; reading included?: "
+                "not recorded), not run here",
             ],
             tm,
         )
