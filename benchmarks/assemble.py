@@ -475,6 +475,12 @@ def assemble(results: Path, images: str = "") -> str:
         "",
         *contents,
     ]
+    known = {p.file for section in SECTIONS for p in section.parts}
+    missing += [
+        f"- `{f.name}`: a report no section lists (add it to `benchmarks.assemble.SECTIONS`)"
+        for f in sorted(results.glob("*.md"))
+        if f.name not in known
+    ]
     if missing:
         head += ["", "Not in this file:", *missing]
     return "\n".join([*head, *body]).rstrip() + "\n"

@@ -21,6 +21,11 @@ def test_benchmark_md_is_the_assembled_report() -> None:
     assert (ROOT / "BENCHMARK.md").read_text(encoding="utf-8") == _assembled()
 
 
+def test_every_report_has_a_section() -> None:
+    listed = {part.file for section in assemble.SECTIONS for part in section.parts}
+    assert {f.name for f in RESULTS.glob("*.md")} == listed
+
+
 def test_no_duplicate_headings() -> None:
     titles = [t for _, t in assemble.headings(_assembled())]
     dupes = sorted({t for t in titles if titles.count(t) > 1})
@@ -82,6 +87,8 @@ def test_headings_are_shifted_under_their_section_and_made_unique(tmp_path: Path
     assert "# not a heading" in out and (1, "not a heading") not in heads
     assert "| start-up, whole process | 0 of 1 | `import accord`: 0.2 (target ≤ 0.15 ✗) |" in out
     assert "`registration.md`: not generated" in out
+    (tmp_path / "new.md").write_text("## New\n")
+    assert "`new.md`: a report no section lists" in assemble.assemble(tmp_path)
 
 
 def test_assemble_relinks_plots(tmp_path: Path) -> None:
