@@ -3,7 +3,11 @@
 :func:`register` takes two clouds, :func:`register_correspondences` putative
 correspondences.
 
-The pipeline (each stage is a public function, so any one can be swapped):
+The pipeline runs in the core, as one call (``accord_core::registration::register`` and
+``solve_correspondences``, the same pipeline Rust programs call; see
+``crates/accord-core/examples/register.rs``); this module adds reading, the automatic voxel,
+the accept/reject test of :mod:`accord.acceptance` and the progress lines, which come when the
+core returns. Its stages are public functions too, so any one can be run or swapped alone:
 
 1. :func:`~accord.voxel_downsample` both clouds (voxel ``v``);
 2. :func:`~accord.estimate_normals` (PCA over ``2 v``, at most 30 neighbours, oriented
@@ -41,9 +45,10 @@ from . import _core
 from .acceptance import ALPHA, Acceptance, assess
 from .clique import CliqueResult, _time_limit
 from .consistency import _nonneg
-from .errors import GeometryError, RegistrationError, SolverSettingError
-from .features import estimate_normals, fpfh, match_features
-from .geometry import IcpResult, refine_icp
+from .errors import FeatureError, GeometryError, RegistrationError, SolverSettingError
+from .features import _count
+from .features import _positive as _features_positive
+from .geometry import IcpResult
 from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
 
 __all__ = [
@@ -457,10 +462,17 @@ def _solve(
         threads,
         stages.running("graph", "of the pairs tested"),
     )
+    return _solved(out, len(src), noise_bound, stages)
+
+
+def _solved(
+    out: dict[str, Any], n: int, noise_bound: float, stages: _Stages
+) -> tuple[_Refit, CliqueResult, int]:
+    """The core solve's dict as (refit, clique, edges), its stages reported to ``stages``."""
     raw = out["clique"]
     clique = CliqueResult(vertices=np.array(raw.pop("vertices"), dtype=np.int64), **raw)
     seconds = out["seconds"]
-    n, m = len(src), out["graph_edges"]
+    m = out["graph_edges"]
     density = 2.0 * m / (n * (n - 1)) if n > 1 else 0.0
     stages.done(
         "graph", f"{n:,} associations, {m:,} edges (density {density:.4f})", seconds["graph"]
@@ -772,50 +784,56 @@ def register(
     assert v is not None
     beta = v if noise_bound is None else _positive(noise_bound, "noise_bound")
     assert beta is not None
-    ps = voxel_downsample(P, v)
-    pt = voxel_downsample(Q, v)
-    stages.done("downsample", f"voxel {v:g}: source {len(ps):,}, target {len(pt):,} points")
-    vs, vt = _viewpoints(viewpoint)
-    ns = estimate_normals(ps, k=normal_neighbors, radius=2.0 * v, viewpoint=vs, threads=threads)
-    nt = estimate_normals(pt, k=normal_neighbors, radius=2.0 * v, viewpoint=vt, threads=threads)
-    oks, okt = np.isfinite(ns).all(axis=1), np.isfinite(nt).all(axis=1)
-    ps, ns, pt, nt = ps[oks], ns[oks], pt[okt], nt[okt]
-    for what, pts in (("source", ps), ("target", pt)):
-        if len(pts) < 3:
-            raise RegistrationError(
-                f"{what}: {len(pts)} points have a normal at voxel {v:g} (radius {2 * v:g}); "
-                "the cloud is too sparse for this voxel size"
-            )
-    stages.done("normals", f"source {len(ps):,}, target {len(pt):,} points with normals")
-    fs = fpfh(ps, ns, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
-    ft = fpfh(pt, nt, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
-    stages.done("features", f"FPFH radius {5 * v:g}")
-    pairs = match_features(fs, ft, mutual=mutual, k=k, ratio=ratio, threads=threads)
-    stages.done("matching", f"{len(pairs):,} candidate associations")
-    if len(pairs) < 3:
-        raise RegistrationError(
-            f"only {len(pairs)} candidate associations (need 3): try a larger k, "
-            "mutual=False, or another voxel size"
-        )
-    src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
-    refit, clique, m = _solve(
-        src,
-        dst,
-        pairs,
+    if not isinstance(solver, str):
+        raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
+    ratio_ = None
+    if ratio is not None:
+        ratio_ = _features_positive(ratio, "ratio")
+        if ratio_ > 1.0:
+            raise FeatureError(f"ratio must be in (0, 1], got {ratio!r}")
+    out = _core.register_clouds(
+        P,
+        Q,
+        v,
         beta,
-        min_distance=min_distance,
-        solver=solver,
-        time_limit=time_limit,
-        refine=refine,
-        threads=threads,
-        stages=stages,
+        _count(k, "k", 1),
+        bool(mutual),
+        ratio_,
+        _count(normal_neighbors, "k", 2),
+        _count(feature_neighbors, "max_neighbors", 2),
+        _viewpoints(viewpoint),
+        _nonneg(min_distance, "min_distance"),
+        solver,
+        {},
+        _time_limit(time_limit),
+        bool(refine),
+        bool(icp),
+        threads,
+        stages.running("graph", "of the pairs tested"),
     )
-    T = refit.T
+    seconds = out["seconds"]
+    ps, pt = out["source_points"], out["target_points"]
+    n_ps, n_pt = out["downsampled"]
+    stages.done(
+        "downsample",
+        f"voxel {v:g}: source {n_ps:,}, target {n_pt:,} points",
+        seconds["downsample"],
+    )
+    stages.done(
+        "normals",
+        f"source {len(ps):,}, target {len(pt):,} points with normals",
+        seconds["normals"],
+    )
+    stages.done("features", f"FPFH radius {5 * v:g}", seconds["features"])
+    pairs = out["correspondences"]
+    stages.done("matching", f"{len(pairs):,} candidate associations", seconds["matching"])
+    src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
+    refit, clique, m = _solved(out["solve"], len(pairs), beta, stages)
     decision = _accept(
         src,
         dst,
         pairs,
-        T,
+        refit.T,
         refit.inliers,
         clique,
         beta,
@@ -823,14 +841,15 @@ def register(
         alpha=alpha,
         stages=stages,
     )
+    T = out["T"]
     icp_result = None
-    if icp:
-        icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
-        T = icp_result.T_target_source
+    if out["icp"] is not None:
+        icp_result = IcpResult(**out["icp"])
         stages.done(
             "icp",
             f"{icp_result.iterations} iterations, fitness {icp_result.fitness:.3f}, "
             f"rmse {icp_result.rmse:.3g}",
+            seconds["icp"],
         )
     return Registration(
         T_target_source=T,

@@ -1,15 +1,16 @@
 //! Binding of `accord_core::registration`: the robust solve of `accord.register` and
 //! `accord.register_correspondences` (graph, clique, transform, refit), as one core call.
-use crate::args::{index_pairs, points3};
+use crate::args::{index_pairs, matrix, points3};
 use crate::clique::solver_config;
 use crate::consistency::consistency_error;
 use crate::errors::{clique_error, raise};
 use crate::features::feature_error;
-use crate::geometry::{geometry_error, rigid_in, rigid_out};
+use crate::geometry::{geometry_error, points_out, rigid_in, rigid_out};
 use crate::interrupt::run_watched;
 use crate::pointcloud::pointcloud_error;
+use accord_core::geometry::IcpMethod;
 use accord_core::monitor::Monitor;
-use accord_core::registration::{self, RegistrationError, SolveSettings};
+use accord_core::registration::{self, RegisterSettings, RegistrationError, SolveSettings, Solved};
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -70,6 +71,11 @@ pub fn solve_correspondences<'py>(
     })?
     .map_err(|e| registration_error(py, e))?;
     crate::interrupt::settle(py)?;
+    solved_dict(py, &solved)
+}
+
+/// A `Solved` as the dict `solve_correspondences` returns.
+fn solved_dict<'py>(py: Python<'py>, solved: &Solved) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("T", rigid_out(py, &solved.transform))?;
     out.set_item("inliers", indices(py, &solved.inliers))?;
@@ -93,6 +99,120 @@ pub fn solve_correspondences<'py>(
     clique.set_item("nodes", c.stats.nodes)?;
     clique.set_item("timed_out", c.stats.timed_out)?;
     out.set_item("clique", clique)?;
+    Ok(out)
+}
+
+/// The registration of two clouds (GIL released; Ctrl-C stops it): `accord.register` without
+/// reading, the automatic voxel and the accept/reject test, which Python adds. Returns a dict:
+/// `T` (after ICP when it ran), `solve` (the dict of `solve_correspondences`, whose `T` is the
+/// transform before ICP), `downsampled` (points after the voxel grid), `source_points`,
+/// `target_points` (those with a normal), `correspondences`, `icp` (None or the fields of
+/// `accord.IcpResult`) and `seconds` of every stage.
+#[pyfunction]
+#[pyo3(signature = (source, target, voxel, noise_bound, k, mutual, ratio, normal_neighbors, feature_neighbors, viewpoints, min_distance, solver, settings, time_limit, refine, icp, threads, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn register_clouds<'py>(
+    py: Python<'py>,
+    source: PyReadonlyArray2<'py, f64>,
+    target: PyReadonlyArray2<'py, f64>,
+    voxel: f64,
+    noise_bound: f64,
+    k: usize,
+    mutual: bool,
+    ratio: Option<f64>,
+    normal_neighbors: usize,
+    feature_neighbors: usize,
+    viewpoints: (Option<[f64; 3]>, Option<[f64; 3]>),
+    min_distance: f64,
+    solver: &str,
+    settings: &Bound<'py, PyDict>,
+    time_limit: Option<f64>,
+    refine: bool,
+    icp: bool,
+    threads: Option<Bound<'py, PyAny>>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = points3(py, &source, "source", "RegistrationError")?;
+    let q = points3(py, &target, "target", "RegistrationError")?;
+    let settings = RegisterSettings {
+        voxel,
+        noise_bound: Some(noise_bound),
+        normal_neighbors,
+        feature_neighbors,
+        k,
+        mutual,
+        ratio,
+        viewpoints,
+        icp,
+        solve: SolveSettings {
+            noise_bound,
+            min_distance,
+            solver: solver_config(py, solver, settings)?,
+            time_limit: crate::args::time_limit(py, time_limit, "SolverSettingError")?,
+            refine,
+            max_refit_rounds: SolveSettings::new(noise_bound).max_refit_rounds,
+            threads: crate::args::threads(py, threads.as_ref(), "FeatureError")?,
+        },
+    };
+    let progress = progress.filter(|p| !p.is_none());
+    let monitor = Monitor::new();
+    let r = run_watched(py, &monitor, progress.as_ref(), || {
+        registration::register(&p, &q, &settings, &monitor)
+    })?
+    .map_err(|e| registration_error(py, e))?;
+    crate::interrupt::settle(py)?;
+    let out = PyDict::new(py);
+    out.set_item("T", rigid_out(py, &r.transform))?;
+    out.set_item("solve", solved_dict(py, &r.solved)?)?;
+    out.set_item("downsampled", r.downsampled)?;
+    out.set_item("source_points", points_out(py, r.source_points)?)?;
+    out.set_item("target_points", points_out(py, r.target_points)?)?;
+    out.set_item("target_normals", points_out(py, r.target_normals)?)?;
+    let flat: Vec<i64> = r
+        .correspondences
+        .iter()
+        .flat_map(|&(s, t)| [i64::from(s), i64::from(t)])
+        .collect();
+    out.set_item(
+        "correspondences",
+        matrix(py, r.correspondences.len(), 2, flat, "correspondences")?,
+    )?;
+    match &r.icp {
+        None => out.set_item("icp", py.None())?,
+        Some(i) => {
+            let d = PyDict::new(py);
+            d.set_item("T_target_source", rigid_out(py, &i.transform))?;
+            d.set_item(
+                "method",
+                match i.method {
+                    IcpMethod::PointToPlane => "point_to_plane",
+                    IcpMethod::PointToPoint => "point_to_point",
+                },
+            )?;
+            d.set_item("iterations", i.iterations)?;
+            d.set_item("converged", i.converged)?;
+            d.set_item("correspondences", i.correspondences)?;
+            d.set_item("fitness", i.fitness)?;
+            d.set_item("rmse", i.rmse)?;
+            d.set_item("seconds", i.seconds)?;
+            out.set_item("icp", d)?;
+        }
+    }
+    let t = &r.seconds;
+    let seconds = PyDict::new(py);
+    for (name, value) in [
+        ("downsample", t.downsample),
+        ("normals", t.normals),
+        ("features", t.features),
+        ("matching", t.matching),
+        ("graph", t.graph),
+        ("clique", t.clique),
+        ("estimate", t.estimate),
+        ("icp", t.icp),
+    ] {
+        seconds.set_item(name, value)?;
+    }
+    out.set_item("seconds", seconds)?;
     Ok(out)
 }
 
@@ -134,5 +254,6 @@ fn indices<'py>(py: Python<'py>, v: &[u32]) -> Bound<'py, PyArray1<i64>> {
 /// Adds this module's functions to `_core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve_correspondences, m)?)?;
-    m.add_function(wrap_pyfunction!(consensus_refit, m)?)
+    m.add_function(wrap_pyfunction!(consensus_refit, m)?)?;
+    m.add_function(wrap_pyfunction!(register_clouds, m)?)
 }

@@ -419,10 +419,15 @@ impl RegisterSettings {
 pub struct Registration {
     /// `T_target_source`: after the refit, and after ICP when it ran.
     pub transform: Rigid,
-    /// The down-sampled source and target points.
+    /// Points of the source and the target after the voxel grid (before the points
+    /// without a normal are dropped).
+    pub downsampled: (usize, usize),
+    /// The down-sampled source and target points that have a normal.
     pub source_points: Vec<[f64; 3]>,
     /// See `source_points`.
     pub target_points: Vec<[f64; 3]>,
+    /// The target points' normals (oriented as the settings say).
+    pub target_normals: Vec<[f64; 3]>,
     /// The candidate associations `(source index, target index)` into the down-sampled points.
     pub correspondences: Vec<(u32, u32)>,
     /// The robust solve on the candidates (its inliers index `correspondences`).
@@ -456,6 +461,7 @@ pub fn register(
     let ps = voxel_downsample(&PointCloud::new(source.to_vec()), v)?.points;
     let pt = voxel_downsample(&PointCloud::new(target.to_vec()), v)?.points;
     seconds.downsample = clock.elapsed().as_secs_f64();
+    let downsampled = (ps.len(), pt.len());
     let clock = Instant::now();
     // normals within 2v (at most `normal_neighbors`); points without one are dropped
     let with_normals = |points: Vec<[f64; 3]>,
@@ -545,8 +551,10 @@ pub fn register(
     };
     Ok(Registration {
         transform,
+        downsampled,
         source_points: ps,
         target_points: pt,
+        target_normals: nt,
         correspondences: pairs,
         solved,
         icp,
