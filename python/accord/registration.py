@@ -33,15 +33,15 @@ from __future__ import annotations
 
 import math
 import os
-import sys
-import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Union
+from typing import Any, Union
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _core
+from ._stages import Progress, _progress, _Stages
+from ._voxel_size import MAX_EXTENT_RATIO, auto_voxel, pair_voxel
 from .acceptance import ALPHA, Acceptance, assess
 from .clique import CliqueResult, _time_limit
 from .consistency import _nonneg
@@ -49,9 +49,10 @@ from .errors import FeatureError, GeometryError, RegistrationError, SolverSettin
 from .features import _count
 from .features import _positive as _features_positive
 from .geometry import IcpResult
-from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
+from .pointcloud import PointCloud, as_points, read_point_cloud
 
 __all__ = [
+    "MAX_EXTENT_RATIO",
     "Registration",
     "auto_voxel",
     "load_correspondences",
@@ -61,14 +62,6 @@ __all__ = [
 ]
 
 CloudLike = Union[PointCloud, "npt.ArrayLike", str, "os.PathLike[str]"]
-Progress = Callable[[str, float, str], None]
-
-#: Down-sampled size :func:`auto_voxel` aims at for each cloud.
-AUTO_VOXEL_POINTS = 4000
-#: Largest ratio of the two clouds' bounding-box diagonals :func:`register` accepts without a
-#: given voxel. Overlapping scans of one scene (a scan against a larger map) stay well within
-#: it; a units mistake (millimetres against metres) is 1000.
-MAX_EXTENT_RATIO = 10.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -181,65 +174,6 @@ class Registration:
         }
 
 
-class _Stages:
-    """Times the pipeline's stages and reports each to the progress callback."""
-
-    def __init__(self, progress: Progress | None) -> None:
-        self.progress = progress
-        self.timings: dict[str, float] = {}
-        self.start = time.perf_counter()
-        self.last = self.start
-
-    def running(self, stage: str, what: str) -> Callable[[float], None] | None:
-        """A progress callback for a long stage (``None`` without a progress callback).
-
-        It reports ``stage`` with info ``"N % <what> (running)"`` at most every 5 s.
-        """
-        report = self.progress
-        if report is None:
-            return None
-        last = [time.perf_counter()]
-
-        def tick(fraction: float) -> None:
-            now = time.perf_counter()
-            if now - last[0] >= 5.0:
-                last[0] = now
-                report(stage, now - self.last, f"{100 * fraction:.0f} % {what} (running)")
-
-        return tick
-
-    def done(self, stage: str, info: str, seconds: float | None = None) -> None:
-        """Report ``stage`` as finished.
-
-        It took the time since the last stage ended, or ``seconds`` when a core call timed
-        it (several stages of one call).
-        """
-        now = time.perf_counter()
-        self.timings[stage] = now - self.last if seconds is None else seconds
-        self.last = now
-        if self.progress is not None:
-            self.progress(stage, self.timings[stage], info)
-
-    def finish(self) -> dict[str, float]:
-        self.timings["total"] = time.perf_counter() - self.start
-        return self.timings
-
-
-def print_progress(stage: str, seconds: float, info: str) -> None:
-    """A progress callback that prints one line per stage on stderr."""
-    print(f"accord: {stage:<12} {seconds * 1e3:9.1f} ms  {info}", file=sys.stderr, flush=True)
-
-
-def _progress(progress: bool | Progress | None) -> Progress | None:
-    if progress is True:
-        return print_progress
-    if progress is False or progress is None:
-        return None
-    if not callable(progress):
-        raise RegistrationError(f"progress must be a bool or a callable, got {progress!r}")
-    return progress
-
-
 def _cloud(data: CloudLike, what: str, drop: bool = False) -> npt.NDArray[np.float64]:
     """The points of ``data``; non-finite rows are an error, or dropped when ``drop``."""
     if isinstance(data, (str, os.PathLike)):
@@ -283,115 +217,6 @@ def _positive(value: object, what: str, allow_none: bool = False) -> float | Non
     if not (v > 0.0 and math.isfinite(v)):
         raise RegistrationError(f"{what} must be a positive finite number, got {value!r}")
     return v
-
-
-def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) -> float:
-    """A voxel size that down-samples ``points`` to about ``target_points`` points.
-
-    Starts from the bounding-box diagonal / 100 and corrects by the square root of the
-    count ratio (down-sampled scans are surfaces, so counts scale as ``v^-2``), three times,
-    then rounds to two significant digits so that the choice is readable and stable. A cloud
-    of at most ``target_points`` points needs no down-sampling: its voxel is then the median
-    nearest-neighbour spacing, so that it keeps most of its points (rather than a voxel that
-    shrinks without end as the count correction chases points the cloud does not have).
-
-    Example
-    -------
-    >>> import numpy as np, accord
-    >>> g = np.stack(np.meshgrid(np.linspace(0, 1, 300), np.linspace(0, 1, 300)), -1)
-    >>> plane = np.c_[g.reshape(-1, 2), np.zeros(300 * 300)]
-    >>> v = accord.auto_voxel(plane, 2500)
-    >>> 1500 < len(accord.voxel_downsample(plane, v)) < 4000
-    True
-    """
-    p = as_points(points, "points")
-    if len(p) == 0:
-        raise RegistrationError("cannot choose a voxel size for an empty cloud")
-    if target_points < 10:
-        raise RegistrationError(f"target_points must be >= 10, got {target_points}")
-    diag = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
-    if not (diag > 0.0 and math.isfinite(diag)):
-        raise RegistrationError(
-            "cannot choose a voxel size: the points are all equal or not finite"
-        )
-    if len(p) <= target_points:
-        return _spacing_voxel(p, diag)
-    v = diag / 100.0
-    for _ in range(3):
-        n = len(voxel_downsample(p, v))
-        v *= math.sqrt(n / target_points)
-    return _round2(v)
-
-
-def _round2(v: float) -> float:
-    digits = 1 - math.floor(math.log10(v))
-    return float(round(v, digits))
-
-
-def _spacing_voxel(p: npt.NDArray[np.float64], diag: float) -> float:
-    """For a cloud already smaller than the aim: its median nearest-neighbour spacing.
-
-    Down-sampling at the spacing keeps most points, while the normal (``2 v``) and feature
-    (``5 v``) neighbourhoods still hold several neighbours each.
-    """
-    from scipy.spatial import cKDTree
-
-    d, _ = cKDTree(p).query(p, k=2)
-    gaps = d[:, 1][d[:, 1] > 0.0]
-    spacing = float(np.median(gaps)) if len(gaps) else diag
-    return _round2(min(spacing, diag))
-
-
-def _extent(p: npt.NDArray[np.float64]) -> float:
-    return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
-
-
-def pair_voxel(
-    source: npt.ArrayLike, target: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS
-) -> float:
-    """The voxel :func:`register` uses by default: one size that suits both clouds.
-
-    The features of the two clouds must be computed at the same radii, so the voxel is
-    shared: the smaller of the two clouds' :func:`auto_voxel`, but no less than half the
-    larger one (the other cloud then has at most about ``4 target_points`` points).
-
-    Raises
-    ------
-    RegistrationError
-        When the bounding-box diagonals differ by more than :data:`MAX_EXTENT_RATIO` (the
-        message names both: mixed units, or clouds that cannot overlap), or a cloud is
-        empty or has all points equal.
-
-    Example
-    -------
-    >>> import accord
-    >>> from accord.registration import pair_voxel
-    >>> source, target, _ = accord.synthetic_scene(8000, seed=0)
-    >>> pair_voxel(source, target) == accord.auto_voxel(source)
-    True
-    >>> try:
-    ...     pair_voxel(source, target / 1000)
-    ... except accord.RegistrationError as e:
-    ...     print(str(e)[:48])
-    the source extent 2.582 and the target extent 0.
-    """
-    p, q = as_points(source, "source"), as_points(target, "target")
-    for what, pts in (("source", p), ("target", q)):
-        if len(pts) == 0:
-            raise RegistrationError(f"{what} is empty")
-    ep, eq = _extent(p), _extent(q)
-    for what, e in (("source", ep), ("target", eq)):
-        if not (e > 0.0 and math.isfinite(e)):
-            raise RegistrationError(f"cannot choose a voxel size: the {what} points are all equal")
-    ratio = max(ep, eq) / min(ep, eq)
-    if ratio > MAX_EXTENT_RATIO:
-        raise RegistrationError(
-            f"the source extent {ep:.4g} and the target extent {eq:.4g} (bounding-box "
-            f"diagonals) differ by a factor {ratio:.3g}, more than {MAX_EXTENT_RATIO:g}: are "
-            "they in the same units? Give voxel= to register them anyway"
-        )
-    vp, vq = auto_voxel(p, target_points), auto_voxel(q, target_points)
-    return max(min(vp, vq), 0.5 * max(vp, vq))
 
 
 @dataclass(frozen=True)
