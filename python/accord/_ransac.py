@@ -141,4 +141,4 @@ def ransac(
         _integer(seed, "seed", 0),
         bool(precheck),
     )
-    return RansacResult(*raw)
+    return RansacResult(**raw)

@@ -233,17 +233,7 @@ def solve_to_dict(
         threads,
         {name: _setting(name, value) for name, value in settings.items()},
     )
-    vertices, optimal, upper_bound, name, seconds, nodes, timed_out = raw
-    return {
-        "solver": name,
-        "size": len(vertices),
-        "vertices": vertices,
-        "optimal": optimal,
-        "upper_bound": upper_bound,
-        "seconds": seconds,
-        "nodes": nodes,
-        "timed_out": timed_out,
-    }
+    return raw
 
 
 def is_clique(g: Graph, vertices: ArrayLike) -> bool:

@@ -200,7 +200,7 @@ def refine_gnc(
         float(cost_threshold),
         float(warm_start_bound),
     )
-    return GncResult(*raw)
+    return GncResult(**raw)
 
 
 @dataclass(frozen=True, eq=False)
@@ -308,7 +308,7 @@ def refine_icp(
         float(translation_tolerance),
         threads,
     )
-    return IcpResult(*raw)
+    return IcpResult(**raw)
 
 
 def rotation_error_deg(T_est: npt.ArrayLike, T_gt: npt.ArrayLike) -> float:

@@ -9,10 +9,21 @@ use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt};
 
-/// What `max_clique` hands to the Python layer, which builds `accord.CliqueResult` from it:
-/// `(vertices, optimal, upper_bound, solver, seconds, nodes, timed_out)`. The vertices are a
-/// list, not an array, so that the command line never needs numpy (a clique is small).
-type RawResult = (Vec<i64>, bool, usize, &'static str, f64, u64, bool);
+/// A clique as the dict of `accord.CliqueResult`'s fields, the vertices as a list, not an
+/// array, so that the command line never needs numpy (a clique is small).
+pub fn clique_dict<'py>(py: Python<'py>, c: &clique::Clique) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("solver", c.solver.name())?;
+    out.set_item("size", c.vertices.len())?;
+    let vertices: Vec<i64> = c.vertices.iter().map(|&v| i64::from(v)).collect();
+    out.set_item("vertices", vertices)?;
+    out.set_item("optimal", c.optimal)?;
+    out.set_item("upper_bound", c.upper_bound)?;
+    out.set_item("seconds", c.seconds)?;
+    out.set_item("nodes", c.stats.nodes)?;
+    out.set_item("timed_out", c.stats.timed_out)?;
+    Ok(out)
+}
 
 fn parse_solver(py: Python<'_>, name: &str) -> PyResult<Solver> {
     name.parse::<Solver>().map_err(|e| clique_error(py, e))
@@ -108,7 +119,7 @@ pub fn max_clique<'py>(
     time_limit: Option<f64>,
     threads: Option<Bound<'py, PyAny>>,
     settings: &Bound<'py, PyDict>,
-) -> PyResult<RawResult> {
+) -> PyResult<Bound<'py, PyDict>> {
     let config = solver_config(py, solver, settings)?;
     let time_limit = crate::args::time_limit(py, time_limit, "SolverSettingError")?;
     let threads = crate::args::threads(py, threads.as_ref(), "SolverSettingError")?;
@@ -122,16 +133,7 @@ pub fn max_clique<'py>(
         clique::max_clique_monitored(graph, &config, &options, &monitor)
     })?
     .map_err(|e| clique_error(py, e))?;
-    let vertices: Vec<i64> = r.vertices.iter().map(|&v| v as i64).collect();
-    Ok((
-        vertices,
-        r.optimal,
-        r.upper_bound,
-        r.solver.name(),
-        r.seconds,
-        r.stats.nodes,
-        r.stats.timed_out,
-    ))
+    clique_dict(py, &r)
 }
 
 /// Whether the distinct in-range `vertices` form a clique of `g`.

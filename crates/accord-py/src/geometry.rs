@@ -11,6 +11,7 @@ use accord_core::monitor::Monitor;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// `GeometryError` -> `GeometryError` (bad input or setting) or `InternalError` (threads).
 pub fn geometry_error(py: Python<'_>, e: GeometryError) -> PyErr {
@@ -102,17 +103,7 @@ pub fn icp_defaults() -> Vec<(&'static str, f64)> {
     ]
 }
 
-type GncRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray1<i64>>,
-    Bound<'py, PyArray1<f64>>,
-    usize,
-    bool,
-    f64,
-    f64,
-);
-
-/// `(T, inliers, weights, iterations, converged, cost, seconds)` of GNC-TLS (GIL released; Ctrl-C stops it).
+/// GNC-TLS: a dict of the fields of `accord.GncResult` (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, t0, noise_bound, gnc_factor, max_iterations, cost_threshold, warm_start_bound))]
 #[allow(clippy::too_many_arguments)]
@@ -126,7 +117,7 @@ pub fn refine_gnc<'py>(
     max_iterations: usize,
     cost_threshold: f64,
     warm_start_bound: f64,
-) -> PyResult<GncRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
     let t0 = t0.as_ref().map(|t| rigid_in(py, t, "T0")).transpose()?;
     let settings = GncSettings {
@@ -143,29 +134,18 @@ pub fn refine_gnc<'py>(
     })?
     .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
-    Ok((
-        rigid_out(py, &r.transform),
-        PyArray1::from_vec(py, inliers),
-        PyArray1::from_vec(py, r.weights),
-        r.iterations,
-        r.converged,
-        r.cost,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("inliers", PyArray1::from_vec(py, inliers))?;
+    out.set_item("weights", PyArray1::from_vec(py, r.weights))?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("cost", r.cost)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
-type IcpRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    &'static str,
-    usize,
-    bool,
-    usize,
-    f64,
-    f64,
-    f64,
-);
-
-/// `(T, method, iterations, converged, correspondences, fitness, rmse, seconds)` of ICP
+/// ICP: a dict of the fields of `accord.IcpResult`
 /// (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (source, target, t0, target_normals, max_distance, max_iterations, rotation_tolerance, translation_tolerance, threads))]
@@ -181,7 +161,7 @@ pub fn refine_icp<'py>(
     rotation_tolerance: f64,
     translation_tolerance: f64,
     threads: Option<Bound<'py, PyAny>>,
-) -> PyResult<IcpRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let threads = crate::args::threads(py, threads.as_ref(), "GeometryError")?;
     let s = points_in(py, &source, "source")?;
     let t = points_in(py, &target, "target")?;
@@ -207,16 +187,16 @@ pub fn refine_icp<'py>(
         IcpMethod::PointToPlane => "point_to_plane",
         IcpMethod::PointToPoint => "point_to_point",
     };
-    Ok((
-        rigid_out(py, &r.transform),
-        method,
-        r.iterations,
-        r.converged,
-        r.correspondences,
-        r.fitness,
-        r.rmse,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("method", method)?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("correspondences", r.correspondences)?;
+    out.set_item("fitness", r.fitness)?;
+    out.set_item("rmse", r.rmse)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
 /// `(name, default)` of each RANSAC setting (the Python defaults are checked against these).
@@ -231,16 +211,7 @@ pub fn ransac_defaults() -> Vec<(&'static str, f64)> {
     ]
 }
 
-type RansacRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray1<i64>>,
-    usize,
-    usize,
-    bool,
-    f64,
-);
-
-/// `(T, inliers, iterations, models, converged, seconds)` of RANSAC (GIL released; Ctrl-C stops it).
+/// RANSAC: a dict of the fields of `accord.RansacResult` (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, inlier_threshold, confidence, max_iterations, seed, precheck))]
 #[allow(clippy::too_many_arguments)]
@@ -253,7 +224,7 @@ pub fn ransac<'py>(
     max_iterations: usize,
     seed: u64,
     precheck: bool,
-) -> PyResult<RansacRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
     let settings = RansacSettings {
         inlier_threshold,
@@ -269,14 +240,14 @@ pub fn ransac<'py>(
     })?
     .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
-    Ok((
-        rigid_out(py, &r.transform),
-        PyArray1::from_vec(py, inliers),
-        r.iterations,
-        r.models,
-        r.converged,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("inliers", PyArray1::from_vec(py, inliers))?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("models", r.models)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
 /// `(rotation error in degrees, translation error)` of `t_est` against `t_gt` (4x4 each).

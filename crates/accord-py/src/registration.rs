@@ -1,7 +1,7 @@
 //! Binding of `accord_core::registration`: the robust solve of `accord.register` and
 //! `accord.register_correspondences` (graph, clique, transform, refit), as one core call.
 use crate::args::{index_pairs, matrix, points3};
-use crate::clique::solver_config;
+use crate::clique::{clique_dict, solver_config};
 use crate::consistency::consistency_error;
 use crate::errors::{clique_error, raise};
 use crate::features::feature_error;
@@ -87,18 +87,7 @@ fn solved_dict<'py>(py: Python<'py>, solved: &Solved) -> PyResult<Bound<'py, PyD
     seconds.set_item("clique", solved.seconds.clique)?;
     seconds.set_item("estimate", solved.seconds.estimate)?;
     out.set_item("seconds", seconds)?;
-    let c = &solved.clique;
-    let clique = PyDict::new(py);
-    clique.set_item("solver", c.solver.name())?;
-    clique.set_item("size", c.vertices.len())?;
-    let vertices: Vec<i64> = c.vertices.iter().map(|&v| i64::from(v)).collect();
-    clique.set_item("vertices", vertices)?;
-    clique.set_item("optimal", c.optimal)?;
-    clique.set_item("upper_bound", c.upper_bound)?;
-    clique.set_item("seconds", c.seconds)?;
-    clique.set_item("nodes", c.stats.nodes)?;
-    clique.set_item("timed_out", c.stats.timed_out)?;
-    out.set_item("clique", clique)?;
+    out.set_item("clique", clique_dict(py, &solved.clique)?)?;
     Ok(out)
 }
 
