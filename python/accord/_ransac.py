@@ -133,12 +133,12 @@ def ransac(
     if not isinstance(precheck, (bool, np.bool_)):
         raise GeometryError(f"precheck must be a bool, got {type(precheck).__name__}")
     raw = _core.ransac(
-        as_points(src, "src"),
-        as_points(dst, "dst"),
-        threshold,
-        p,
-        _integer(max_iterations, "max_iterations", 1),
-        _integer(seed, "seed", 0),
-        bool(precheck),
+        src=as_points(src, "src"),
+        dst=as_points(dst, "dst"),
+        inlier_threshold=threshold,
+        confidence=p,
+        max_iterations=_integer(max_iterations, "max_iterations", 1),
+        seed=_integer(seed, "seed", 0),
+        precheck=bool(precheck),
     )
     return RansacResult(**raw)

@@ -191,14 +191,14 @@ def refine_gnc(
     """
     t0 = None if T0 is None else _matrix(T0, "T0")
     raw = _core.refine_gnc(
-        as_points(src, "src"),
-        as_points(dst, "dst"),
-        t0,
-        float(noise_bound),
-        float(gnc_factor),
-        _count(max_iterations, "max_iterations"),
-        float(cost_threshold),
-        float(warm_start_bound),
+        src=as_points(src, "src"),
+        dst=as_points(dst, "dst"),
+        t0=t0,
+        noise_bound=float(noise_bound),
+        gnc_factor=float(gnc_factor),
+        max_iterations=_count(max_iterations, "max_iterations"),
+        cost_threshold=float(cost_threshold),
+        warm_start_bound=float(warm_start_bound),
     )
     return GncResult(**raw)
 
@@ -298,15 +298,15 @@ def refine_icp(
     if normals is None and isinstance(target, PointCloud):
         normals = target.normals
     raw = _core.refine_icp(
-        _cloud_points(source, "source"),
-        _cloud_points(target, "target"),
-        np.eye(4) if T0 is None else _matrix(T0, "T0"),
-        None if normals is None else as_points(normals, "target_normals"),
-        float(max_distance),
-        _count(max_iterations, "max_iterations"),
-        float(rotation_tolerance),
-        float(translation_tolerance),
-        threads,
+        source=_cloud_points(source, "source"),
+        target=_cloud_points(target, "target"),
+        t0=np.eye(4) if T0 is None else _matrix(T0, "T0"),
+        target_normals=None if normals is None else as_points(normals, "target_normals"),
+        max_distance=float(max_distance),
+        max_iterations=_count(max_iterations, "max_iterations"),
+        rotation_tolerance=float(rotation_tolerance),
+        translation_tolerance=float(translation_tolerance),
+        threads=threads,
     )
     return IcpResult(**raw)
 

@@ -227,17 +227,17 @@ def _solve(
     if not isinstance(solver, str):
         raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
     out = _core.solve_correspondences(
-        np.ascontiguousarray(src, dtype=np.float64),
-        np.ascontiguousarray(dst, dtype=np.float64),
-        None if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64),
-        float(noise_bound),
-        _nonneg(min_distance, "min_distance"),
-        solver,
-        {},
-        _time_limit(time_limit),
-        bool(refine),
-        threads,
-        stages.running("graph", "of the pairs tested"),
+        src=np.ascontiguousarray(src, dtype=np.float64),
+        dst=np.ascontiguousarray(dst, dtype=np.float64),
+        endpoints=None if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64),
+        noise_bound=float(noise_bound),
+        min_distance=_nonneg(min_distance, "min_distance"),
+        solver=solver,
+        settings={},
+        time_limit=_time_limit(time_limit),
+        refine=bool(refine),
+        threads=threads,
+        progress=stages.running("graph", "of the pairs tested"),
     )
     return _solved(out, len(src), noise_bound, stages)
 
@@ -569,24 +569,24 @@ def register(
         if ratio_ > 1.0:
             raise FeatureError(f"ratio must be in (0, 1], got {ratio!r}")
     out = _core.register_clouds(
-        P,
-        Q,
-        v,
-        beta,
-        _count(k, "k", 1),
-        bool(mutual),
-        ratio_,
-        _count(normal_neighbors, "k", 2),
-        _count(feature_neighbors, "max_neighbors", 2),
-        _viewpoints(viewpoint),
-        _nonneg(min_distance, "min_distance"),
-        solver,
-        {},
-        _time_limit(time_limit),
-        bool(refine),
-        bool(icp),
-        threads,
-        stages.running("graph", "of the pairs tested"),
+        source=P,
+        target=Q,
+        voxel=v,
+        noise_bound=beta,
+        k=_count(k, "k", 1),
+        mutual=bool(mutual),
+        ratio=ratio_,
+        normal_neighbors=_count(normal_neighbors, "k", 2),
+        feature_neighbors=_count(feature_neighbors, "max_neighbors", 2),
+        viewpoints=_viewpoints(viewpoint),
+        min_distance=_nonneg(min_distance, "min_distance"),
+        solver=solver,
+        settings={},
+        time_limit=_time_limit(time_limit),
+        refine=bool(refine),
+        icp=bool(icp),
+        threads=threads,
+        progress=stages.running("graph", "of the pairs tested"),
     )
     seconds = out["seconds"]
     ps, pt = out["source_points"], out["target_points"]
