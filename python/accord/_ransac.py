@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 from .errors import GeometryError
 from .pointcloud import as_points
 
@@ -49,19 +49,11 @@ class RansacResult:
 
 
 def _number(value: object, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise GeometryError(f"{what} must be a number, got {type(value).__name__}")
-    return float(value)
+    return _checks.number(value, what, GeometryError)
 
 
 def _integer(value: object, what: str, minimum: int) -> int:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, np.integer))
-        or not minimum <= value < 2**64
-    ):
-        raise GeometryError(f"{what} must be an integer in {minimum}..2**64-1, got {value!r}")
-    return int(value)
+    return _checks.integer(value, what, GeometryError, minimum)
 
 
 def ransac(

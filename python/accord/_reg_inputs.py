@@ -5,13 +5,13 @@ Clouds (arrays, point clouds or files), correspondence files and positive settin
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Union
 
 import numpy as np
 import numpy.typing as npt
 
+from . import _checks
 from .errors import GeometryError, RegistrationError
 from .pointcloud import PointCloud, as_points, read_point_cloud
 
@@ -58,12 +58,7 @@ def _finite_rows(points: npt.NDArray[np.float64], what: str, drop: bool) -> npt.
 def _positive(value: object, what: str, allow_none: bool = False) -> float | None:
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise RegistrationError(f"{what} must be a positive number, got {value!r}")
-    v = float(value)
-    if not (v > 0.0 and math.isfinite(v)):
-        raise RegistrationError(f"{what} must be a positive finite number, got {value!r}")
-    return v
+    return _checks.positive(value, what, RegistrationError)
 
 
 def load_correspondences(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:

@@ -22,7 +22,6 @@ True
 
 from __future__ import annotations
 
-import math
 import operator
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -31,7 +30,7 @@ from typing import Any, Callable, Literal, overload
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 from .errors import ConsistencyError
 from .graph import ArrayLike, Graph
 
@@ -95,12 +94,7 @@ def _points(data: object, what: str) -> npt.NDArray[np.float64]:
 
 
 def _nonneg(value: object, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ConsistencyError(f"{what} must be a number, got {type(value).__name__}")
-    x = float(value)
-    if not (math.isfinite(x) and x >= 0.0):
-        raise ConsistencyError(f"{what} must be finite and >= 0, got {value!r}")
-    return x
+    return _checks.nonneg(value, what, ConsistencyError)
 
 
 def _time_limit(value: object) -> float | None:

@@ -21,12 +21,10 @@ True
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 from .errors import FeatureError
 from .graph import ArrayLike
 
@@ -45,22 +43,11 @@ def _array(data: object, what: str, width: int | None) -> npt.NDArray[np.float64
 
 
 def _count(value: object, what: str, minimum: int, maximum: int = 2**32 - 1) -> int:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, np.integer))
-        or not minimum <= value <= maximum
-    ):
-        raise FeatureError(f"{what} must be an integer in {minimum}..{maximum}, got {value!r}")
-    return int(value)
+    return _checks.integer(value, what, FeatureError, minimum, maximum)
 
 
 def _positive(value: object, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise FeatureError(f"{what} must be a number, got {type(value).__name__}")
-    x = float(value)
-    if not (math.isfinite(x) and x > 0.0):
-        raise FeatureError(f"{what} must be finite and > 0, got {value!r}")
-    return x
+    return _checks.positive(value, what, FeatureError)
 
 
 def estimate_normals(

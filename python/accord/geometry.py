@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 from .errors import GeometryError
 from .pointcloud import PointCloud, as_points
 
@@ -234,9 +234,7 @@ class IcpResult:
 
 
 def _count(value: int, what: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise GeometryError(f"{what} must be a non-negative integer, got {value!r}")
-    return int(value)
+    return _checks.integer(value, what, GeometryError)
 
 
 def refine_icp(
