@@ -33,10 +33,8 @@ a = np.triu(a, 1)
 g = accord.Graph.from_dense(a | a.T)
 """
 
-CHILD = (
-    HARD_GRAPH
-    + """
-import sys, time
+#: Runs ``call``, printing "ready" before and how it ended after (the parent signals on "ready").
+ATTEMPT = """
 def attempt(what, call):
     print("ready", what, flush=True)
     try:
@@ -44,6 +42,13 @@ def attempt(what, call):
         print("finished", what, flush=True)
     except KeyboardInterrupt:
         print("interrupted", what, flush=True)
+"""
+
+CHILD = (
+    HARD_GRAPH
+    + ATTEMPT
+    + """
+import sys, time
 
 for solver in [s for s in accord.solvers() if accord.solver_is_exact(s)]:
     attempt(solver, lambda: accord.max_clique(g, solver=solver))
@@ -101,7 +106,9 @@ def test_ctrl_c_stops_every_exact_solver_the_graph_build_and_the_features() -> N
 #: one thread: a gzip "bomb" (300 members of 1 MiB of ``e 1 2`` lines, 2 MB on disk, 300 MiB
 #: of text), a 150 MB xyz file, ICP of 3 M source points, RANSAC and GNC on 300,000 random
 #: pairs, and brute-force matching of 20,000 by 20,000 FPFH-wide descriptors.
-CHILD_IO = """
+CHILD_IO = (
+    ATTEMPT
+    + """
 import gzip, sys, numpy as np, accord
 d = sys.argv[1]
 member = gzip.compress(b"e 1 2\\n" * ((1 << 20) // 6), 1)
@@ -114,14 +121,6 @@ src, tgt = rng.random((3_000_000, 3)), rng.random((100_000, 3))
 a, b = rng.random((300_000, 3)), rng.random((300_000, 3))
 da, db = rng.random((20_000, 33)), rng.random((20_000, 33))
 
-def attempt(what, call):
-    print("ready", what, flush=True)
-    try:
-        call()
-        print("finished", what, flush=True)
-    except KeyboardInterrupt:
-        print("interrupted", what, flush=True)
-
 attempt("read_graph", lambda: accord.read_graph(d + "/bomb.clq.gz"))
 attempt("read_point_cloud", lambda: accord.read_point_cloud(d + "/big.xyz"))
 attempt("icp", lambda: accord.refine_icp(src, tgt, max_distance=1.0, threads=1, max_iterations=1000,
@@ -132,6 +131,7 @@ attempt("gnc", lambda: accord.refine_gnc(a, b, noise_bound=1e-3, max_iterations=
 attempt("match_features", lambda: accord.match_features(da, db, method="brute", threads=1))
 print("done", flush=True)
 """
+)
 
 
 def test_ctrl_c_stops_the_readers_icp_ransac_gnc_and_descriptor_matching(tmp_path: Path) -> None:

@@ -4,7 +4,7 @@ use crate::args::{matrix, points3};
 use crate::errors::raise;
 use crate::interrupt::run_interruptible;
 use accord_core::geometry::{
-    self, GeometryError, GncSettings, IcpMethod, IcpSettings, RansacSettings, Rigid,
+    self, GeometryError, GncSettings, IcpMethod, IcpResult, IcpSettings, RansacSettings, Rigid,
     SuccessCriteria,
 };
 use accord_core::monitor::Monitor;
@@ -183,6 +183,11 @@ pub fn refine_icp<'py>(
         geometry::refine_icp_monitored(&s, &t, n.as_deref(), &t0, &settings, &worker)
     })?
     .map_err(|e| geometry_error(py, e))?;
+    icp_dict(py, &r)
+}
+
+/// An ICP result as the dict of `accord.IcpResult`'s fields.
+pub fn icp_dict<'py>(py: Python<'py>, r: &IcpResult) -> PyResult<Bound<'py, PyDict>> {
     let method = match r.method {
         IcpMethod::PointToPlane => "point_to_plane",
         IcpMethod::PointToPoint => "point_to_point",

@@ -5,10 +5,9 @@ use crate::clique::{clique_dict, solver_config};
 use crate::consistency::consistency_error;
 use crate::errors::{clique_error, raise};
 use crate::features::feature_error;
-use crate::geometry::{geometry_error, points_out, rigid_in, rigid_out};
+use crate::geometry::{geometry_error, icp_dict, points_out, rigid_in, rigid_out};
 use crate::interrupt::run_watched;
 use crate::pointcloud::pointcloud_error;
-use accord_core::geometry::IcpMethod;
 use accord_core::monitor::Monitor;
 use accord_core::registration::{self, RegisterSettings, RegistrationError, SolveSettings, Solved};
 use numpy::{PyArray1, PyReadonlyArray2};
@@ -26,6 +25,36 @@ fn registration_error(py: Python<'_>, e: RegistrationError) -> PyErr {
         RegistrationError::PointCloud(e) => pointcloud_error(py, e),
         RegistrationError::Stopped => raise(py, "InternalError", e.to_string()),
         e => raise(py, "RegistrationError", e.to_string()),
+    }
+}
+
+/// The arguments of the robust solve, as Python gives them.
+struct SolveArgs<'a, 'py> {
+    noise_bound: f64,
+    min_distance: f64,
+    solver: &'a str,
+    settings: &'a Bound<'py, PyDict>,
+    time_limit: Option<f64>,
+    refine: bool,
+}
+
+impl SolveArgs<'_, '_> {
+    /// The core's settings (`threads` checked with the error class `class`).
+    fn settings(
+        &self,
+        py: Python<'_>,
+        threads: Option<&Bound<'_, PyAny>>,
+        class: &str,
+    ) -> PyResult<SolveSettings> {
+        Ok(SolveSettings {
+            noise_bound: self.noise_bound,
+            min_distance: self.min_distance,
+            solver: solver_config(py, self.solver, self.settings)?,
+            time_limit: crate::args::time_limit(py, self.time_limit, "SolverSettingError")?,
+            refine: self.refine,
+            max_refit_rounds: SolveSettings::new(self.noise_bound).max_refit_rounds,
+            threads: crate::args::threads(py, threads, class)?,
+        })
     }
 }
 
@@ -55,15 +84,15 @@ pub fn solve_correspondences<'py>(
     let endpoints = endpoints
         .map(|e| index_pairs(py, &e, "endpoints", "ConsistencyError"))
         .transpose()?;
-    let settings = SolveSettings {
+    let settings = SolveArgs {
         noise_bound,
         min_distance,
-        solver: solver_config(py, solver, settings)?,
-        time_limit: crate::args::time_limit(py, time_limit, "SolverSettingError")?,
+        solver,
+        settings,
+        time_limit,
         refine,
-        max_refit_rounds: SolveSettings::new(noise_bound).max_refit_rounds,
-        threads: crate::args::threads(py, threads.as_ref(), "ConsistencyError")?,
-    };
+    }
+    .settings(py, threads.as_ref(), "ConsistencyError")?;
     let progress = progress.filter(|p| !p.is_none());
     let monitor = Monitor::new();
     let solved = run_watched(py, &monitor, progress.as_ref(), || {
@@ -133,15 +162,15 @@ pub fn register_clouds<'py>(
         ratio,
         viewpoints,
         icp,
-        solve: SolveSettings {
+        solve: SolveArgs {
             noise_bound,
             min_distance,
-            solver: solver_config(py, solver, settings)?,
-            time_limit: crate::args::time_limit(py, time_limit, "SolverSettingError")?,
+            solver,
+            settings,
+            time_limit,
             refine,
-            max_refit_rounds: SolveSettings::new(noise_bound).max_refit_rounds,
-            threads: crate::args::threads(py, threads.as_ref(), "FeatureError")?,
-        },
+        }
+        .settings(py, threads.as_ref(), "FeatureError")?,
     };
     let progress = progress.filter(|p| !p.is_none());
     let monitor = Monitor::new();
@@ -168,24 +197,7 @@ pub fn register_clouds<'py>(
     )?;
     match &r.icp {
         None => out.set_item("icp", py.None())?,
-        Some(i) => {
-            let d = PyDict::new(py);
-            d.set_item("T_target_source", rigid_out(py, &i.transform))?;
-            d.set_item(
-                "method",
-                match i.method {
-                    IcpMethod::PointToPlane => "point_to_plane",
-                    IcpMethod::PointToPoint => "point_to_point",
-                },
-            )?;
-            d.set_item("iterations", i.iterations)?;
-            d.set_item("converged", i.converged)?;
-            d.set_item("correspondences", i.correspondences)?;
-            d.set_item("fitness", i.fitness)?;
-            d.set_item("rmse", i.rmse)?;
-            d.set_item("seconds", i.seconds)?;
-            out.set_item("icp", d)?;
-        }
+        Some(i) => out.set_item("icp", icp_dict(py, i)?)?,
     }
     let t = &r.seconds;
     let seconds = PyDict::new(py);
