@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``accord._core`` (private; use ``accord``)."""
 
 from os import PathLike
-from typing import Callable, final
+from typing import Any, Callable, final
 
 import numpy as np
 import numpy.typing as npt
@@ -12,7 +12,9 @@ __all__ = [
     "__version__",
     "all_to_all",
     "check_threads",
+    "consensus_refit",
     "core_decomposition",
+    "core_summary",
     "delaunay_edges",
     "distance_graph",
     "estimate_normals",
@@ -36,8 +38,10 @@ __all__ = [
     "read_point_cloud",
     "refine_gnc",
     "refine_icp",
+    "register_clouds",
     "registration_success",
     "sinkhorn_normalize",
+    "solve_correspondences",
     "solver_is_exact",
     "solver_settings",
     "solvers",
@@ -76,6 +80,47 @@ class Graph:
 def core_decomposition(
     g: Graph,
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64], int, int]: ...
+def solve_correspondences(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    endpoints: npt.NDArray[np.int64] | None,
+    noise_bound: float,
+    min_distance: float,
+    solver: str,
+    settings: dict[str, bool | int | float],
+    time_limit: float | None,
+    refine: bool,
+    threads: int | None,
+    progress: Callable[[float], object] | None = None,
+) -> dict[str, Any]: ...
+def register_clouds(
+    source: npt.NDArray[np.float64],
+    target: npt.NDArray[np.float64],
+    voxel: float,
+    noise_bound: float,
+    k: int,
+    mutual: bool,
+    ratio: float | None,
+    normal_neighbors: int,
+    feature_neighbors: int,
+    viewpoints: tuple[tuple[float, float, float] | None, tuple[float, float, float] | None],
+    min_distance: float,
+    solver: str,
+    settings: dict[str, bool | int | float],
+    time_limit: float | None,
+    refine: bool,
+    icp: bool,
+    threads: int | None,
+    progress: Callable[[float], object] | None = None,
+) -> dict[str, Any]: ...
+def consensus_refit(
+    src: npt.NDArray[np.float64],
+    dst: npt.NDArray[np.float64],
+    t0: npt.NDArray[np.float64],
+    bound: float,
+    max_rounds: int,
+) -> dict[str, Any]: ...
+def core_summary(g: Graph) -> tuple[int, int, list[tuple[int, int]]]: ...
 def solvers() -> list[str]: ...
 def solver_is_exact(name: str) -> bool: ...
 def solver_settings(name: str) -> list[tuple[str, bool | int | float, str]]: ...
@@ -85,7 +130,7 @@ def max_clique(
     time_limit: float | None,
     threads: int | None,
     settings: dict[str, bool | int | float],
-) -> tuple[list[int], bool, int, str, float, int, bool]: ...
+) -> dict[str, Any]: ...
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
 def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
 def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...
@@ -104,7 +149,7 @@ def refine_gnc(
     max_iterations: int,
     cost_threshold: float,
     warm_start_bound: float,
-) -> tuple[_F64, npt.NDArray[np.int64], _F64, int, bool, float, float]: ...
+) -> dict[str, Any]: ...
 def refine_icp(
     source: _F64,
     target: _F64,
@@ -115,7 +160,7 @@ def refine_icp(
     rotation_tolerance: float,
     translation_tolerance: float,
     threads: int | None,
-) -> tuple[_F64, str, int, bool, int, float, float, float]: ...
+) -> dict[str, Any]: ...
 def ransac_defaults() -> list[tuple[str, float]]: ...
 def ransac(
     src: _F64,
@@ -125,7 +170,7 @@ def ransac(
     max_iterations: int,
     seed: int,
     precheck: bool,
-) -> tuple[_F64, npt.NDArray[np.int64], int, int, bool, float]: ...
+) -> dict[str, Any]: ...
 def transform_errors(t_est: _F64, t_gt: _F64) -> tuple[float, float]: ...
 def registration_success(
     t_est: _F64, t_gt: _F64, max_rotation_deg: float, max_translation: float

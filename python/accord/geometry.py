@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _core
+from . import _checks, _core
 from .errors import GeometryError
 from .pointcloud import PointCloud, as_points
 
@@ -191,16 +191,16 @@ def refine_gnc(
     """
     t0 = None if T0 is None else _matrix(T0, "T0")
     raw = _core.refine_gnc(
-        as_points(src, "src"),
-        as_points(dst, "dst"),
-        t0,
-        float(noise_bound),
-        float(gnc_factor),
-        _count(max_iterations, "max_iterations"),
-        float(cost_threshold),
-        float(warm_start_bound),
+        src=as_points(src, "src"),
+        dst=as_points(dst, "dst"),
+        t0=t0,
+        noise_bound=float(noise_bound),
+        gnc_factor=float(gnc_factor),
+        max_iterations=_count(max_iterations, "max_iterations"),
+        cost_threshold=float(cost_threshold),
+        warm_start_bound=float(warm_start_bound),
     )
-    return GncResult(*raw)
+    return GncResult(**raw)
 
 
 @dataclass(frozen=True, eq=False)
@@ -234,9 +234,7 @@ class IcpResult:
 
 
 def _count(value: int, what: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise GeometryError(f"{what} must be a non-negative integer, got {value!r}")
-    return int(value)
+    return _checks.integer(value, what, GeometryError)
 
 
 def refine_icp(
@@ -298,17 +296,17 @@ def refine_icp(
     if normals is None and isinstance(target, PointCloud):
         normals = target.normals
     raw = _core.refine_icp(
-        _cloud_points(source, "source"),
-        _cloud_points(target, "target"),
-        np.eye(4) if T0 is None else _matrix(T0, "T0"),
-        None if normals is None else as_points(normals, "target_normals"),
-        float(max_distance),
-        _count(max_iterations, "max_iterations"),
-        float(rotation_tolerance),
-        float(translation_tolerance),
-        threads,
+        source=_cloud_points(source, "source"),
+        target=_cloud_points(target, "target"),
+        t0=np.eye(4) if T0 is None else _matrix(T0, "T0"),
+        target_normals=None if normals is None else as_points(normals, "target_normals"),
+        max_distance=float(max_distance),
+        max_iterations=_count(max_iterations, "max_iterations"),
+        rotation_tolerance=float(rotation_tolerance),
+        translation_tolerance=float(translation_tolerance),
+        threads=threads,
     )
-    return IcpResult(*raw)
+    return IcpResult(**raw)
 
 
 def rotation_error_deg(T_est: npt.ArrayLike, T_gt: npt.ArrayLike) -> float:

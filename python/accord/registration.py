@@ -3,7 +3,11 @@
 :func:`register` takes two clouds, :func:`register_correspondences` putative
 correspondences.
 
-The pipeline (each stage is a public function, so any one can be swapped):
+The pipeline runs in the core, as one call (``accord_core::registration::register`` and
+``solve_correspondences``, the same pipeline Rust programs call; see
+``crates/accord-core/examples/register.rs``); this module adds reading, the automatic voxel,
+the accept/reject test of :mod:`accord.acceptance` and the progress lines, which come when the
+core returns. Its stages are public functions too, so any one can be run or swapped alone:
 
 1. :func:`~accord.voxel_downsample` both clouds (voxel ``v``);
 2. :func:`~accord.estimate_normals` (PCA over ``2 v``, at most 30 neighbours, oriented
@@ -27,25 +31,27 @@ to the same fixed point, so the transform does not depend on the thread count.
 
 from __future__ import annotations
 
-import math
-import os
-import sys
-import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Union
+from typing import Any, Union
 
 import numpy as np
 import numpy.typing as npt
 
+from . import _core
+from ._reg_inputs import CloudLike, _cloud, _finite_rows, _positive, load_correspondences
+from ._stages import Progress, _progress, _Stages
+from ._voxel_size import MAX_EXTENT_RATIO, auto_voxel, pair_voxel
 from .acceptance import ALPHA, Acceptance, assess
-from .clique import CliqueResult, _time_limit, max_clique
-from .consistency import consistency_graph
-from .errors import AccordError, GeometryError, RegistrationError
-from .features import estimate_normals, fpfh, match_features
-from .geometry import IcpResult, estimate_rigid, refine_gnc, refine_icp
-from .pointcloud import PointCloud, as_points, read_point_cloud, voxel_downsample
+from .clique import CliqueResult, _time_limit
+from .consistency import _nonneg
+from .errors import FeatureError, RegistrationError, SolverSettingError
+from .features import _count
+from .features import _positive as _features_positive
+from .geometry import IcpResult
+from .pointcloud import PointCloud, as_points
 
 __all__ = [
+    "MAX_EXTENT_RATIO",
     "Registration",
     "auto_voxel",
     "load_correspondences",
@@ -53,16 +59,6 @@ __all__ = [
     "register",
     "register_correspondences",
 ]
-
-CloudLike = Union[PointCloud, "npt.ArrayLike", str, "os.PathLike[str]"]
-Progress = Callable[[str, float, str], None]
-
-#: Down-sampled size :func:`auto_voxel` aims at for each cloud.
-AUTO_VOXEL_POINTS = 4000
-#: Largest ratio of the two clouds' bounding-box diagonals :func:`register` accepts without a
-#: given voxel. Overlapping scans of one scene (a scan against a larger map) stay well within
-#: it; a units mistake (millimetres against metres) is 1000.
-MAX_EXTENT_RATIO = 10.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,216 +167,8 @@ class Registration:
             "confidence": self.confidence,
             "reason": self.reason,
             "acceptance": None if self.acceptance is None else self.acceptance.to_dict(),
-            "timings": dict(self.timings),
+            "seconds": dict(self.timings),  # the name DESIGN.md gives the JSON field
         }
-
-
-class _Stages:
-    """Times the pipeline's stages and reports each to the progress callback."""
-
-    def __init__(self, progress: Progress | None) -> None:
-        self.progress = progress
-        self.timings: dict[str, float] = {}
-        self.start = time.perf_counter()
-        self.last = self.start
-
-    def running(self, stage: str, what: str) -> Callable[[float], None] | None:
-        """A progress callback for a long stage (``None`` without a progress callback).
-
-        It reports ``stage`` with info ``"N % <what> (running)"`` at most every 5 s.
-        """
-        report = self.progress
-        if report is None:
-            return None
-        last = [time.perf_counter()]
-
-        def tick(fraction: float) -> None:
-            now = time.perf_counter()
-            if now - last[0] >= 5.0:
-                last[0] = now
-                report(stage, now - self.last, f"{100 * fraction:.0f} % {what} (running)")
-
-        return tick
-
-    def done(self, stage: str, info: str) -> None:
-        now = time.perf_counter()
-        self.timings[stage] = now - self.last
-        self.last = now
-        if self.progress is not None:
-            self.progress(stage, self.timings[stage], info)
-
-    def finish(self) -> dict[str, float]:
-        self.timings["total"] = time.perf_counter() - self.start
-        return self.timings
-
-
-def print_progress(stage: str, seconds: float, info: str) -> None:
-    """A progress callback that prints one line per stage on stderr."""
-    print(f"accord: {stage:<12} {seconds * 1e3:9.1f} ms  {info}", file=sys.stderr, flush=True)
-
-
-def _progress(progress: bool | Progress | None) -> Progress | None:
-    if progress is True:
-        return print_progress
-    if progress is False or progress is None:
-        return None
-    if not callable(progress):
-        raise RegistrationError(f"progress must be a bool or a callable, got {progress!r}")
-    return progress
-
-
-def _cloud(data: CloudLike, what: str, drop: bool = False) -> npt.NDArray[np.float64]:
-    """The points of ``data``; non-finite rows are an error, or dropped when ``drop``."""
-    if isinstance(data, (str, os.PathLike)):
-        data = read_point_cloud(data, drop_non_finite=drop)
-    if isinstance(data, PointCloud):
-        points = data.points
-    else:
-        points = as_points(data, what)
-    if len(points) == 0:
-        raise RegistrationError(f"{what} is empty")
-    points = _finite_rows(points, what, drop)
-    if len(points) == 0:
-        raise RegistrationError(f"{what} has no finite point")
-    return points
-
-
-def _finite_rows(points: npt.NDArray[np.float64], what: str, drop: bool) -> npt.NDArray[np.float64]:
-    """``points`` without its non-finite rows when ``drop``.
-
-    Without ``drop``, ``points`` if every row is finite, else a ``RegistrationError`` naming
-    the first bad row.
-    """
-    ok = np.isfinite(points).all(axis=1)
-    if ok.all():
-        return points
-    if drop:
-        return points[ok]
-    bad = np.flatnonzero(~ok)
-    raise RegistrationError(
-        f"{what} row {int(bad[0])} is not finite ({len(bad)} such rows; pass "
-        "drop_non_finite=True, or --drop-invalid to `accord register`, to skip them)"
-    )
-
-
-def _positive(value: object, what: str, allow_none: bool = False) -> float | None:
-    if value is None and allow_none:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise RegistrationError(f"{what} must be a positive number, got {value!r}")
-    v = float(value)
-    if not (v > 0.0 and math.isfinite(v)):
-        raise RegistrationError(f"{what} must be a positive finite number, got {value!r}")
-    return v
-
-
-def auto_voxel(points: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS) -> float:
-    """A voxel size that down-samples ``points`` to about ``target_points`` points.
-
-    Starts from the bounding-box diagonal / 100 and corrects by the square root of the
-    count ratio (down-sampled scans are surfaces, so counts scale as ``v^-2``), three times,
-    then rounds to two significant digits so that the choice is readable and stable. A cloud
-    of at most ``target_points`` points needs no down-sampling: its voxel is then the median
-    nearest-neighbour spacing, so that it keeps most of its points (rather than a voxel that
-    shrinks without end as the count correction chases points the cloud does not have).
-
-    Example
-    -------
-    >>> import numpy as np, accord
-    >>> g = np.stack(np.meshgrid(np.linspace(0, 1, 300), np.linspace(0, 1, 300)), -1)
-    >>> plane = np.c_[g.reshape(-1, 2), np.zeros(300 * 300)]
-    >>> v = accord.auto_voxel(plane, 2500)
-    >>> 1500 < len(accord.voxel_downsample(plane, v)) < 4000
-    True
-    """
-    p = as_points(points, "points")
-    if len(p) == 0:
-        raise RegistrationError("cannot choose a voxel size for an empty cloud")
-    if target_points < 10:
-        raise RegistrationError(f"target_points must be >= 10, got {target_points}")
-    diag = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
-    if not (diag > 0.0 and math.isfinite(diag)):
-        raise RegistrationError(
-            "cannot choose a voxel size: the points are all equal or not finite"
-        )
-    if len(p) <= target_points:
-        return _spacing_voxel(p, diag)
-    v = diag / 100.0
-    for _ in range(3):
-        n = len(voxel_downsample(p, v))
-        v *= math.sqrt(n / target_points)
-    return _round2(v)
-
-
-def _round2(v: float) -> float:
-    digits = 1 - math.floor(math.log10(v))
-    return float(round(v, digits))
-
-
-def _spacing_voxel(p: npt.NDArray[np.float64], diag: float) -> float:
-    """For a cloud already smaller than the aim: its median nearest-neighbour spacing.
-
-    Down-sampling at the spacing keeps most points, while the normal (``2 v``) and feature
-    (``5 v``) neighbourhoods still hold several neighbours each.
-    """
-    from scipy.spatial import cKDTree
-
-    d, _ = cKDTree(p).query(p, k=2)
-    gaps = d[:, 1][d[:, 1] > 0.0]
-    spacing = float(np.median(gaps)) if len(gaps) else diag
-    return _round2(min(spacing, diag))
-
-
-def _extent(p: npt.NDArray[np.float64]) -> float:
-    return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0)))
-
-
-def pair_voxel(
-    source: npt.ArrayLike, target: npt.ArrayLike, target_points: int = AUTO_VOXEL_POINTS
-) -> float:
-    """The voxel :func:`register` uses by default: one size that suits both clouds.
-
-    The features of the two clouds must be computed at the same radii, so the voxel is
-    shared: the smaller of the two clouds' :func:`auto_voxel`, but no less than half the
-    larger one (the other cloud then has at most about ``4 target_points`` points).
-
-    Raises
-    ------
-    RegistrationError
-        When the bounding-box diagonals differ by more than :data:`MAX_EXTENT_RATIO` (the
-        message names both: mixed units, or clouds that cannot overlap), or a cloud is
-        empty or has all points equal.
-
-    Example
-    -------
-    >>> import accord
-    >>> from accord.registration import pair_voxel
-    >>> source, target, _ = accord.synthetic_scene(8000, seed=0)
-    >>> pair_voxel(source, target) == accord.auto_voxel(source)
-    True
-    >>> try:
-    ...     pair_voxel(source, target / 1000)
-    ... except accord.RegistrationError as e:
-    ...     print(str(e)[:48])
-    the source extent 2.582 and the target extent 0.
-    """
-    p, q = as_points(source, "source"), as_points(target, "target")
-    for what, pts in (("source", p), ("target", q)):
-        if len(pts) == 0:
-            raise RegistrationError(f"{what} is empty")
-    ep, eq = _extent(p), _extent(q)
-    for what, e in (("source", ep), ("target", eq)):
-        if not (e > 0.0 and math.isfinite(e)):
-            raise RegistrationError(f"cannot choose a voxel size: the {what} points are all equal")
-    ratio = max(ep, eq) / min(ep, eq)
-    if ratio > MAX_EXTENT_RATIO:
-        raise RegistrationError(
-            f"the source extent {ep:.4g} and the target extent {eq:.4g} (bounding-box "
-            f"diagonals) differ by a factor {ratio:.3g}, more than {MAX_EXTENT_RATIO:g}: are "
-            "they in the same units? Give voxel= to register them anyway"
-        )
-    vp, vq = auto_voxel(p, target_points), auto_voxel(q, target_points)
-    return max(min(vp, vq), 0.5 * max(vp, vq))
 
 
 @dataclass(frozen=True)
@@ -406,28 +194,16 @@ def _consensus(
     has converged when a round selects the set it was fitted on (a fixed point). A sequence
     that returns to an earlier set (a cycle) or runs out of rounds has not: then the largest
     set met (the first of equal size) is refitted and returned, and ``converged`` is false.
+    (The core's ``registration::consensus_refit``, which :func:`_solve` runs in the core.)
     """
-    seen: list[npt.NDArray[np.int64]] = []
-    fits: list[npt.NDArray[np.float64]] = []
-    prev: npt.NDArray[np.int64] | None = None
-    for rounds in range(1, max_rounds + 1):
-        r = np.linalg.norm(src @ T[:3, :3].T + T[:3, 3] - dst, axis=1)
-        inl = np.flatnonzero(r <= bound).astype(np.int64)
-        if prev is not None and np.array_equal(inl, prev):
-            return _Refit(T, inl, rounds, True)
-        if len(inl) < 3 or any(np.array_equal(inl, s) for s in seen):
-            break
-        try:
-            T_next = estimate_rigid(src[inl], dst[inl])
-        except AccordError:
-            break
-        seen.append(inl)
-        fits.append(T_next)
-        prev, T = inl, T_next
-    if not seen:
-        return _Refit(T, inl, rounds, False)
-    best = max(range(len(seen)), key=lambda i: (len(seen[i]), -i))
-    return _Refit(fits[best], seen[best], rounds, False)
+    r = _core.consensus_refit(
+        np.ascontiguousarray(src, dtype=np.float64),
+        np.ascontiguousarray(dst, dtype=np.float64),
+        np.ascontiguousarray(T, dtype=np.float64),
+        float(bound),
+        int(max_rounds),
+    )
+    return _Refit(r["T"], r["inliers"], r["rounds"], r["converged"])
 
 
 def _solve(
@@ -443,52 +219,54 @@ def _solve(
     threads: int | None,
     stages: _Stages,
 ) -> tuple[_Refit, CliqueResult, int]:
-    limit = _time_limit(time_limit)
-    start = time.perf_counter()
-    g = consistency_graph(
-        src,
-        dst,
-        noise_bound,
-        min_distance=min_distance,
-        endpoints=pairs,
+    """The graph, clique, transform and refit, as one call of the core's pipeline.
+
+    That is ``accord_core::registration::solve_correspondences``; its stages are reported
+    when it returns.
+    """
+    if not isinstance(solver, str):
+        raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
+    out = _core.solve_correspondences(
+        src=np.ascontiguousarray(src, dtype=np.float64),
+        dst=np.ascontiguousarray(dst, dtype=np.float64),
+        endpoints=None if pairs is None else np.ascontiguousarray(pairs, dtype=np.int64),
+        noise_bound=float(noise_bound),
+        min_distance=_nonneg(min_distance, "min_distance"),
+        solver=solver,
+        settings={},
+        time_limit=_time_limit(time_limit),
+        refine=bool(refine),
         threads=threads,
-        time_limit=limit,
         progress=stages.running("graph", "of the pairs tested"),
     )
-    stages.done("graph", f"{g.n:,} associations, {g.m:,} edges (density {g.density:.4f})")
-    if limit is not None:
-        # One budget for both stages: the clique search gets what the graph left (a
-        # millisecond at least, so that a solver still returns its first clique).
-        limit = max(limit - (time.perf_counter() - start), 1e-3)
-    clique = max_clique(g, solver, time_limit=limit, threads=threads)
+    return _solved(out, len(src), noise_bound, stages)
+
+
+def _solved(
+    out: dict[str, Any], n: int, noise_bound: float, stages: _Stages
+) -> tuple[_Refit, CliqueResult, int]:
+    """The core solve's dict as (refit, clique, edges), its stages reported to ``stages``."""
+    raw = out["clique"]
+    clique = CliqueResult(vertices=np.array(raw.pop("vertices"), dtype=np.int64), **raw)
+    seconds = out["seconds"]
+    m = out["graph_edges"]
+    density = 2.0 * m / (n * (n - 1)) if n > 1 else 0.0
+    stages.done(
+        "graph", f"{n:,} associations, {m:,} edges (density {density:.4f})", seconds["graph"]
+    )
     status = "optimal" if clique.optimal else f"not proven (upper bound {clique.upper_bound})"
-    stages.done("clique", f"{clique.size} associations, {clique.solver}, {status}")
-    if clique.size < 3:
-        raise RegistrationError(
-            f"the largest consistent set has {clique.size} association(s); at least 3 are "
-            "needed for a rigid transform (too few or too noisy correspondences, or a "
-            "noise bound that is too small)"
-        )
-    c = clique.vertices
-    try:
-        T = estimate_rigid(src[c], dst[c])
-    except AccordError as e:
-        raise RegistrationError(f"the consistent set does not determine a rotation: {e}") from e
-    if refine:
-        try:
-            T = refine_gnc(src, dst, T, noise_bound=noise_bound).T_target_source
-        except GeometryError:
-            # GNC dropped all but two associations: the clique's transform stands, and the
-            # acceptance test judges it
-            pass
-    refit = _consensus(src, dst, T, noise_bound)
+    stages.done(
+        "clique", f"{clique.size} associations, {clique.solver}, {status}", seconds["clique"]
+    )
+    refit = _Refit(out["T"], out["inliers"], out["refit_rounds"], out["refit_converged"])
     status = "fixed point" if refit.converged else "no fixed point"
     stages.done(
         "estimate",
         f"{len(refit.inliers)} inliers within {noise_bound:g} "
         f"(refit: {refit.rounds} rounds, {status})",
+        seconds["estimate"],
     )
-    return refit, clique, g.m
+    return refit, clique, m
 
 
 def _accept(
@@ -783,50 +561,56 @@ def register(
     assert v is not None
     beta = v if noise_bound is None else _positive(noise_bound, "noise_bound")
     assert beta is not None
-    ps = voxel_downsample(P, v)
-    pt = voxel_downsample(Q, v)
-    stages.done("downsample", f"voxel {v:g}: source {len(ps):,}, target {len(pt):,} points")
-    vs, vt = _viewpoints(viewpoint)
-    ns = estimate_normals(ps, k=normal_neighbors, radius=2.0 * v, viewpoint=vs, threads=threads)
-    nt = estimate_normals(pt, k=normal_neighbors, radius=2.0 * v, viewpoint=vt, threads=threads)
-    oks, okt = np.isfinite(ns).all(axis=1), np.isfinite(nt).all(axis=1)
-    ps, ns, pt, nt = ps[oks], ns[oks], pt[okt], nt[okt]
-    for what, pts in (("source", ps), ("target", pt)):
-        if len(pts) < 3:
-            raise RegistrationError(
-                f"{what}: {len(pts)} points have a normal at voxel {v:g} (radius {2 * v:g}); "
-                "the cloud is too sparse for this voxel size"
-            )
-    stages.done("normals", f"source {len(ps):,}, target {len(pt):,} points with normals")
-    fs = fpfh(ps, ns, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
-    ft = fpfh(pt, nt, radius=5.0 * v, max_neighbors=feature_neighbors, threads=threads)
-    stages.done("features", f"FPFH radius {5 * v:g}")
-    pairs = match_features(fs, ft, mutual=mutual, k=k, ratio=ratio, threads=threads)
-    stages.done("matching", f"{len(pairs):,} candidate associations")
-    if len(pairs) < 3:
-        raise RegistrationError(
-            f"only {len(pairs)} candidate associations (need 3): try a larger k, "
-            "mutual=False, or another voxel size"
-        )
-    src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
-    refit, clique, m = _solve(
-        src,
-        dst,
-        pairs,
-        beta,
-        min_distance=min_distance,
+    if not isinstance(solver, str):
+        raise SolverSettingError(f"solver must be a name (str), got {type(solver).__name__}")
+    ratio_ = None
+    if ratio is not None:
+        ratio_ = _features_positive(ratio, "ratio")
+        if ratio_ > 1.0:
+            raise FeatureError(f"ratio must be in (0, 1], got {ratio!r}")
+    out = _core.register_clouds(
+        source=P,
+        target=Q,
+        voxel=v,
+        noise_bound=beta,
+        k=_count(k, "k", 1),
+        mutual=bool(mutual),
+        ratio=ratio_,
+        normal_neighbors=_count(normal_neighbors, "k", 2),
+        feature_neighbors=_count(feature_neighbors, "max_neighbors", 2),
+        viewpoints=_viewpoints(viewpoint),
+        min_distance=_nonneg(min_distance, "min_distance"),
         solver=solver,
-        time_limit=time_limit,
-        refine=refine,
+        settings={},
+        time_limit=_time_limit(time_limit),
+        refine=bool(refine),
+        icp=bool(icp),
         threads=threads,
-        stages=stages,
+        progress=stages.running("graph", "of the pairs tested"),
     )
-    T = refit.T
+    seconds = out["seconds"]
+    ps, pt = out["source_points"], out["target_points"]
+    n_ps, n_pt = out["downsampled"]
+    stages.done(
+        "downsample",
+        f"voxel {v:g}: source {n_ps:,}, target {n_pt:,} points",
+        seconds["downsample"],
+    )
+    stages.done(
+        "normals",
+        f"source {len(ps):,}, target {len(pt):,} points with normals",
+        seconds["normals"],
+    )
+    stages.done("features", f"FPFH radius {5 * v:g}", seconds["features"])
+    pairs = out["correspondences"]
+    stages.done("matching", f"{len(pairs):,} candidate associations", seconds["matching"])
+    src, dst = ps[pairs[:, 0]], pt[pairs[:, 1]]
+    refit, clique, m = _solved(out["solve"], len(pairs), beta, stages)
     decision = _accept(
         src,
         dst,
         pairs,
-        T,
+        refit.T,
         refit.inliers,
         clique,
         beta,
@@ -834,14 +618,15 @@ def register(
         alpha=alpha,
         stages=stages,
     )
+    T = out["T"]
     icp_result = None
-    if icp:
-        icp_result = refine_icp(ps, pt, T, max_distance=2.0 * v, target_normals=nt, threads=threads)
-        T = icp_result.T_target_source
+    if out["icp"] is not None:
+        icp_result = IcpResult(**out["icp"])
         stages.done(
             "icp",
             f"{icp_result.iterations} iterations, fitness {icp_result.fitness:.3f}, "
             f"rmse {icp_result.rmse:.3g}",
+            seconds["icp"],
         )
     return Registration(
         T_target_source=T,
@@ -862,28 +647,3 @@ def register(
         reason=decision.reason,
         acceptance=decision,
     )
-
-
-def load_correspondences(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
-    """Read a correspondence file: ``.npy`` or text rows ``xs ys zs xt yt zt``.
-
-    Raises
-    ------
-    GeometryError
-        If the file is not a table of numbers or its rows do not hold 6 numbers.
-    OSError
-        If the file cannot be read.
-    """
-    name = os.fspath(path)
-    if name.endswith(".npy"):
-        data = np.load(name, allow_pickle=False)
-    else:
-        try:
-            data = np.loadtxt(name, dtype=np.float64, ndmin=2)
-        except ValueError as e:
-            raise GeometryError(f"{name}: not a table of numbers: {e}") from None
-    if data.ndim != 2 or data.shape[1] != 6:
-        raise GeometryError(
-            f"{name}: expected rows of 6 numbers 'xs ys zs xt yt zt', got shape {data.shape}"
-        )
-    return np.asarray(data, dtype=np.float64)

@@ -2,18 +2,21 @@
 //! evaluation against ground truth.
 use crate::args::{matrix, points3};
 use crate::errors::raise;
+use crate::interrupt::run_interruptible;
 use accord_core::geometry::{
-    self, GeometryError, GncSettings, IcpMethod, IcpSettings, RansacSettings, Rigid,
+    self, GeometryError, GncSettings, IcpMethod, IcpResult, IcpSettings, RansacSettings, Rigid,
     SuccessCriteria,
 };
+use accord_core::monitor::Monitor;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// `GeometryError` -> `GeometryError` (bad input or setting) or `InternalError` (threads).
 pub fn geometry_error(py: Python<'_>, e: GeometryError) -> PyErr {
     let class = match e {
-        GeometryError::ThreadPool { .. } => "InternalError",
+        GeometryError::ThreadPool { .. } | GeometryError::Stopped => "InternalError",
         _ => "GeometryError",
     };
     raise(py, class, e.to_string())
@@ -40,7 +43,7 @@ pub fn points_out(py: Python<'_>, points: Vec<[f64; 3]>) -> PyResult<Bound<'_, P
     )
 }
 
-fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Rigid> {
+pub fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Rigid> {
     let shape = a.shape();
     if shape != [4, 4] {
         return Err(raise(
@@ -54,13 +57,13 @@ fn rigid_in(py: Python<'_>, a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResu
     Rigid::from_matrix(&m).map_err(|e| raise(py, "GeometryError", format!("{what}: {e}")))
 }
 
-fn rigid_out<'py>(py: Python<'py>, t: &Rigid) -> Bound<'py, PyArray2<f64>> {
+pub fn rigid_out<'py>(py: Python<'py>, t: &Rigid) -> Bound<'py, PyArray2<f64>> {
     let m = t.to_matrix();
     let a = Array2::from_shape_fn((4, 4), |(i, j)| m[i][j]);
     PyArray2::from_owned_array(py, a)
 }
 
-/// `T_target_source` (4x4) minimising the weighted squared distances (GIL released).
+/// `T_target_source` (4x4) minimising the weighted squared distances (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, weights))]
 pub fn estimate_rigid<'py>(
@@ -100,17 +103,7 @@ pub fn icp_defaults() -> Vec<(&'static str, f64)> {
     ]
 }
 
-type GncRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray1<i64>>,
-    Bound<'py, PyArray1<f64>>,
-    usize,
-    bool,
-    f64,
-    f64,
-);
-
-/// `(T, inliers, weights, iterations, converged, cost, seconds)` of GNC-TLS (GIL released).
+/// GNC-TLS: a dict of the fields of `accord.GncResult` (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, t0, noise_bound, gnc_factor, max_iterations, cost_threshold, warm_start_bound))]
 #[allow(clippy::too_many_arguments)]
@@ -124,7 +117,7 @@ pub fn refine_gnc<'py>(
     max_iterations: usize,
     cost_threshold: f64,
     warm_start_bound: f64,
-) -> PyResult<GncRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
     let t0 = t0.as_ref().map(|t| rigid_in(py, t, "T0")).transpose()?;
     let settings = GncSettings {
@@ -134,34 +127,26 @@ pub fn refine_gnc<'py>(
         cost_threshold,
         warm_start_bound,
     };
-    let r = py
-        .detach(|| geometry::refine_gnc(&s, &d, t0.as_ref(), &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::refine_gnc_monitored(&s, &d, t0.as_ref(), &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
-    Ok((
-        rigid_out(py, &r.transform),
-        PyArray1::from_vec(py, inliers),
-        PyArray1::from_vec(py, r.weights),
-        r.iterations,
-        r.converged,
-        r.cost,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("inliers", PyArray1::from_vec(py, inliers))?;
+    out.set_item("weights", PyArray1::from_vec(py, r.weights))?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("cost", r.cost)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
-type IcpRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    &'static str,
-    usize,
-    bool,
-    usize,
-    f64,
-    f64,
-    f64,
-);
-
-/// `(T, method, iterations, converged, correspondences, fitness, rmse, seconds)` of ICP
-/// (GIL released).
+/// ICP: a dict of the fields of `accord.IcpResult`
+/// (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (source, target, t0, target_normals, max_distance, max_iterations, rotation_tolerance, translation_tolerance, threads))]
 #[allow(clippy::too_many_arguments)]
@@ -176,7 +161,7 @@ pub fn refine_icp<'py>(
     rotation_tolerance: f64,
     translation_tolerance: f64,
     threads: Option<Bound<'py, PyAny>>,
-) -> PyResult<IcpRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let threads = crate::args::threads(py, threads.as_ref(), "GeometryError")?;
     let s = points_in(py, &source, "source")?;
     let t = points_in(py, &target, "target")?;
@@ -192,23 +177,31 @@ pub fn refine_icp<'py>(
         translation_tolerance,
         threads,
     };
-    let r = py
-        .detach(|| geometry::refine_icp(&s, &t, n.as_deref(), &t0, &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::refine_icp_monitored(&s, &t, n.as_deref(), &t0, &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
+    icp_dict(py, &r)
+}
+
+/// An ICP result as the dict of `accord.IcpResult`'s fields.
+pub fn icp_dict<'py>(py: Python<'py>, r: &IcpResult) -> PyResult<Bound<'py, PyDict>> {
     let method = match r.method {
         IcpMethod::PointToPlane => "point_to_plane",
         IcpMethod::PointToPoint => "point_to_point",
     };
-    Ok((
-        rigid_out(py, &r.transform),
-        method,
-        r.iterations,
-        r.converged,
-        r.correspondences,
-        r.fitness,
-        r.rmse,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("method", method)?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("correspondences", r.correspondences)?;
+    out.set_item("fitness", r.fitness)?;
+    out.set_item("rmse", r.rmse)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
 /// `(name, default)` of each RANSAC setting (the Python defaults are checked against these).
@@ -223,16 +216,7 @@ pub fn ransac_defaults() -> Vec<(&'static str, f64)> {
     ]
 }
 
-type RansacRaw<'py> = (
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray1<i64>>,
-    usize,
-    usize,
-    bool,
-    f64,
-);
-
-/// `(T, inliers, iterations, models, converged, seconds)` of RANSAC (GIL released).
+/// RANSAC: a dict of the fields of `accord.RansacResult` (GIL released; Ctrl-C stops it).
 #[pyfunction]
 #[pyo3(signature = (src, dst, inlier_threshold, confidence, max_iterations, seed, precheck))]
 #[allow(clippy::too_many_arguments)]
@@ -245,7 +229,7 @@ pub fn ransac<'py>(
     max_iterations: usize,
     seed: u64,
     precheck: bool,
-) -> PyResult<RansacRaw<'py>> {
+) -> PyResult<Bound<'py, PyDict>> {
     let (s, d) = (points_in(py, &src, "src")?, points_in(py, &dst, "dst")?);
     let settings = RansacSettings {
         inlier_threshold,
@@ -254,18 +238,21 @@ pub fn ransac<'py>(
         seed,
         precheck,
     };
-    let r = py
-        .detach(|| geometry::ransac(&s, &d, &settings))
-        .map_err(|e| geometry_error(py, e))?;
+    let monitor = Monitor::new();
+    let worker = monitor.clone();
+    let r = run_interruptible(py, &monitor, || {
+        geometry::ransac_monitored(&s, &d, &settings, &worker)
+    })?
+    .map_err(|e| geometry_error(py, e))?;
     let inliers: Vec<i64> = r.inliers.iter().map(|&i| i as i64).collect();
-    Ok((
-        rigid_out(py, &r.transform),
-        PyArray1::from_vec(py, inliers),
-        r.iterations,
-        r.models,
-        r.converged,
-        r.seconds,
-    ))
+    let out = PyDict::new(py);
+    out.set_item("T_target_source", rigid_out(py, &r.transform))?;
+    out.set_item("inliers", PyArray1::from_vec(py, inliers))?;
+    out.set_item("iterations", r.iterations)?;
+    out.set_item("models", r.models)?;
+    out.set_item("converged", r.converged)?;
+    out.set_item("seconds", r.seconds)?;
+    Ok(out)
 }
 
 /// `(rotation error in degrees, translation error)` of `t_est` against `t_gt` (4x4 each).

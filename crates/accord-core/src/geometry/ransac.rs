@@ -1,5 +1,6 @@
 //! RANSAC for a rigid transform from putative correspondences: the robust-fitting baseline of
-//! Parra Bustos et al. 2019 (001_…txt, Sec. 5, "Comparison against RANSAC").
+//! Parra Bustos et al., "A Practical Maximum Clique Algorithm for Matching with Pairwise
+//! Constraints" (2019), Sec. 5, "Comparison against RANSAC".
 //!
 //! Fischler & Bolles, "Random Sample Consensus", CACM 1981, specialised to 3-D rigid motion:
 //! - a minimal sample is 3 distinct pairs, drawn uniformly (SplitMix64 from `seed`, so the
@@ -24,6 +25,7 @@
 use super::procrustes::{check_pairs, fit};
 use super::{GeometryError, Rigid};
 use crate::clique::SplitMix64;
+use crate::monitor::Monitor;
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -34,7 +36,7 @@ pub struct RansacSettings {
     /// depends on the data); finite and > 0.
     pub inlier_threshold: f64,
     /// Probability `p` that at least one all-inlier sample is drawn, for the adaptive stop.
-    /// Default 0.99 (001_…txt Sec. 5); in (0, 1).
+    /// Default 0.99 (Parra Bustos et al. 2019, Sec. 5); in (0, 1).
     pub confidence: f64,
     /// Most samples drawn, whatever the stopping rule asks. Default 1,000,000; ≥ 1.
     pub max_iterations: usize,
@@ -188,6 +190,20 @@ pub fn ransac(
     dst: &[[f64; 3]],
     settings: &RansacSettings,
 ) -> Result<RansacResult, GeometryError> {
+    ransac_monitored(src, dst, settings, &Monitor::new())
+}
+
+/// [`ransac`] that gives up with [`GeometryError::Stopped`] when `monitor` is stopped (polled
+/// before every sample).
+///
+/// # Errors
+/// As [`ransac`], and [`GeometryError::Stopped`].
+pub fn ransac_monitored(
+    src: &[[f64; 3]],
+    dst: &[[f64; 3]],
+    settings: &RansacSettings,
+    monitor: &Monitor,
+) -> Result<RansacResult, GeometryError> {
     let start = Instant::now();
     settings.validate()?;
     check_pairs(src, dst)?;
@@ -199,6 +215,9 @@ pub fn ransac(
     let mut needed = settings.max_iterations;
     let (mut iterations, mut models) = (0, 0);
     while iterations < needed.min(settings.max_iterations) {
+        if monitor.is_stopped() {
+            return Err(GeometryError::Stopped);
+        }
         iterations += 1;
         let sample = sample3(&mut rng, n);
         let [a, b, c] = sample;
