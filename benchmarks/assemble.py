@@ -247,6 +247,14 @@ TARGETS = (
         "target s",
     ),
     Target(
+        "matching.md",
+        "graph matching: dense K, 1,000 nodes, repeated points (issue 15)",
+        "target",
+        "measured",
+        "=",
+        "met?",
+    ),
+    Target(
         "joint-notes.md",
         "joint matching + clustering (issue 4)",
         "target",
