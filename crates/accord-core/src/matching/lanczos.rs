@@ -8,7 +8,7 @@
 //! Ritz pair has not converged, the basis restarts from the [`KEEP`] leading Ritz vectors and
 //! the residual direction. Plain power iteration, which this replaces, converges at the rate
 //! `λ₂/λ₁` per product; on large matching problems (1,000 nodes) that ratio is so close to 1
-//! that a thousand products left the eigenvector far from converged. Lanczos converges at a
+//! that a thousand products did not meet the stopping test. Lanczos converges at a
 //! rate set by the square root of the relative gap, and, working on the algebraic order, needs
 //! no shift when the eigenvalue of largest magnitude is negative.
 //!

@@ -40,7 +40,8 @@ impl_settings!(SmSettings, "sm", [
 /// solution; discretised by [`crate::matching::solve`].
 ///
 /// # Complexity
-/// `O(iterations · cost(Kx))`; two vectors of `n1n2`.
+/// `O(iterations · (cost(Kx) + 20 n1n2))`; 22 vectors of `n1n2` (the Lanczos basis of at
+/// most 20, the estimate and a scratch vector).
 pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmSettings) -> SolverOutput {
     let n = k.dim();
     let (mut x, mut tmp) = (vec![0.0; n], vec![0.0; n]);

@@ -76,7 +76,8 @@ fn project(x: &mut [f64], n1: usize, n2: usize, rows: &mut [f64], cols: &mut [f6
 /// The leading eigenvector of `P K P` as the continuous solution.
 ///
 /// # Complexity
-/// `O(iterations · (cost(Kx) + n1n2))`; three vectors of `n1n2`.
+/// `O(iterations · (cost(Kx) + 20 n1n2))`; 23 vectors of `n1n2` (the Lanczos basis of at
+/// most 20, the estimate and two scratch vectors).
 pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmacSettings) -> SolverOutput {
     let (n1, n2, n) = (k.n1(), k.n2(), k.dim());
     let (mut x, mut tmp, mut px) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
