@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import accord.matching as M
+from accord.cli import main as cli_main
 from accord.errors import DuplicatePointError, MatchingInputError
 from conftest import needs
 
@@ -93,3 +96,16 @@ def test_sm_converges_in_fewer_products_than_power_iteration() -> None:
     # the limit is honoured and reported
     r = M.solve(K, method="sm", max_iter=5)
     assert (r.iterations, r.converged) == (5, False)
+
+
+def test_the_match_command_exits_2_on_repeated_points(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    P, Q, _ = jittered(8, 3, 0.5)
+    P[5] = P[1]
+    a, b = tmp_path / "a.txt", tmp_path / "b.txt"
+    np.savetxt(a, P)
+    np.savetxt(b, Q)
+    assert cli_main(["match", str(a), str(b)]) == 2
+    err = capsys.readouterr().err
+    assert "P1: point 5 repeats point 1" in err
