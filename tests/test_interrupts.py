@@ -120,6 +120,9 @@ rng = np.random.default_rng(0)
 src, tgt = rng.random((3_000_000, 3)), rng.random((100_000, 3))
 a, b = rng.random((300_000, 3)), rng.random((300_000, 3))
 da, db = rng.random((20_000, 33)), rng.random((20_000, 33))
+import accord.matching as M
+pts = rng.random((300, 2)) * 1000
+K = M.delaunay_affinity(pts, pts + rng.normal(0, 5, pts.shape))
 
 attempt("read_graph", lambda: accord.read_graph(d + "/bomb.clq.gz"))
 attempt("read_point_cloud", lambda: accord.read_point_cloud(d + "/big.xyz"))
@@ -129,12 +132,17 @@ attempt("ransac", lambda: accord.ransac(a, b, inlier_threshold=1e-4, precheck=Fa
 attempt("gnc", lambda: accord.refine_gnc(a, b, noise_bound=1e-3, max_iterations=100_000,
                                         gnc_factor=1.0001, cost_threshold=0.0))
 attempt("match_features", lambda: accord.match_features(da, db, method="brute", threads=1))
+# tolerances of 0: they run to their step limits
+attempt("rrwm", lambda: M.solve(K, method="rrwm", max_iter=10**9, tol=0.0))
+attempt("ga", lambda: M.solve(K, method="ga", inner_iter=10**9, inner_tol=0.0))
 print("done", flush=True)
 """
 )
 
 
-def test_ctrl_c_stops_the_readers_icp_ransac_gnc_and_descriptor_matching(tmp_path: Path) -> None:
+def test_ctrl_c_stops_the_readers_icp_ransac_gnc_descriptor_and_graph_matching(
+    tmp_path: Path,
+) -> None:
     p = subprocess.Popen(
         [sys.executable, "-c", CHILD_IO, str(tmp_path)],
         stdout=subprocess.PIPE,
@@ -152,6 +160,7 @@ def test_ctrl_c_stops_the_readers_icp_ransac_gnc_and_descriptor_matching(tmp_pat
     assert p.returncode == 0, err
     assert "PanicException" not in err and "Traceback" not in err, err
     names = ["read_graph", "read_point_cloud", "icp", "ransac", "gnc", "match_features"]
+    names += ["rrwm", "ga"]
     assert [o for o, _ in outcomes] == [f"interrupted {n}" for n in names], outcomes
     assert all(seconds < 10.0 for _, seconds in outcomes), outcomes  # hang detection only
 

@@ -206,3 +206,40 @@ fn a_stop_request_ends_icp_ransac_gnc_and_descriptor_matching() {
         .pairs;
     assert_eq!(pairs.len(), 500);
 }
+
+#[test]
+fn a_stop_request_ends_every_graph_matching_method_and_two_opt() {
+    use accord_core::matching::{
+        delaunay_affinity, delaunay_factorized, solve_monitored, two_opt, Affinity, MatchingError,
+        Method, MethodConfig,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let p: Vec<[f64; 2]> = (0..12)
+        .map(|_| [rng.gen_range(0.0..100.0), rng.gen_range(0.0..100.0)])
+        .collect();
+    let q: Vec<[f64; 2]> = p.iter().map(|a| [a[0] + 0.5, a[1] - 0.3]).collect();
+    let sparse = Affinity::Sparse(delaunay_affinity(&p, &q, 2500.0).unwrap());
+    let factorized = Affinity::Factorized(delaunay_factorized(&p, &q, 2500.0).unwrap());
+    let stopped = Monitor::new();
+    stopped.stop();
+    for method in Method::ALL {
+        let k = if matches!(method, Method::FgmU | Method::FgmD) {
+            &factorized
+        } else {
+            &sparse
+        };
+        let config = MethodConfig::default_for(*method);
+        assert_eq!(
+            solve_monitored(k, &config, &stopped).map(|_| ()),
+            Err(MatchingError::Stopped),
+            "{method:?}"
+        );
+        // not stopped: the plain call's answer
+        let live = solve_monitored(k, &config, &Monitor::new()).unwrap();
+        let plain = accord_core::matching::solve(k, &config).unwrap();
+        assert_eq!(live.assignment, plain.assignment, "{method:?}");
+    }
+    let start: Vec<Option<usize>> = (0..12).map(Some).collect();
+    let out = two_opt::run_monitored(&sparse, &start, &Default::default(), &stopped);
+    assert_eq!(out.map(|_| ()), Err(MatchingError::Stopped));
+}

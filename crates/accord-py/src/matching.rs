@@ -1,11 +1,13 @@
 //! Binding of `accord_core::matching`: the `Affinity` class, `match_solve` and helpers.
 use crate::args;
 use crate::errors::raise;
+use crate::interrupt::run_interruptible;
 use accord_core::matching::{
     self, sinkhorn::sinkhorn, two_opt, two_opt::TwoOptSettings, Affinity, AffinityOp,
     DenseAffinity, FactorizedAffinity, KoopmansBeckmann, MatchingError, Method, MethodConfig,
     SparseAffinity,
 };
+use accord_core::monitor::Monitor;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -18,6 +20,7 @@ pub fn matching_error(py: Python<'_>, e: MatchingError) -> PyErr {
         | MatchingError::UnknownSetting { .. }
         | MatchingError::InvalidSetting { .. } => "SolverSettingError",
         MatchingError::TooLarge { .. } => "ProblemTooLargeError",
+        MatchingError::Stopped => "InternalError",
         MatchingError::DuplicatePoint { .. } => "DuplicatePointError",
         MatchingError::Shape { .. }
         | MatchingError::NotFinite { .. }
@@ -448,9 +451,11 @@ pub fn match_solve<'py>(
             .map_err(|e| matching_error(py, e))?;
     }
     let inner = &k.get().inner;
-    let r = py
-        .detach(|| matching::solve(inner, &config))
-        .map_err(|e| matching_error(py, e))?;
+    let monitor = Monitor::new();
+    let r = run_interruptible(py, &monitor, || {
+        matching::solve_monitored(inner, &config, &monitor)
+    })?
+    .map_err(|e| matching_error(py, e))?;
     let (n1, n2) = (inner.n1(), inner.n2());
     let assignment = assignment_i64(&r.assignment);
     let mut x = vec![0.0; n1 * n2];
@@ -485,9 +490,11 @@ pub fn match_two_opt<'py>(
         max_swaps: max_swaps.map(|m| count(py, m, "max_swaps")).transpose()?,
     };
     let inner = &k.get().inner;
-    let out = py
-        .detach(|| two_opt::run(inner, &start, &settings))
-        .map_err(|e| matching_error(py, e))?;
+    let monitor = Monitor::new();
+    let out = run_interruptible(py, &monitor, || {
+        two_opt::run_monitored(inner, &start, &settings, &monitor)
+    })?
+    .map_err(|e| matching_error(py, e))?;
     Ok((
         PyArray1::from_vec(py, assignment_i64(&out.assignment)),
         out.objective,

@@ -4,6 +4,10 @@ use thiserror::Error;
 /// Errors of the graph-matching module.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum MatchingError {
+    /// Stopped through the [`Monitor`](crate::monitor::Monitor) of
+    /// [`solve_monitored`](super::solve_monitored) (e.g. on Ctrl-C) before the end.
+    #[error("stopped before the end")]
+    Stopped,
     /// An array has the wrong length or shape.
     #[error("{what} has the wrong shape: expected {expected}, got {got}")]
     Shape {

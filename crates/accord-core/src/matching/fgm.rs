@@ -145,6 +145,9 @@ fn path_following(relax: &mut dyn Relaxation, n: usize, s: &FgmSettings) -> Solv
         let alpha = step as f64 / (s.steps - 1) as f64;
         converged = false;
         for it in 0..s.max_iter {
+            if super::stop::requested() {
+                break;
+            }
             iterations += 1;
             relax.gradient(&x, alpha, &mut g);
             let cols = lap.solve(|i, a| -g[a * n + i]);

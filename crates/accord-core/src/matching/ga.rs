@@ -100,6 +100,9 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &GaSettings) -> SolverOutput {
     };
     while beta <= s.beta_max * (1.0 + 1e-12) {
         for _ in 0..s.inner_iter {
+            if super::stop::requested() {
+                break;
+            }
             iterations += 1;
             k.matvec(&x, &mut q);
             let qmax = q.iter().cloned().fold(f64::NEG_INFINITY, f64::max);

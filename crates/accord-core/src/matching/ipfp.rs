@@ -80,6 +80,9 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &IpfpSettings, start: Start) -> Sol
     k.matvec(&x, &mut y);
     let (mut iterations, mut converged) = (0, false);
     for _ in 0..s.max_iter {
+        if super::stop::requested() {
+            break;
+        }
         iterations += 1;
         let cols = lap.solve(|i, a| -y[a * n1 + i]);
         b.fill(0.0);

@@ -69,7 +69,7 @@ pub(crate) fn leading_eigenvector(
         let mut size = m;
         let mut beta = 0.0;
         for j in kept..m {
-            if products == p.max_iter {
+            if products == p.max_iter || super::stop::requested() {
                 size = j;
                 break;
             }

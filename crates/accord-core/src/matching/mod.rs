@@ -34,6 +34,7 @@ pub mod sinkhorn;
 pub mod sm;
 pub mod smac;
 mod solve;
+mod stop;
 pub mod two_opt;
 
 pub use affinity::{
@@ -43,4 +44,4 @@ pub use assignment::{linear_assignment, Assignment};
 pub use delaunay::{delaunay_affinity, delaunay_edges, delaunay_factorized};
 pub use error::MatchingError;
 pub use method::{Method, MethodConfig, Settings};
-pub use solve::{accuracy, objective, solve, MatchResult, SolverOutput};
+pub use solve::{accuracy, objective, solve, solve_monitored, MatchResult, SolverOutput};

@@ -80,6 +80,9 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &PmSettings) -> SolverOutput {
     project(&mut x);
     let (mut iterations, mut converged) = (0, s.max_iter == 0);
     for _ in 0..s.max_iter {
+        if super::stop::requested() {
+            break;
+        }
         iterations += 1;
         k.matvec(&x, &mut y);
         for (v, &xv) in y.iter_mut().zip(&x) {

@@ -98,6 +98,9 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &RrwmSettings) -> SolverOutput {
     let inv_d = 1.0 / dmax;
     let (mut iterations, mut converged) = (0, false);
     for _ in 0..s.max_iter {
+        if super::stop::requested() {
+            break;
+        }
         iterations += 1;
         for p in 0..n {
             mix[p] = s.alpha * x1[p] + (1.0 - s.alpha) * y[p];

@@ -4,6 +4,7 @@ use super::fgm::Variant;
 use super::ipfp::Start;
 use super::{fgm, ga, ipfp, pm, rrwm, sgm, sm, smac};
 use super::{Affinity, AffinityOp, MatchingError, Method, MethodConfig};
+use crate::monitor::Monitor;
 use std::time::Instant;
 
 /// What a solver's `run` returns.
@@ -68,6 +69,28 @@ pub(crate) fn discretise(x: &[f64], n1: usize, n2: usize) -> Vec<usize> {
 /// assert_eq!(r.assignment, vec![Some(1), Some(3), Some(0), Some(2)]);
 /// ```
 pub fn solve(k: &Affinity, config: &MethodConfig) -> Result<MatchResult, MatchingError> {
+    solve_monitored(k, config, &Monitor::new())
+}
+
+/// [`solve`] that gives up with [`MatchingError::Stopped`] when `monitor` is stopped (every
+/// method polls it once per iteration).
+///
+/// # Errors
+/// As [`solve`], and [`MatchingError::Stopped`].
+pub fn solve_monitored(
+    k: &Affinity,
+    config: &MethodConfig,
+    monitor: &Monitor,
+) -> Result<MatchResult, MatchingError> {
+    let result = super::stop::with(monitor, || solve_inner(k, config));
+    if monitor.is_stopped() {
+        // an early exit may leave no valid matching: the result is the stop, whatever it was
+        return Err(MatchingError::Stopped);
+    }
+    result
+}
+
+fn solve_inner(k: &Affinity, config: &MethodConfig) -> Result<MatchResult, MatchingError> {
     config.settings().validate()?;
     let start = Instant::now();
     let (n1, n2) = (k.n1(), k.n2());

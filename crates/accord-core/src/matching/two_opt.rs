@@ -15,6 +15,7 @@
 use super::affinity::dot;
 use super::solve::indicator;
 use super::{AffinityOp, MatchingError};
+use crate::monitor::Monitor;
 use rayon::prelude::*;
 
 /// Settings of [`run`].
@@ -70,6 +71,32 @@ pub fn run<A: AffinityOp + ?Sized>(
     start: &[Option<usize>],
     s: &TwoOptSettings,
 ) -> Result<TwoOptOutput, MatchingError> {
+    run_monitored(k, start, s, &Monitor::new())
+}
+
+/// [`run`] that gives up with [`MatchingError::Stopped`] when `monitor` is stopped (polled
+/// once per round).
+///
+/// # Errors
+/// As [`run`], and [`MatchingError::Stopped`].
+pub fn run_monitored<A: AffinityOp + ?Sized>(
+    k: &A,
+    start: &[Option<usize>],
+    s: &TwoOptSettings,
+    monitor: &Monitor,
+) -> Result<TwoOptOutput, MatchingError> {
+    let out = super::stop::with(monitor, || search(k, start, s));
+    if monitor.is_stopped() {
+        return Err(MatchingError::Stopped);
+    }
+    out
+}
+
+fn search<A: AffinityOp + ?Sized>(
+    k: &A,
+    start: &[Option<usize>],
+    s: &TwoOptSettings,
+) -> Result<TwoOptOutput, MatchingError> {
     let (n1, n2) = (k.n1(), k.n2());
     let mut x = indicator(k, start)?;
     // the padded permutation: row r < n1 is a node of G₁, column c < n2 one of G₂
@@ -101,6 +128,9 @@ pub fn run<A: AffinityOp + ?Sized>(
     let mut converged = false;
     let pair = |r: usize, c: usize| (r < n1 && c < n2).then(|| c * n1 + r);
     while swaps < cap {
+        if super::stop::requested() {
+            break;
+        }
         let gain_of = |i: usize, j: usize| -> f64 {
             let d = [
                 (pair(i, perm[j]), 1.0),
