@@ -489,7 +489,7 @@ def test_clustering_metrics() -> None:
         "accord.matching.kpsvd",
         "accord.matching.hope",
         "accord.matching.maxcut",
-        "accord.matching.joint",
+        "accord.matching.joint.method",
     ],
 )
 def test_docstring_examples_run(module: str) -> None:
