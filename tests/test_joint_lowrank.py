@@ -43,7 +43,7 @@ def clarabel_optimum(emb, weight: float, n: int) -> float:  # type: ignore[no-un
 
 def random_problem(emb, weight: float, n: int, rng: np.random.Generator):  # type: ignore[no-untyped-def]
     embs = []
-    for d, C in LR._weights(emb, weight):
+    for (d, C), (P, Q) in zip(LR._weights(emb, weight), emb):
         m = d * d
         embs.append(
             LR._Emb(
@@ -51,7 +51,9 @@ def random_problem(emb, weight: float, n: int, rng: np.random.Generator):  # typ
                 m=m,
                 C=C,
                 nu=rng.normal(0, 0.01, (n, m)),
-                L=np.eye(m) * 0.1 + rng.normal(0, 0.02, (n, m, m)),
+                P=P * weight,
+                Q=Q,
+                N=np.eye(d + 1) + rng.normal(0, 0.2, (n, d + 1, d + 1)),
                 S1=rng.normal(0, 0.1, (d, d)),
                 S2=rng.normal(0, 0.1, (d, d)),
             )

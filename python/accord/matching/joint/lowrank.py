@@ -92,9 +92,24 @@ class _Emb:
     m: int
     C: FloatArray  # (n, n, m), already times the weight
     nu: FloatArray  # (n, m)
-    L: FloatArray  # (n, m, m)
+    P: FloatArray  # (d, n): G1's points times the weight, C_ij = kron(p_i, q_j)
+    Q: FloatArray  # (d, n)
+    N: FloatArray  # (n, d + 1, d + 1): M_i = N_i N_iᵀ
     S1: FloatArray  # (d, d)
     S2: FloatArray
+
+    def frames(self, mu: FloatArray) -> FloatArray:
+        """``V_i = [p_i ⊗ I | μ_i]`` (``(n, m, d + 1)``): ``g_ij = V_i [q_j; 1]``."""
+        n, d = self.P.shape[1], self.d
+        E = np.einsum("bi,ac->ibac", self.P, np.eye(d)).reshape(n, self.m, d)
+        out: FloatArray = np.concatenate([E, mu[:, :, None]], axis=2)
+        return out
+
+    @property
+    def h(self) -> FloatArray:
+        """``h_j = [q_j; 1]`` as columns, ``(d + 1, n)``."""
+        out: FloatArray = np.vstack([self.Q, np.ones((1, self.Q.shape[1]))])
+        return out
 
 
 def _ptr1(H: FloatArray, d: int) -> FloatArray:
@@ -178,7 +193,7 @@ class _Problem:
     def pack(self) -> FloatArray:
         parts = [self.alpha, self.beta]
         for e in self.embs:
-            parts += [e.nu.ravel(), e.L.ravel(), e.S1.ravel(), e.S2.ravel()]
+            parts += [e.nu.ravel(), e.N.ravel(), e.S1.ravel(), e.S2.ravel()]
         return np.concatenate(parts)
 
     def unpack(self, v: FloatArray) -> None:
@@ -187,29 +202,40 @@ class _Problem:
         at = 2 * n
         for e in self.embs:
             m, d = e.m, e.d
+            k = (d + 1) * (d + 1)
             e.nu = v[at : at + n * m].reshape(n, m)
             at += n * m
-            e.L = v[at : at + n * m * m].reshape(n, m, m)
-            at += n * m * m
+            e.N = v[at : at + n * k].reshape(n, d + 1, d + 1)
+            at += n * k
             e.S1 = v[at : at + d * d].reshape(d, d)
             at += d * d
             e.S2 = v[at : at + d * d].reshape(d, d)
             at += d * d
 
     def costs(self) -> tuple[FloatArray, list[tuple[FloatArray, FloatArray, FloatArray]]]:
-        """``c`` and, per embedding, ``(Z, g, u)``."""
+        """``c`` and, per embedding, ``(V, M, W)`` with ``W_ij = M_i⁻¹ h_j``.
+
+        ``Z_i = V_i M_i V_iᵀ``, ``c_ij = Σ_c ¼ h_jᵀ M_ci⁻¹ h_j`` (an upper bound on
+        ``¼ gᵀ Z⁺ g`` when ``V_i`` loses rank, so the bound stays valid).
+        """
         n = self.n
         c = np.zeros((n, n))
         parts = []
         for e in self.embs:
             mu = e.nu - e.nu.mean(axis=0)
-            Z = e.L @ e.L.transpose(0, 2, 1)
-            g = e.C + mu[:, None, :]  # (n, n, m)
-            u = 0.5 * np.linalg.solve(Z, g.transpose(0, 2, 1))  # (n, m, n)
-            c += np.einsum("ija,iaj->ij", g, u)
-            parts.append((Z, g, u))
-        # c_ij = Σ ¼ gᵀ Z⁻¹ g = Σ ½ gᵀ u
-        return 0.5 * c, parts
+            V = e.frames(mu)
+            M = e.N @ e.N.transpose(0, 2, 1)
+            h = e.h
+            W = np.linalg.solve(M, np.broadcast_to(h, (n, *h.shape)))  # (n, d + 1, n)
+            c += np.einsum("aj,iaj->ij", h, W)
+            parts.append((V, M, W))
+        return 0.25 * c, parts
+
+    def coupling(self, e: _Emb, V: FloatArray, M: FloatArray) -> FloatArray:
+        """``D = Σ_i V_i M_i V_iᵀ - (S1 ⊗ I + I ⊗ S2)``."""
+        Z = np.einsum("iap,ipq,ibq->ab", V, M, V, optimize=True)
+        out: FloatArray = Z - _lift(e.S1, e.S2)
+        return (out + out.T) / 2.0
 
     def value_grad(self, v: FloatArray) -> tuple[float, FloatArray]:
         self.unpack(v)
@@ -224,24 +250,25 @@ class _Problem:
         self.X = X
         total = float(self.alpha.sum() + self.beta.sum() + self.eps * X.sum())
         grads = [1.0 - X.sum(axis=1), 1.0 - X.sum(axis=0)]
-        for k, (e, (Z, _g, u)) in enumerate(zip(self.embs, parts)):
+        for k, (e, (V, M, W)) in enumerate(zip(self.embs, parts)):
             d = e.d
-            dmu = np.einsum("ij,iaj->ia", X, u)
-            dnu = dmu - dmu.mean(axis=0)
-            G = np.einsum("iaj,ij,ibj->iab", u, X, u)
-            D = Z.sum(axis=0) - _lift(e.S1, e.S2)
-            w, V = np.linalg.eigh((D + D.T) / 2.0)
+            D = self.coupling(e, V, M)
+            w, U = np.linalg.eigh(D)
             top = float(w[-1])
             p = np.exp((w - top) / self.eps)
             lse = top + self.eps * float(np.log(p.sum()))
             p /= p.sum()
-            B = d * (V * p) @ V.T  # gradient of d lse wrt D
+            B = d * (U * p) @ U.T  # gradient of d lse wrt D: the primal B
             self.B[k] = B
             total += float(np.trace(e.S1) + np.trace(e.S2)) + d * lse
-            dL = 2.0 * (B[None] - G) @ e.L
+            BV = B @ V  # (n, m, d + 1)
+            dM = np.einsum("iap,iaq->ipq", V, BV) - 0.25 * np.einsum("ipj,ij,iqj->ipq", W, X, W)
+            dN = 2.0 * dM @ e.N
+            dmu = 2.0 * np.einsum("iap,ip->ia", BV, M[:, :, d])
+            dnu = dmu - dmu.mean(axis=0)
             dS1 = np.eye(d) - _ptr1(B, d)
             dS2 = np.eye(d) - _ptr2(B, d)
-            grads += [dnu.ravel(), dL.ravel(), dS1.ravel(), dS2.ravel()]
+            grads += [dnu.ravel(), dN.ravel(), dS1.ravel(), dS2.ravel()]
         return float(total), np.concatenate(grads)
 
     def rebalance(self) -> None:
@@ -260,9 +287,8 @@ class _Problem:
         c, parts = self.costs()
         ii, jj = linear_sum_assignment(c, maximize=True)
         out = float(c[ii, jj].sum())
-        for e, (Z, _g, _u) in zip(self.embs, parts):
-            D = Z.sum(axis=0) - _lift(e.S1, e.S2)
-            top = float(np.linalg.eigvalsh((D + D.T) / 2.0)[-1])
+        for e, (V, M, _W) in zip(self.embs, parts):
+            top = float(np.linalg.eigvalsh(self.coupling(e, V, M))[-1])
             out += float(np.trace(e.S1) + np.trace(e.S2)) + e.d * top
         return out
 
@@ -272,8 +298,12 @@ class _Problem:
         _, parts = self.costs()
         total = 0.0
         Rs = []
-        for k, (e, (_Z, _g, u)) in enumerate(zip(self.embs, parts)):
+        for k, (e, (V, _M, W)) in enumerate(zip(self.embs, parts)):
             d, m = e.d, e.m
+            # u_ij = ½ Z_i⁺ g_ij = ½ V_i (V_iᵀ V_i)⁻¹ M_i⁻¹ h_j (the range part of the primal)
+            G = V.transpose(0, 2, 1) @ V
+            G += 1e-12 * np.trace(G, axis1=1, axis2=2)[:, None, None] * np.eye(d + 1)
+            u = 0.5 * V @ np.linalg.solve(G, W)  # (n, m, n)
             Y = X[:, :, None] * u.transpose(0, 2, 1)  # (n, n, m)
             rows = Y.sum(axis=1)  # (n, m)
             r = rows.mean(axis=0)
@@ -393,7 +423,7 @@ def solve_embedding_sdp(
     eps0: float = 0.05,
     shrink: float = 0.5,
     eps_min: float = 1e-4,
-    max_seconds: float = 120.0,
+    max_seconds: float = 60.0,
     verbose: bool = False,
 ) -> LowRankResult:
     """Solve the embedding SDP (module docs) to a certified relative gap of ``tol``.
@@ -411,20 +441,24 @@ def solve_embedding_sdp(
     # the dual is homogeneous in C: scale it so that the starting Z is the identity
     cn = max(float(np.sqrt(np.mean(np.sum(C * C, axis=2)))) / (2.0 * np.sqrt(d)) for d, C in raw)
     a = 1.0 / max(cn, 1e-300)
-    for d, C in raw:
+    for (d, C), (P, Q) in zip(raw, emb):
         C = C * a
         m = d * d
-        cn = float(np.sqrt(np.mean(np.sum(C * C, axis=2)))) + 1e-12
-        z0 = cn / (2.0 * np.sqrt(d))  # balances LAP(c) against the traces at the start
+        Pw = P * (weight * a)
+        # Z_i = (p_i p_iᵀ) ⊗ z I, so Σ_i Z_i = (P Pᵀ) ⊗ z I = S1 ⊗ I with S1 = z P Pᵀ; z
+        # balances the assignment's ¼ n (‖q‖² + 1) / z against the trace z ‖P‖²
+        z = float(np.sqrt(n * (np.mean(np.sum(Q * Q, axis=0)) + 1.0) / (4.0 * np.sum(Pw * Pw))))
         embs.append(
             _Emb(
                 d=d,
                 m=m,
                 C=C,
                 nu=np.zeros((n, m)),
-                L=np.tile(np.sqrt(z0) * np.eye(m), (n, 1, 1)),
-                S1=0.5 * n * z0 * np.eye(d),
-                S2=0.5 * n * z0 * np.eye(d),
+                P=Pw,
+                Q=np.asarray(Q, dtype=np.float64),
+                N=np.tile(np.sqrt(z) * np.eye(d + 1), (n, 1, 1)),
+                S1=z * Pw @ Pw.T,
+                S2=np.zeros((d, d)),
             )
         )
     prob = _Problem(embs, n)
