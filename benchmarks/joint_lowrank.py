@@ -66,7 +66,7 @@ def default_section(data: str, pairs: int, ks: list[int | None]) -> list[str]:
     for name in ("house", "hotel"):
         frames = M.load_cmu(name, data)
         for k in ks:
-            kw = {} if k is None else {"k": k}
+            kw: dict[str, Any] = {} if k is None else {"k": k}
             acc: dict[int, list[float]] = {g: [] for g in GAPS}
             wall: list[float] = []
             cpu: list[float] = []

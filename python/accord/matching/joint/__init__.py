@@ -86,31 +86,35 @@ Deviations from the published MATLAB code (see ``shared/notes/joint-matching-sdp
   them (CMU House, first 10 pairs: m-acc 1.0 at gaps 0-90, ``bench-results/joint-cmu-k4.md``).
 """
 
-from .coupling import _cross_block
-from .embedding import (
-    _delaunay3,
-    _distances,
-    _embed,
-    _embeddings,
-    _pad,
-    _points,
-    _prepare,
-    point_affinity,
-)
-from .lift import (
-    _build_lifted,
-    _build_matching,
-    _column_generation,
-    _doubly_stochastic,
-    _initial_support,
-    _Matching,
-    _paper_coupling,
-    _solve,
-)
+from .coupling import _cross_block as _cross_block
+from .embedding import _delaunay3 as _delaunay3
+from .embedding import _distances as _distances
+from .embedding import _embed as _embed
+from .embedding import _embeddings as _embeddings
+from .embedding import _pad as _pad
+from .embedding import _points as _points
+from .embedding import _prepare as _prepare
+from .embedding import point_affinity
+from .lift import _build_lifted as _build_lifted
+from .lift import _build_matching as _build_matching
+from .lift import _column_generation as _column_generation
+from .lift import _doubly_stochastic as _doubly_stochastic
+from .lift import _initial_support as _initial_support
+from .lift import _Matching as _Matching
+from .lift import _paper_coupling as _paper_coupling
+from .lift import _solve as _solve
 from .method import joint, joint_match
-from .result import JointResult, _assignment
-from .rounding import _interleave, _pick_clusters, _polish, _round_matching, ipfp_refine
-from .settings import COUPLINGS, RELAXATIONS, _check, _Settings, _settings
+from .result import JointResult
+from .result import _assignment as _assignment
+from .rounding import _interleave as _interleave
+from .rounding import _pick_clusters as _pick_clusters
+from .rounding import _polish as _polish
+from .rounding import _round_matching as _round_matching
+from .rounding import ipfp_refine
+from .settings import COUPLINGS, RELAXATIONS
+from .settings import _check as _check
+from .settings import _Settings as _Settings
+from .settings import _settings as _settings
 
 __all__ = [
     "COUPLINGS",
@@ -121,31 +125,3 @@ __all__ = [
     "joint_match",
     "point_affinity",
 ]
-
-# the private helpers stay reachable here (tests and benchmarks use them)
-_PRIVATE = (
-    _assignment,
-    _build_lifted,
-    _build_matching,
-    _check,
-    _column_generation,
-    _cross_block,
-    _delaunay3,
-    _distances,
-    _doubly_stochastic,
-    _embed,
-    _embeddings,
-    _initial_support,
-    _interleave,
-    _Matching,
-    _pad,
-    _paper_coupling,
-    _pick_clusters,
-    _points,
-    _polish,
-    _prepare,
-    _round_matching,
-    _settings,
-    _Settings,
-    _solve,
-)

@@ -234,8 +234,9 @@ class _Problem:
     def coupling(self, e: _Emb, V: FloatArray, M: FloatArray) -> FloatArray:
         """``D = Σ_i V_i M_i V_iᵀ - (S1 ⊗ I + I ⊗ S2)``."""
         Z = np.einsum("iap,ipq,ibq->ab", V, M, V, optimize=True)
-        out: FloatArray = Z - _lift(e.S1, e.S2)
-        return (out + out.T) / 2.0
+        D = Z - _lift(e.S1, e.S2)
+        out: FloatArray = (D + D.T) / 2.0
+        return out
 
     def value_grad(self, v: FloatArray) -> tuple[float, FloatArray]:
         self.unpack(v)
