@@ -62,6 +62,10 @@ PARTS = [
         "python -m benchmarks.joint --sections hotel-all --k 4 --cache FILE "
         "--out bench-results/joint-hotel-all.md",
     ),
+    (
+        "joint-lowrank.md",
+        "OPENBLAS_NUM_THREADS=1 python -m benchmarks.joint_lowrank (arguments in the section)",
+    ),
     ("joint-notes.md", "written by hand: how to read the joint parts, what is still short"),
     ("batch.md", "python -m benchmarks.batch --out bench-results/batch.md"),
     (

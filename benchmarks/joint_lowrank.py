@@ -61,9 +61,9 @@ def _load() -> str:
     return " / ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
-def default_section(data: str, pairs: int, ks: list[int | None]) -> list[str]:
+def default_section(data: str, pairs: int, ks: list[int | None], names: list[str]) -> list[str]:
     out = ["## `M.joint` with its default settings (3DV protocol)", ""]
-    for name in ("house", "hotel"):
+    for name in names:
         frames = M.load_cmu(name, data)
         for k in ks:
             kw: dict[str, Any] = {} if k is None else {"k": k}
@@ -76,6 +76,7 @@ def default_section(data: str, pairs: int, ks: list[int | None]) -> list[str]:
                 acc[gap].append(M.accuracy(r.assignment, truth))
                 wall.append(w)
                 cpu.append(c)
+                print(f"  {name} gap {gap}: {acc[gap][-1]:.3f} {w:.1f}s", file=sys.stderr)
             label = "default (k = 4)" if k is None else f"k = {k}"
             print(f"  {name} {label}: {np.median(wall):.2f} s", file=sys.stderr, flush=True)
             out += [
@@ -212,6 +213,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sections", default="default,dims,fig6")
     p.add_argument("--pairs", type=int, default=10)
     p.add_argument("--ks", default="default", help="k values of the default section")
+    p.add_argument("--cmu", default="house,hotel", help="sequences of the default section")
     p.add_argument("--dims", default="2,6,10")
     p.add_argument("--dim-gaps", default="0,50,90")
     p.add_argument("--dim-pairs", type=int, default=2)
@@ -233,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     if "default" in sections:
         ks = [None if k == "default" else int(k) for k in args.ks.split(",")]
-        lines += default_section(args.data, args.pairs, ks)
+        lines += default_section(args.data, args.pairs, ks, args.cmu.split(","))
     if "dims" in sections:
         gaps = [int(g) for g in args.dim_gaps.split(",")]
         dims = [int(d) for d in args.dims.split(",")]

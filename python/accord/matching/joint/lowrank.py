@@ -425,6 +425,7 @@ def solve_embedding_sdp(
     shrink: float = 0.5,
     eps_min: float = 1e-4,
     max_seconds: float = 60.0,
+    seed: int = 0,
     verbose: bool = False,
 ) -> LowRankResult:
     """Solve the embedding SDP (module docs) to a certified relative gap of ``tol``.
@@ -439,6 +440,7 @@ def solve_embedding_sdp(
     n = emb[0][0].shape[1]
     embs = []
     raw = _weights(emb, weight)
+    rng = np.random.default_rng(seed)  # μ starts off zero: there its gradient vanishes
     # the dual is homogeneous in C: scale it so that the starting Z is the identity
     cn = max(float(np.sqrt(np.mean(np.sum(C * C, axis=2)))) / (2.0 * np.sqrt(d)) for d, C in raw)
     a = 1.0 / max(cn, 1e-300)
@@ -454,7 +456,7 @@ def solve_embedding_sdp(
                 d=d,
                 m=m,
                 C=C,
-                nu=np.zeros((n, m)),
+                nu=rng.normal(0.0, 0.1, (n, m)),
                 P=Pw,
                 Q=np.asarray(Q, dtype=np.float64),
                 N=np.tile(np.sqrt(z) * np.eye(d + 1), (n, 1, 1)),

@@ -255,11 +255,23 @@ def joint(
     cluster_weight : float, default 1.0
         Weight of the (normalised) cuts against the (normalised) matching term.
     solver : str, default "clarabel"
-        ``"clarabel"``, ``"scs"`` (both called directly), ``"mosek"`` or ``"cvxpy:NAME"``.
+        ``"clarabel"``, ``"scs"`` (both called directly), ``"mosek"`` or ``"cvxpy:NAME"``
+        for the whole program; or ``"lowrank"``: the matching SDP by the first-order
+        solver of :mod:`~accord.matching.joint.lowrank` (its compact dual: ``n`` blocks
+        of side ``d + 1`` per embedding instead of the lift's ``n²`` of side ``1 + d²``),
+        with a certified bound (``JointResult.sdp_bound``; ``sdp_value`` is then a primal
+        feasible value), the cuts and the coupling by Clarabel. It stops at a relative
+        gap of ``eps``, after 12 rounds or 60 s; when the gap stays open at ``d = 2``
+        Clarabel solves the matching again. The default stays Clarabel at ``d = 2``
+        (``max_dim``), ``k = 4``: on CMU House that is ≈12 s per pair on an idle 2-core
+        machine and, with the polish, m-acc 1.0 at every gap, while ``"lowrank"`` does
+        not close its gap at any ``d`` within its budget (60 s; ``d = 6`` and ``d = 10``:
+        ``bench-results/joint-lowrank.md``).
     eps : float or None, default 1e-5
         Solver tolerance (gap and feasibility); ``None``: the solver's own (1e-8 for
         Clarabel). 1e-5 saves a fifth of the iterations on CMU House with the same
-        matchings (``bench-results/joint.md``, formulation choices).
+        matchings (``bench-results/joint.md``, formulation choices). For ``"lowrank"``
+        the certified relative gap it stops at (``None``: 1e-4).
     refine : bool, default True
         Polish each rounding of the SDP's answer, and the relaxed ``X`` itself, by IPFP on
         the Lawler objective (:func:`ipfp_refine`) and then 2-opt exchanges
