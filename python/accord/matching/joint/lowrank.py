@@ -23,18 +23,28 @@ dual is integral) and ``r``, ``B``, the Lagrange dual is::
     over       μ_ci ∈ R^m with Σ_i μ_ci = 0,  Z_ci ⪰ 0 with Σ_i Z_ci ⪯ S_c ⊗ I + I ⊗ S'_c
     where      c_ij = Σ_c ¼ g_cijᵀ Z_ci⁻¹ g_cij,   g_cij = w C_cij + μ_ci,
 
-``LAP(c)`` the best assignment's value. Its variables are ``n`` vectors and ``n`` matrices of
-side ``m`` per embedding (the interior-point solver's lift has ``n²`` blocks of side
-``1 + m`` and ``n`` of side ``m``); one evaluation costs ``O(n m³ + n² m²)`` per embedding.
+``LAP(c)`` the best assignment's value: ``n`` vectors and ``n`` matrices per embedding,
+where the interior-point solver's lift has ``n²`` blocks of side ``1 + m`` and ``n`` of side
+``m``.
 
 The method
 ----------
-An augmented Lagrangian on the coupling ``Σ_i Z_ci = S_c ⊗ I + I ⊗ S'_c`` (an equality
-without loss: a larger ``Z_ci`` only lowers ``c``), with every ``Z_ci = L_ci L_ciᵀ`` factored
-(Burer-Monteiro on the dual blocks, so they stay PSD without projections) and ``LAP``
-smoothed by entropy (``ε``, Sinkhorn: its gradient is the transport plan, the relaxed
-``X``); each inner problem goes to L-BFGS (scipy). The coupling's multiplier ``Γ_c`` is
-the primal ``B_c``, and ``u_cij = Z_ci⁻¹ g_cij / 2`` gives ``Y_cij = X_ij u_cij``.
+Only ``Z_ci``'s compression onto ``span{g_cij : j}`` enters ``c``, and replacing ``Z_ci`` by
+that compression keeps the coupling (it only gets smaller), so without loss ``Z_ci =
+V_ci M_ci V_ciᵀ`` with ``V_ci = [p_i ⊗ I | μ_ci]`` (``g_cij = V_ci [w q_j; 1]``) and ``M_ci``
+of side ``d + 1`` (factored ``N Nᵀ``, so it stays PSD): the dual blocks are low-rank, and
+``c_ij = Σ_c ¼ [w q_j; 1]ᵀ M_ci⁻¹ [w q_j; 1]``. The shift ``t`` of ``S_c`` that restores
+``Σ_i Z_ci ⪯ S_c ⊗ I + I ⊗ S'_c`` costs ``d λ_max(Σ_i Z_ci - A*(S_c, S'_c))``; it and the
+assignment are smoothed (``ε``: soft-max of the eigenvalues, entropy with explicit
+potentials ``alpha, beta``), both upper bounds, so every iterate bounds the SDP from above.
+L-BFGS minimises the smoothed bound, with ``ε`` shrinking per round. Its gradients are the
+primal: the relaxed ``X`` (the transport plan) and ``B_c`` (``d`` times the soft-max
+density matrix). One evaluation costs ``O(n d² (n + d²))`` per embedding plus one
+eigendecomposition of side ``d²``.
+
+The parametrisation is bilinear in ``μ`` and ``M``; on CMU House it stalls a few percent
+above the optimum (``bench-results/joint-lowrank.md``): the certified gap is reported, not
+assumed closed.
 
 The certificate
 ---------------
@@ -42,6 +52,8 @@ Both bounds are exact (up to rounding), whatever the iterates:
 
 * **Upper (dual):** ``S_c`` is shifted by ``t I`` until ``S_c ⊗ I + I ⊗ S'_c ⪰ Σ_i Z_ci``,
   and the smoothing is dropped (``LAP`` by the Hungarian method): a dual feasible point.
+* **Lower (integral):** the rounded ``X`` with each embedding's best rotation (``Y = x r``,
+  ``B = r rᵀ``) is feasible; it closes the gap when the relaxation is tight.
 * **Lower (primal):** ``X`` is moved onto the Birkhoff polytope, each ``Y_c`` shifted to have
   equal row sums ``r_c`` and scaled by ``s_c ∈ [0, 1]``, ``T_cij = Y Yᵀ / X_ij``, and ``B_c =
   s² H_c + (P1 ⊗ P2) / tr P1`` with ``H_c`` the multiplier raised to dominate every
@@ -414,32 +426,15 @@ def _birkhoff(X: FloatArray) -> FloatArray:
     return out
 
 
-def solve_embedding_sdp(
+def _start(
     emb: list[tuple[FloatArray, FloatArray]],
+    raw: list[tuple[int, FloatArray]],
     weight: float,
-    *,
-    tol: float = 1e-4,
-    max_outer: int = 12,
-    inner: int = 400,
-    eps0: float = 0.05,
-    shrink: float = 0.5,
-    eps_min: float = 1e-4,
-    max_seconds: float = 60.0,
-    seed: int = 0,
-    verbose: bool = False,
-) -> LowRankResult:
-    """Solve the embedding SDP (module docs) to a certified relative gap of ``tol``.
-
-    ``emb`` holds the ``(P_c, Q_c)`` pairs (``d_c x n``), ``weight`` the objective's scale.
-    Each of at most ``max_outer`` rounds runs ``inner`` L-BFGS steps at a smoothing ``ε``
-    (in units where the starting ``Z_ci`` is the identity; from ``eps0``, times ``shrink``
-    per round, down to ``eps_min``), then evaluates both bounds; it stops at the gap, the
-    rounds or ``max_seconds`` (``status`` ``"solved"`` only at the gap).
-    """
-    t0 = time.perf_counter()
+    seed: int,
+) -> tuple[list[_Emb], float]:
+    """The starting point, in units scaled by ``a`` (returned) so that ``Z_ci ≈ I``."""
     n = emb[0][0].shape[1]
     embs = []
-    raw = _weights(emb, weight)
     rng = np.random.default_rng(seed)  # μ starts off zero: there its gradient vanishes
     # the dual is homogeneous in C: scale it so that the starting Z is the identity
     cn = max(float(np.sqrt(np.mean(np.sum(C * C, axis=2)))) / (2.0 * np.sqrt(d)) for d, C in raw)
@@ -464,6 +459,35 @@ def solve_embedding_sdp(
                 S2=np.zeros((d, d)),
             )
         )
+    return embs, a
+
+
+def solve_embedding_sdp(
+    emb: list[tuple[FloatArray, FloatArray]],
+    weight: float,
+    *,
+    tol: float = 1e-4,
+    max_outer: int = 12,
+    inner: int = 400,
+    eps0: float = 0.05,
+    shrink: float = 0.5,
+    eps_min: float = 1e-4,
+    max_seconds: float = 60.0,
+    seed: int = 0,
+    verbose: bool = False,
+) -> LowRankResult:
+    """Solve the embedding SDP (module docs) to a certified relative gap of ``tol``.
+
+    ``emb`` holds the ``(P_c, Q_c)`` pairs (``d_c x n``), ``weight`` the objective's scale.
+    Each of at most ``max_outer`` rounds runs ``inner`` L-BFGS steps at a smoothing ``ε``
+    (in units where the starting ``Z_ci`` is the identity; from ``eps0``, times ``shrink``
+    per round, down to ``eps_min``), then evaluates both bounds; it stops at the gap, the
+    rounds or ``max_seconds`` (``status`` ``"solved"`` only at the gap).
+    """
+    t0 = time.perf_counter()
+    n = emb[0][0].shape[1]
+    raw = _weights(emb, weight)
+    embs, a = _start(emb, raw, weight, seed)
     prob = _Problem(embs, n)
     prob.eps = eps0
     v = prob.pack()

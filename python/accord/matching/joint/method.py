@@ -192,6 +192,7 @@ def joint_match(
     )
 
 
+# Long only by its signature and docstring (one entry per setting); the stages are below.
 def joint(
     P1: npt.ArrayLike,
     P2: npt.ArrayLike,
