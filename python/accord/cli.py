@@ -16,7 +16,6 @@ import os
 import sys
 import time
 import warnings
-from collections import Counter
 from typing import Any, NoReturn, TextIO
 
 import accord
@@ -71,9 +70,12 @@ def _main(argv: list[str] | None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
-    except (OSError, ValueError, _BadArgument) as e:
+    except (OSError, _BadArgument) as e:
         return _fail(e, EXIT_BAD_INPUT)
     except accord.AccordError as e:
+        # accord's errors that blame the input are ValueErrors too (accord.errors)
+        return _fail(e, EXIT_BAD_INPUT if isinstance(e, ValueError) else EXIT_INTERNAL)
+    except ValueError as e:  # not one of accord's: a failure of accord, not of the input
         return _fail(e, EXIT_INTERNAL)
 
 
@@ -131,7 +133,8 @@ def _parser() -> argparse.ArgumentParser:
         "match",
         help="match two 2-D point sets (Delaunay graphs)",
         description="Match the Delaunay graphs of two point sets. --method joint runs the "
-        "joint matching + two-way clustering SDP of 002 (2-D or 3-D points; settings by "
+        "joint matching + two-way clustering SDP of Krahn et al. 2021 (2-D or 3-D points; "
+        "settings by "
         "--set: numbers k, max_dim, threshold, band, cluster_weight, tries, seed, support, "
         "eps; true/false refine, decompose, split; names solver (clarabel, scs, mosek), "
         "coupling (joint, paper, none), relaxation (embedding, schellewald)), joint-match "
@@ -398,23 +401,25 @@ def _match_joint(args: argparse.Namespace) -> int:
 
 
 def _cores(args: argparse.Namespace) -> int:
+    from accord.cores import core_summary  # numpy-free
+
     g = _read(args)
-    c = accord.core_decomposition(g)
-    histogram = sorted(Counter(c.core.tolist()).items())
+    c = core_summary(g)
+    histogram = c["core_histogram"].items()
     if args.json:
         _print_json(
             {
                 "n": g.n,
                 "m": g.m,
-                "degeneracy": c.degeneracy,
-                "clique_tail": c.clique_tail,
+                "degeneracy": c["degeneracy"],
+                "clique_tail": c["clique_tail"],
                 "core_histogram": {str(k): count for k, count in histogram},
             }
         )
     else:
         print(f"graph: n = {g.n}, m = {g.m}")
-        print(f"degeneracy: {c.degeneracy} (clique number <= {c.degeneracy + 1})")
-        print(f"clique found while peeling: {c.clique_tail} vertices")
+        print(f"degeneracy: {c['degeneracy']} (clique number <= {c['degeneracy'] + 1})")
+        print(f"clique found while peeling: {c['clique_tail']} vertices")
         print("core  vertices")
         for k, count in histogram:
             print(f"{k:>4}  {count}")

@@ -7,7 +7,8 @@ a certified gap), :mod:`.coupling` (the cuts, the coupling, the cross block),
 :mod:`.rounding` (rounding, polish, clusters) and :mod:`.method` (:func:`joint`,
 :func:`joint_match`).
 
-Pipeline of 002_…txt Alg. 1, for two point sets ``P1`` (``n1``) and ``P2`` (``n2``):
+Pipeline of Alg. 1 of "Convex Joint Graph Matching and Clustering via Semidefinite
+Relaxations" (3DV 2021), for two point sets ``P1`` (``n1``) and ``P2`` (``n2``):
 
 1. ``K``: the Lawler affinity of their Delaunay graphs (edge affinity
    ``exp(-(l1 - l2)² / sigma)``, no node affinity; 2-D through

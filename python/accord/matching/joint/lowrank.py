@@ -1,4 +1,4 @@
-"""A first-order solver for the embedding SDP (002_…txt Eq. 10) through its compact dual.
+"""A first-order solver for the embedding SDP (Krahn et al. 2021, Eq. 10) via its compact dual.
 
 The SDP
 -------
