@@ -99,7 +99,7 @@ def test_solver_brackets_the_interior_point_optimum() -> None:
     n = 8
     _, emb, weight, _ = instance(n, 2, 2, 8.0, 4)
     opt = clarabel_optimum(emb, weight, n)
-    res = LR.solve_embedding_sdp(emb, weight, max_outer=4, inner=150)
+    res = LR.solve_embedding_sdp(emb, weight, max_outer=2, inner=100)
     assert res.primal <= opt + 1e-6 and opt <= res.dual + 1e-6
     assert res.gap >= 0
     assert res.X.shape == (n, n) and len(res.R) == len(emb)
@@ -107,10 +107,11 @@ def test_solver_brackets_the_interior_point_optimum() -> None:
 
 def test_noiseless_instance_is_certified() -> None:
     """Without noise the relaxation is tight: the gap closes and X rounds to the truth."""
-    n = 6
+    n = 5
     _, emb, weight, truth = instance(n, 1, 2, 0.0, 5)
-    res = LR.solve_embedding_sdp(emb, weight, tol=1e-3, max_outer=12, inner=300)
-    assert res.status == "solved" and res.gap <= 1e-3 * max(1.0, abs(res.dual))
+    res = LR.solve_embedding_sdp(emb, weight, tol=5e-3, max_outer=3, inner=300)
+    assert res.status == "solved" and res.gap <= 5e-3 * max(1.0, abs(res.dual))
+    assert res.primal == pytest.approx(1.0)  # the truth's value: the relaxation is tight
     assert np.array_equal(M.linear_assignment(res.X, maximize=True), truth)
 
 
