@@ -61,17 +61,19 @@ def _load() -> str:
     return " / ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
-def default_section(data: str, pairs: int, ks: list[int | None], names: list[str]) -> list[str]:
+def default_section(
+    data: str, pairs: int, ks: list[int | None], names: list[str], gaps: list[int]
+) -> list[str]:
     out = ["## `M.joint` with its default settings (3DV protocol)", ""]
     for name in names:
         frames = M.load_cmu(name, data)
         for k in ks:
             kw: dict[str, Any] = {} if k is None else {"k": k}
-            acc: dict[int, list[float]] = {g: [] for g in GAPS}
+            acc: dict[int, list[float]] = {g: [] for g in gaps}
             wall: list[float] = []
             cpu: list[float] = []
             load0 = _load()
-            for gap, a, b, truth in _pairs(frames, GAPS, pairs):
+            for gap, a, b, truth in _pairs(frames, gaps, pairs):
                 w, c, r = _timed(partial(M.joint, a, b, **kw))
                 acc[gap].append(M.accuracy(r.assignment, truth))
                 wall.append(w)
@@ -84,12 +86,13 @@ def default_section(data: str, pairs: int, ks: list[int | None], names: list[str
                 f"{np.median(cpu):.2f} s CPU per pair (max {max(wall):.1f} s); "
                 f"load average before / after: {load0} / {_load()}",
                 "",
-                "| gap | " + " | ".join(str(g) for g in GAPS) + " |",
-                "|---|" + "---|" * len(GAPS),
-                "| m-acc | " + " | ".join(f"{np.mean(acc[g]):.3f}" for g in GAPS) + " |",
+                "| gap | " + " | ".join(str(g) for g in gaps) + " |",
+                "|---|" + "---|" * len(gaps),
+                "| m-acc | " + " | ".join(f"{np.mean(acc[g]):.3f}" for g in gaps) + " |",
             ]
             if name == "house":
-                out.append("| paper (3DV, House) | " + " | ".join(str(p) for p in PAPER) + " |")
+                paper = [str(PAPER[GAPS.index(g)]) if g in GAPS else "-" for g in gaps]
+                out.append("| paper (3DV, House) | " + " | ".join(paper) + " |")
             out.append("")
     return out
 
@@ -214,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--pairs", type=int, default=10)
     p.add_argument("--ks", default="default", help="k values of the default section")
     p.add_argument("--cmu", default="house,hotel", help="sequences of the default section")
+    p.add_argument("--gaps", default=",".join(map(str, GAPS)), help="gaps of the default section")
     p.add_argument("--dims", default="2,6,10")
     p.add_argument("--dim-gaps", default="0,50,90")
     p.add_argument("--dim-pairs", type=int, default=2)
@@ -235,7 +239,8 @@ def main(argv: list[str] | None = None) -> int:
     ]
     if "default" in sections:
         ks = [None if k == "default" else int(k) for k in args.ks.split(",")]
-        lines += default_section(args.data, args.pairs, ks, args.cmu.split(","))
+        gaps = [int(g) for g in args.gaps.split(",")]
+        lines += default_section(args.data, args.pairs, ks, args.cmu.split(","), gaps)
     if "dims" in sections:
         gaps = [int(g) for g in args.dim_gaps.split(",")]
         dims = [int(d) for d in args.dims.split(",")]
