@@ -31,7 +31,10 @@ from ..errors import SolverSettingError
 __all__ = ["SOLVERS", "ConicProgram", "ConicSolution"]
 
 SOLVERS = ("clarabel", "scs", "mosek")
-"""Solver names :func:`accord.matching.joint` accepts (``cvxpy:NAME`` routes any other)."""
+"""Solver names of :meth:`ConicProgram.solve` (``cvxpy:NAME`` routes any other).
+
+:func:`accord.matching.joint` also takes ``"lowrank"`` (:mod:`accord.matching.joint.lowrank`).
+"""
 
 _LOOSE = 1e-6
 """Clarabel tolerances from this one up skip the KKT's iterative refinement."""
