@@ -237,8 +237,11 @@ def joint(
         11 nodes, 50 instances: m-acc 0.707 (k = 4) against 0.691 (k = 6) in 0.46 s
         against 0.57 s; 28 nodes, 10 instances: 0.636 with k = 7 in 9.4 s, 0.707 with
         k = 5 in 5.9 s, 0.564 with k = 3 in 3.3 s; CMU House: 1.0 at every gap with k = 4
-        (``bench-results/joint.md``, Kronecker terms; ``joint-cmu-k4.md``). The paper's
-        rounding alone (``refine=False``) gains from more terms.
+        (``bench-results/joint.md``, Kronecker terms; ``joint-cmu-k4.md``). On CMU House
+        :func:`joint` costs ≈11 s CPU per pair with ``k = 4`` and ≈2.6 s with ``k = 2``,
+        but ``k = 2`` drops to m-acc 0.88 at gap 80 (``bench-results/joint-lowrank.md``),
+        hence the default. The paper's rounding alone (``refine=False``) gains from more
+        terms.
     threshold : float, default 0.93
         HOPE energy threshold that picks each term's dimension (then unified over the two
         graphs, at least 2).
