@@ -21,6 +21,7 @@ __all__ = [
     "AccordError",
     "ArgumentError",
     "ConsistencyError",
+    "DuplicatePointError",
     "FeatureError",
     "GeometryError",
     "GraphFormatError",
@@ -58,6 +59,10 @@ class InvalidGraphError(AccordError, ValueError):
 
 class MatchingInputError(AccordError, ValueError):
     """Invalid graph-matching input (bad shape, non-finite value, asymmetric K, bad edge)."""
+
+
+class DuplicatePointError(MatchingInputError):
+    """Two points of a set given to a Delaunay graph coincide; the message names both indices."""
 
 
 class SolverSettingError(AccordError, ValueError):

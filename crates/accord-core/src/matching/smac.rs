@@ -8,17 +8,17 @@
 //! constrained (`P(X) = X - (r - r̄1)1ᵀ/n2`, `r = X1`), and symmetrically for `n1 > n2`.
 //! Cour et al.'s optional normalisation of `K` is not applied (FGM's wrapper does not expose
 //! it either).
+use super::lanczos::{leading_eigenvector, Eigen};
 use super::method::{check, check_count, impl_settings};
-use super::power::{leading_eigenvector, Power};
 use super::{AffinityOp, SolverOutput};
 
 /// Settings of [`run`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SmacSettings {
-    /// Most power-iteration steps. Default 1000; at least 1.
+    /// Most products `K x` of the Lanczos eigensolver. Default 1000; at least 1.
     pub max_iter: usize,
-    /// Stop when the ℓ2 change of the unit eigenvector estimate is below this. Default 1e-6
-    /// (on CMU House, 1e-6 and 1e-10 give the same matchings at half the steps); in [0, 1].
+    /// Stop when the eigenvector estimate `x` (unit norm, Rayleigh quotient `θ`) has
+    /// `‖K x − θ x‖ ≤ tol · |θ|`. Default 1e-6; in [0, 1].
     pub tol: f64,
 }
 
@@ -32,8 +32,8 @@ impl Default for SmacSettings {
 }
 
 impl_settings!(SmacSettings, "smac", [
-    max_iter: int, "most power-iteration steps";
-    tol: float, "stop when the l2 change of the eigenvector is below tol";
+    max_iter: int, "most products K x of the Lanczos eigensolver";
+    tol: float, "stop when the eigenvector's residual |Kx - theta x| is below tol |theta|";
 ], |s| {
     check_count("max_iter", s.max_iter)?;
     check("tol", s.tol, 0.0, false, 1.0, "must be in [0, 1]")
@@ -76,7 +76,8 @@ fn project(x: &mut [f64], n1: usize, n2: usize, rows: &mut [f64], cols: &mut [f6
 /// The leading eigenvector of `P K P` as the continuous solution.
 ///
 /// # Complexity
-/// `O(iterations · (cost(Kx) + n1n2))`; three vectors of `n1n2`.
+/// `O(iterations · (cost(Kx) + 20 n1n2))`; 23 vectors of `n1n2` (the Lanczos basis of at
+/// most 20, the estimate and two scratch vectors).
 pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmacSettings) -> SolverOutput {
     let (n1, n2, n) = (k.n1(), k.n2(), k.dim());
     let (mut x, mut tmp, mut px) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -90,7 +91,7 @@ pub fn run<A: AffinityOp + ?Sized>(k: &A, s: &SmacSettings) -> SolverOutput {
         },
         &mut x,
         &mut tmp,
-        &Power {
+        &Eigen {
             max_iter: s.max_iter,
             tol: s.tol,
         },

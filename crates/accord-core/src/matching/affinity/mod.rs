@@ -17,12 +17,15 @@
 mod dense;
 mod factorized;
 mod kb;
+mod kernels;
 mod sparse;
 
 pub use dense::DenseAffinity;
 pub use factorized::FactorizedAffinity;
 pub use kb::KoopmansBeckmann;
 pub use sparse::SparseAffinity;
+
+pub(crate) use kernels::dot_rows;
 
 use super::MatchingError;
 
