@@ -184,6 +184,11 @@ SECTIONS = (
                 "CMU Hotel, all pairs",
             ),
             Part(
+                "joint-lowrank.md",
+                "OPENBLAS_NUM_THREADS=1 python -m benchmarks.joint_lowrank (arguments in the part)",
+                "The solvers: default settings, embedding size d, Fig. 6 with the duality gap",
+            ),
+            Part(
                 "joint-notes.md",
                 "written by hand: how to read the joint parts, what is still short",
                 "How to read the joint parts, and what is still short (written by hand)",
