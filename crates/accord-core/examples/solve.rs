@@ -121,7 +121,13 @@ fn main() {
     for _ in 0..runs {
         let t = Instant::now();
         let c = cpu_seconds();
-        let r = max_clique(&g, &config, &opts).unwrap();
+        let r = match max_clique(&g, &config, &opts) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("solve: {e}");
+                std::process::exit(2);
+            }
+        };
         times.push(t.elapsed().as_secs_f64());
         cpu.push(cpu_seconds() - c);
         last = Some(r);

@@ -110,6 +110,36 @@ impl<'a> AdjOp<'a> {
         }
     }
 
+    /// [`AdjOp::mul`] that checks `control` between blocks of rows, so that a product over a
+    /// large graph does not outlast a time limit by its own length. `false` when it stopped
+    /// (then `y` is only partly written and must not be used).
+    pub(crate) fn mul_until(&self, x: &[f64], y: &mut [f64], control: &Control) -> bool {
+        if let AdjOp::Dense(..) = self {
+            // a dense operator is at most the bitset limit's size: one product is short
+            self.mul(x, y);
+            return !control.should_stop();
+        }
+        let g = self.stored();
+        assert_eq!(x.len(), g.n());
+        assert_eq!(y.len(), g.n());
+        for (block, out) in y.chunks_mut(ROWS_PER_CHECK).enumerate() {
+            if control.should_stop() {
+                return false;
+            }
+            let first = block * ROWS_PER_CHECK;
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = row_sum(g.neighbors((first + k) as u32), x);
+            }
+        }
+        if let AdjOp::Complement(_) = self {
+            let s: f64 = x.iter().sum();
+            for (yi, &xi) in y.iter_mut().zip(x) {
+                *yi = s - xi - *yi;
+            }
+        }
+        true
+    }
+
     /// `y = A x` for `x` zero outside `idx` (scatter, O(n + Σ_{j ∈ idx} deg j)).
     pub(crate) fn mul_sparse(&self, idx: &[u32], x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
@@ -214,6 +244,34 @@ impl<'a> AdjOp<'a> {
                 sc.acc[w as usize] += xj;
             }
         }
+    }
+
+    /// [`AdjOp::scatter_into`] that checks `control` every [`ROWS_PER_CHECK`] / 16 entries of
+    /// `idx`; `false` when it stopped (then `sc` is partly written: the caller stops using it).
+    pub(crate) fn scatter_into_until(
+        &self,
+        idx: &[u32],
+        vals: &[f64],
+        sc: &mut Scratch,
+        control: &Control,
+    ) -> bool {
+        if let AdjOp::Dense(..) = self {
+            self.scatter_into(idx, vals, sc);
+            return !control.should_stop();
+        }
+        let g = self.stored();
+        sc.sum = 0.0;
+        for (k, (&j, &xj)) in idx.iter().zip(vals).enumerate() {
+            if k % (ROWS_PER_CHECK / 16) == 0 && control.should_stop() {
+                return false;
+            }
+            sc.x[j as usize] = xj;
+            sc.sum += xj;
+            for &w in g.neighbors(j) {
+                sc.acc[w as usize] += xj;
+            }
+        }
+        true
     }
 
     /// `(A x)_i` for the `x` loaded by [`AdjOp::scatter_into`].
@@ -378,6 +436,10 @@ pub(crate) fn round_to_clique(
     (clique, was_clique)
 }
 
+/// Rows of a product between two checks of the time limit in [`AdjOp::mul_until`] (a few
+/// milliseconds of work on a large sparse graph).
+const ROWS_PER_CHECK: usize = 1 << 16;
+
 /// Candidates [`round_to_clique`] tries after a time-out.
 pub(crate) const ROUND_AFTER_STOP: usize = 4096;
 
@@ -512,11 +574,10 @@ fn simplex_dynamics(g: &Graph, run: &SimplexRun, control: &Control) -> (Vec<f64>
     let mut iters = 0u64;
     let mut timed_out = false;
     for _ in 0..max_iter {
-        if control.should_stop() {
+        if !op.mul_until(&x, &mut bx, control) {
             timed_out = true;
             break;
         }
-        op.mul(&x, &mut bx);
         let mut q = 0.0;
         for i in 0..n {
             bx[i] += c * x[i];

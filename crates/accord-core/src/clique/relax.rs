@@ -296,7 +296,11 @@ pub fn relax_from(
                     caun[k] = cau[k] + alpha * cap[k];
                 }
                 if !clipped.is_empty() {
-                    op.scatter_into(&clipped, &clip_val, &mut sc);
+                    if !op.scatter_into_until(&clipped, &clip_val, &mut sc, control) {
+                        // `sc` is left partly written: nothing below uses it again
+                        stats.timed_out = true;
+                        break 'outer;
+                    }
                     for k in 0..idx.len() {
                         caun[k] -= op.entry(&sc, idx[k] as usize);
                     }
