@@ -26,9 +26,15 @@ pub(crate) struct Incumbent {
 }
 
 impl Incumbent {
+    #[cfg(test)]
     pub fn new(clique: Vec<u32>) -> Incumbent {
+        Incumbent::at(clique, INITIAL)
+    }
+
+    /// An incumbent holding `clique`, found at `priority`.
+    pub fn at(clique: Vec<u32>, priority: u32) -> Incumbent {
         Incumbent {
-            state: AtomicU64::new(key(clique.len(), INITIAL)),
+            state: AtomicU64::new(key(clique.len(), priority)),
             clique: Mutex::new(clique),
         }
     }
@@ -143,6 +149,8 @@ pub(crate) struct Search<'a> {
     pub stopped: bool,
     /// Nodes after which the search gives up (`u64::MAX`: never).
     pub node_budget: u64,
+    /// Nodes after which the search stops as if interrupted (`u64::MAX`: never).
+    pub node_limit: u64,
     /// Whether the node budget interrupted the search.
     pub exhausted: bool,
     /// Priority of the cliques this search offers (see [`Incumbent`]); [`INITIAL`] by default.
@@ -189,6 +197,7 @@ impl<'a> Search<'a> {
             root_bound: None,
             stopped: false,
             node_budget: u64::MAX,
+            node_limit: u64::MAX,
             exhausted: false,
             priority: INITIAL,
             target: usize::MAX,
@@ -447,6 +456,9 @@ impl<'a> Search<'a> {
     fn expand(&mut self, depth: usize) {
         self.nodes += 1;
         if self.nodes % CLOCK_EVERY == 0 && self.control.should_stop() {
+            self.stopped = true;
+        }
+        if self.nodes > self.node_limit {
             self.stopped = true;
         }
         if self.nodes > self.node_budget {

@@ -25,9 +25,11 @@
 //! their core numbers).
 
 use super::bnb::{Bounds, Incumbent, Search, INITIAL};
-use super::bounds::greedy_coloring_until;
+use super::bounds::{greedy_coloring_until, iterated_greedy_colouring};
 use super::greedy::greedy_clique;
-use super::{CliqueError, Control, RawClique, SettingValue, SolveStats, SolverSettings};
+use super::local_search::tabu_clique;
+use super::settings::{check_f64, impl_solver_settings};
+use super::{Control, RawClique, SolveStats};
 use crate::cores::{core_decomposition_until, Cores};
 use crate::graph::{BitGraph, BitSet, Graph};
 use rayon::prelude::*;
@@ -35,25 +37,39 @@ use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, AtomicUsize, Ordering}
 use std::sync::Mutex;
 
 /// Settings of the `exact` solver.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ExactSettings {
     /// Re-colouring (Re-NUMBER, Tomita et al. 2010) inside the colour bound. Default `true`.
     pub recolour: bool,
     /// Infra-chromatic pruning (BBMCX, San Segundo et al. 2015) on top of the colour bound.
-    /// Default `false`: measured here it halves the nodes on dense random graphs
-    /// (gen200_p0.9_44, p_hat300-3, brock200_4) but costs as much per node as it saves, and
-    /// slows MANN_a27 by a third. Has no effect with `maxsat`, which subsumes it.
+    /// Default `false`: it halves the nodes on dense random graphs but costs as much per node
+    /// as it saves (see BENCHMARK.md). Has no effect with `maxsat`, which subsumes it.
     pub infra_chromatic: bool,
     /// Incremental MaxSAT reasoning on the branching colour classes (failed literals with
     /// unit propagation and relaxation, after MaxCLQ/IncMaxCLQ/LMC; see `clique::maxsat`).
-    /// Default `true`: measured here (1 thread, CPU) it takes gen200_p0.9_44 from 0.26 to
-    /// 0.10 s, MANN_a27 from 0.11 to 0.04 s, p_hat500-3 from 14 to 8 s, and costs nothing
-    /// measurable on the sparse and registration graphs.
+    /// Default `true`.
     pub maxsat: bool,
     /// Largest pruned graph (vertices) held as a bitset matrix for building subproblems by
     /// word operations; larger graphs build each subproblem from neighbour lists. Memory is
     /// `limit² / 8` bytes at most. Default 20,000 (50 MB); 0 disables the bitset path.
     pub bitset_limit: usize,
+    /// Tabu local search for the initial clique (after AMTS; see `clique::local_search`)
+    /// on dense pruned graphs (density at least `local_search_density`, held as bitsets), so
+    /// that the colour bounds close subproblems early. It is deterministic (a fixed seed and
+    /// an iteration budget) and does not change which maximum clique is returned. Default
+    /// `true`.
+    pub local_search: bool,
+    /// Nodes of sequential search after which a dense graph counts as hard and gets the
+    /// local search (and an iterated-greedy colour bound) before the parallel search; graphs
+    /// that finish within them are solved as without the local search. Default 30,000.
+    pub local_search_after: u64,
+    /// Iterations of the local search per vertex of the pruned graph (its budget is
+    /// proportional to the graph). Default 300.
+    pub local_search_effort: u64,
+    /// Smallest density (edges over vertex pairs) of the pruned graph on which the local
+    /// search runs, in [0, 1]. Default 0.5: on sparser graphs the greedy clique is close to
+    /// ω and the search would only add its cost.
+    pub local_search_density: f64,
 }
 
 impl Default for ExactSettings {
@@ -63,6 +79,10 @@ impl Default for ExactSettings {
             infra_chromatic: false,
             maxsat: true,
             bitset_limit: 20_000,
+            local_search: true,
+            local_search_after: 30_000,
+            local_search_effort: 300,
+            local_search_density: 0.5,
         }
     }
 }
@@ -77,53 +97,33 @@ impl ExactSettings {
     }
 }
 
-impl SolverSettings for ExactSettings {
-    fn fields(&self) -> Vec<(&'static str, SettingValue, &'static str)> {
-        vec![
-            (
-                "recolour",
-                SettingValue::Bool(self.recolour),
-                "re-colour vertices into lower colour classes to tighten bounds",
-            ),
-            (
-                "infra_chromatic",
-                SettingValue::Bool(self.infra_chromatic),
-                "prune vertices by infra-chromatic (MaxSAT-style) colour-class triples",
-            ),
-            (
-                "maxsat",
-                SettingValue::Bool(self.maxsat),
-                "prune branching colour classes by incremental MaxSAT reasoning",
-            ),
-            (
-                "bitset_limit",
-                SettingValue::Int(self.bitset_limit as i64),
-                "largest pruned graph held as a bitset matrix (0 = never)",
-            ),
-        ]
-    }
-    fn set(&mut self, name: &str, value: SettingValue) -> Result<(), CliqueError> {
-        match name {
-            "recolour" => self.recolour = super::setting_bool("recolour", value)?,
-            "infra_chromatic" => {
-                self.infra_chromatic = super::setting_bool("infra_chromatic", value)?
-            }
-            "maxsat" => self.maxsat = super::setting_bool("maxsat", value)?,
-            "bitset_limit" => self.bitset_limit = super::setting_usize("bitset_limit", value)?,
-            _ => {
-                return Err(CliqueError::UnknownSetting {
-                    solver: "exact",
-                    name: name.to_string(),
-                    valid: "recolour, infra_chromatic, maxsat, bitset_limit".into(),
-                })
-            }
-        }
-        Ok(())
-    }
-    fn validate(&self) -> Result<(), CliqueError> {
-        Ok(())
-    }
-}
+impl_solver_settings!(ExactSettings, "exact", [
+    recolour, "re-colour vertices into lower colour classes to tighten bounds";
+    infra_chromatic, "prune vertices by infra-chromatic (MaxSAT-style) colour-class triples";
+    maxsat, "prune branching colour classes by incremental MaxSAT reasoning";
+    bitset_limit, "largest pruned graph held as a bitset matrix (0 = never)";
+    local_search, "tabu local search for the initial clique on dense graphs";
+    local_search_after, "search nodes after which a dense graph gets the local search";
+    local_search_effort, "local-search iterations per vertex of the pruned graph";
+    local_search_density, "smallest pruned-graph density on which the local search runs";
+], |s| {
+    check_f64(
+        "local_search_density",
+        s.local_search_density,
+        0.0,
+        false,
+        1.0,
+        false,
+        "must be in [0, 1]",
+    )
+});
+
+/// Rounds of iterated greedy colouring on a hard dense graph (it stops earlier once ten
+/// rounds bring no fewer colours).
+const COLOURING_ROUNDS: usize = 200;
+
+/// Seed of the local search: fixed, so that the initial clique is reproducible.
+const LOCAL_SEARCH_SEED: u64 = 0x0acc_0d5e_ed00_0001;
 
 /// Average degree up to which the greedy lower bound runs on the neighbour lists before the
 /// global prune (above it, on the bitset rows after the prune).
@@ -135,12 +135,10 @@ const SMALL_PRUNED_GRAPH: usize = 4096;
 
 /// Nodes after which a subproblem is re-searched in smallest-last order: 1 (a subproblem
 /// that its root colouring does not close is relabelled at once) from
-/// `SMALLEST_LAST_FROM` vertices, 30 below. Measured with the MaxSAT bound (1 thread, CPU),
-/// against 30 everywhere: gen200_p0.9_44 0.121 -> 0.099 s, p_hat300-3 0.198 -> 0.159 s,
-/// 3DMatch τ = 0.05 0.178 -> 0.150 s; relabelling every subproblem up front instead costs
-/// the registration graphs (τ = 0.10: 0.94 s against 0.65 s), whose many subproblems mostly
-/// close at the root; and the small subproblems of p_hat300-1/-2 are cheaper to finish in
-/// degree order (p_hat300-2: 0.0125 s with 1 everywhere, 0.0106 s with the split).
+/// `SMALLEST_LAST_FROM` vertices, 30 below. Relabelling every subproblem up front instead
+/// costs the registration graphs, whose many subproblems mostly close at the root, and the
+/// small subproblems of sparser graphs (p_hat300-1/-2) are cheaper to finish in degree
+/// order.
 const SMALLEST_LAST_AFTER: u64 = 1;
 const SMALLEST_LAST_AFTER_SMALL: u64 = 30;
 const SMALLEST_LAST_FROM: usize = 96;
@@ -279,31 +277,105 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     if control.should_stop() {
         return interrupted(initial, upper);
     }
-    let roots = Roots {
-        g,
-        cores: &cores,
-        keep: &keep,
-        keep_core: &keep_core,
-        colour: &colour,
-        dense: dense.as_ref(),
-        settings,
-        control,
-    };
-    let incumbent = Incumbent::new(initial);
     let tally = Tally {
         finished_at: (0..kept).map(|_| AtomicU32::new(0)).collect(),
         nodes: AtomicU64::new(0),
         open_bound: AtomicUsize::new(0),
         interrupted: AtomicBool::new(false),
     };
+    let mut incumbent = Incumbent::at(initial, INITIAL);
+    let mut upper = upper;
+    let mut better_colour: Option<Vec<u32>> = None;
+    let mut searched = false;
+    let local = dense
+        .as_ref()
+        .filter(|bg| settings.local_search && dense_enough(bg, settings.local_search_density));
+    if let Some(bg) = local {
+        // A dense graph: first the sequential search of phase 1 (exactly what one worker
+        // does) under a node budget. Most graphs finish within it, with the answer of the
+        // plain search; the others are hard, and get a tighter colour bound and a local
+        // search for a larger clique before phase 1 starts again from that clique. The
+        // budget counts nodes, not seconds, so which path a graph takes, and hence the
+        // answer, does not depend on the machine or the thread count.
+        let probe = Roots {
+            g,
+            cores: &cores,
+            keep: &keep,
+            keep_core: &keep_core,
+            colour: &colour,
+            dense: Some(bg),
+            settings,
+            control,
+        };
+        match probe.probe(&incumbent, &tally, settings.local_search_after) {
+            Probe::Finished => searched = true,
+            Probe::Stopped => return interrupted(incumbent.into_clique(), upper),
+            Probe::Exhausted => {
+                let known = incumbent.into_clique();
+                let mut c: Vec<u32> = keep.iter().map(|&v| colour[v as usize]).collect();
+                let k = iterated_greedy_colouring(bg, &mut c, COLOURING_ROUNDS, known.len(), control);
+                if k < upper {
+                    upper = k;
+                    let mut full = colour.clone();
+                    for (&v, &cv) in keep.iter().zip(&c) {
+                        full[v as usize] = cv;
+                    }
+                    better_colour = Some(full);
+                }
+                let index = |v: u32| {
+                    keep.partition_point(|&u| {
+                        cores.position[u as usize] < cores.position[v as usize]
+                    })
+                };
+                let start: Vec<usize> = known.iter().map(|&v| index(v)).collect();
+                let budget = settings.local_search_effort.saturating_mul(kept as u64);
+                let t0 = std::time::Instant::now();
+                let found = tabu_clique(bg, &start, budget, upper, LOCAL_SEARCH_SEED, control);
+                if std::env::var_os("LSDEBUG").is_some() {
+                    eprintln!("LSDEBUG kept={kept} known={} upper={upper} ig={k} ls={} ls_s={:.4} probe_nodes={}", known.len(), found.len(), t0.elapsed().as_secs_f64(), tally.nodes.load(Ordering::Relaxed));
+                }
+                // The heuristic clique of this path: returned as is when it is maximum
+                // (as the greedy clique is on the other path); both are deterministic.
+                let best = if found.len() > known.len() {
+                    found.iter().map(|&i| keep[i]).collect()
+                } else {
+                    known
+                };
+                if control.should_stop() {
+                    return interrupted(best, upper);
+                }
+                if best.len() >= upper {
+                    let mut done = certified(best, upper);
+                    done.stats.nodes = tally.nodes.load(Ordering::Relaxed);
+                    return done;
+                }
+                incumbent = Incumbent::at(best, INITIAL);
+                for f in &tally.finished_at {
+                    f.store(0, Ordering::Relaxed);
+                }
+            }
+        }
+    }
+    let roots = Roots {
+        g,
+        cores: &cores,
+        keep: &keep,
+        keep_core: &keep_core,
+        colour: better_colour.as_deref().unwrap_or(&colour),
+        dense: dense.as_ref(),
+        settings,
+        control,
+    };
     let pool = ScratchPool::new(&roots);
     // Latest roots first: their subproblems are the smallest. With k workers rayon splits
     // the range, so the others start further down the order.
-    (0..kept)
-        .into_par_iter()
-        .rev()
-        .with_max_len(1)
-        .for_each(|i| pool.with(|scratch| roots.work(i, &incumbent, &tally, scratch)));
+    if !searched {
+        (0..kept)
+            .into_par_iter()
+            .rev()
+            .with_max_len(1)
+            .for_each(|i| pool.with(|scratch| roots.work(i, &incumbent, &tally, scratch)));
+    }
     let finished = |i: usize| tally.finished_at[i].load(Ordering::Relaxed) as usize;
     let mut timed_out = tally.interrupted.load(Ordering::Relaxed);
     if control.was_stopped() {
@@ -343,6 +415,9 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             let local = Incumbent::with_size(size - 1);
             let (explored, stopped, _) = roots.root(i, &local, &mut scratch, false, size);
             nodes += explored;
+            if std::env::var_os("LSDEBUG").is_some() {
+                eprintln!("LSDEBUG research root {i} nodes={explored}");
+            }
             let clique = local.into_clique();
             if clique.len() == size {
                 best = clique;
@@ -422,7 +497,43 @@ struct Roots<'a> {
     control: &'a Control,
 }
 
+/// How the node-budgeted sequential search of [`Roots::probe`] ended.
+enum Probe {
+    /// Every root was searched: the solve is done.
+    Finished,
+    /// The node budget ran out.
+    Exhausted,
+    /// The time limit (or a stop request) ended it.
+    Stopped,
+}
+
 impl Roots<'_> {
+    /// Phase 1 as one worker runs it (latest root first, each root searched against
+    /// `incumbent`), with at most about `budget` nodes in all; fills `tally` as phase 1 does.
+    fn probe(&self, incumbent: &Incumbent, tally: &Tally, budget: u64) -> Probe {
+        let mut scratch = Scratch::new(0);
+        let mut used = 0u64;
+        for i in (0..self.keep.len()).rev() {
+            if self.control.was_stopped() || (i % 16 == 0 && self.control.should_stop()) {
+                return Probe::Stopped;
+            }
+            let limit = budget.saturating_sub(used);
+            let (nodes, stopped, _) =
+                self.root_limited(i, incumbent, &mut scratch, false, usize::MAX, limit);
+            used += nodes;
+            tally.nodes.fetch_add(nodes, Ordering::Relaxed);
+            if stopped {
+                return if self.control.was_stopped() {
+                    Probe::Stopped
+                } else {
+                    Probe::Exhausted
+                };
+            }
+            tally.finished_at[i].store(incumbent.size().max(1) as u32, Ordering::Relaxed);
+        }
+        Probe::Finished
+    }
+
     /// Processes root `i` in phase 1 (unless the solve was stopped).
     fn work(&self, i: usize, incumbent: &Incumbent, tally: &Tally, scratch: &mut Scratch) {
         // the flag on every root, the clock every few (a pruned root costs about a µs)
@@ -452,6 +563,19 @@ impl Roots<'_> {
         split: bool,
         target: usize,
     ) -> (u64, bool, usize) {
+        self.root_limited(i, incumbent, scratch, split, target, u64::MAX)
+    }
+
+    /// [`Roots::root`] that stops as if interrupted after about `limit` nodes.
+    fn root_limited(
+        &self,
+        i: usize,
+        incumbent: &Incumbent,
+        scratch: &mut Scratch,
+        split: bool,
+        target: usize,
+        limit: u64,
+    ) -> (u64, bool, usize) {
         let v = self.keep[i];
         let lb = incumbent.size();
         let built = match self.dense {
@@ -468,6 +592,7 @@ impl Roots<'_> {
         let mut search = Search::new(&sub, &map, &[v], bounds, self.control, incumbent);
         search.priority = i as u32;
         search.target = target;
+        search.node_limit = limit;
         // Most subproblems finish in a handful of nodes in the cheap degree order; one that
         // exceeds the budget is hard and is searched again from scratch in smallest-last
         // order (what it found meanwhile stays in the incumbent).
@@ -491,6 +616,7 @@ impl Roots<'_> {
                 control: self.control,
                 incumbent,
                 target,
+                limit: limit.saturating_sub(explored),
             };
             let (more, interrupted, bound) = hard.search(split);
             explored += more;
@@ -505,6 +631,16 @@ impl Roots<'_> {
         };
         (explored, stopped, bound)
     }
+}
+
+/// Whether the bitset graph has at least `density` times all vertex pairs as edges.
+fn dense_enough(bg: &BitGraph, density: f64) -> bool {
+    let n = bg.n();
+    if n < 2 {
+        return false;
+    }
+    let twice_m: usize = (0..n).map(|i| bg.degree(i)).sum();
+    twice_m as f64 >= density * (n * (n - 1)) as f64
 }
 
 /// A clique that meets the k-core bound.
@@ -668,6 +804,8 @@ struct Hard<'a> {
     control: &'a Control,
     incumbent: &'a Incumbent,
     target: usize,
+    /// Node limit of each search (see [`Search::node_limit`]).
+    limit: u64,
 }
 
 impl Hard<'_> {
@@ -682,6 +820,7 @@ impl Hard<'_> {
         );
         s.priority = self.priority;
         s.target = self.target;
+        s.node_limit = self.limit;
         s
     }
 

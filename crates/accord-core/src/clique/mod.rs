@@ -15,6 +15,7 @@ pub mod ding;
 pub mod exact;
 pub mod greedy;
 mod listbnb;
+mod local_search;
 mod maxsat;
 pub mod mcq;
 pub mod parra_bustos;
