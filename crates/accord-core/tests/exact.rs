@@ -361,3 +361,127 @@ fn exact_does_not_certify_after_its_limit_expired() {
     assert!(r.stats.timed_out, "an expired limit was ignored");
     assert!(!r.optimal, "a proof reported after the limit expired");
 }
+
+/// `exact` with its local-search path forced (`local_search_after = 0`: every graph counts
+/// as hard; `local_search_density = 0`: sparse graphs too), alone and with the other bounds
+/// switched, and with the local search off.
+fn local_search_variants() -> Vec<SolverConfig> {
+    use accord_core::clique::SettingValue;
+    let forced: &[(&str, SettingValue)] = &[
+        ("local_search_after", SettingValue::Int(0)),
+        ("local_search_density", SettingValue::Float(0.0)),
+    ];
+    let extra: [&[(&str, SettingValue)]; 6] = [
+        &[],
+        &[("local_search_effort", SettingValue::Int(1))],
+        &[("maxsat", SettingValue::Bool(false))],
+        &[
+            ("maxsat", SettingValue::Bool(false)),
+            ("recolour", SettingValue::Bool(false)),
+        ],
+        &[("infra_chromatic", SettingValue::Bool(true))],
+        &[("local_search_after", SettingValue::Int(5))],
+    ];
+    let mut out = vec![];
+    for e in extra {
+        let mut c = SolverConfig::default_for(Solver::Exact);
+        for (name, value) in forced.iter().chain(e) {
+            c.settings_mut().set(name, *value).unwrap();
+        }
+        out.push(c);
+    }
+    let mut off = SolverConfig::default_for(Solver::Exact);
+    off.settings_mut()
+        .set("local_search", SettingValue::Bool(false))
+        .unwrap();
+    out.push(off);
+    out
+}
+
+#[test]
+fn exact_local_search_variants_match_brute_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let configs = local_search_variants();
+    for trial in 0..150 {
+        let n = rng.gen_range(1..=20);
+        let p = [0.2, 0.5, 0.75, 0.9, 0.97][trial % 5];
+        let g = random_graph(&mut rng, n, p);
+        let omega = brute_force_omega(&g);
+        for c in &configs {
+            for threads in [1, 2] {
+                let opts = SolveOptions {
+                    threads: Some(threads),
+                    ..Default::default()
+                };
+                let r = max_clique(&g, c, &opts).unwrap();
+                assert!(is_clique(&g, &r.vertices), "trial {trial} {c:?}");
+                assert_eq!(r.size(), omega, "trial {trial} n={n} p={p} {c:?}");
+                assert!(r.optimal && r.upper_bound == omega, "trial {trial} {c:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn exact_local_search_variants_agree_on_larger_graphs() {
+    let mut rng = ChaCha8Rng::seed_from_u64(43);
+    let configs = local_search_variants();
+    for trial in 0..16 {
+        let n = rng.gen_range(40..=90);
+        let p = [0.5, 0.7, 0.85, 0.95][trial % 4];
+        let g = random_graph(&mut rng, n, p);
+        let reference = max_clique(
+            &g,
+            &SolverConfig::default_for(Solver::Mcq),
+            &SolveOptions::default(),
+        )
+        .unwrap();
+        for c in &configs {
+            let r = max_clique(&g, c, &SolveOptions::default()).unwrap();
+            assert!(is_clique(&g, &r.vertices));
+            assert_eq!(r.size(), reference.size(), "trial {trial} {c:?}");
+            assert!(r.optimal && r.upper_bound == r.size(), "trial {trial}");
+        }
+    }
+}
+
+#[test]
+fn local_search_clique_is_the_same_at_any_thread_count() {
+    // Dense graphs with a planted clique above the random ones: the greedy clique misses it,
+    // the local search finds ω, and, whether that clique meets the colour bound at once or
+    // phase 1 has to prove it, the answer is the same vertices at every thread count.
+    let mut rng = ChaCha8Rng::seed_from_u64(47);
+    let config = &local_search_variants()[0];
+    for trial in 2..4 {
+        let n = 150 + 25 * trial;
+        let mut edges = vec![];
+        for u in 0..n as u32 {
+            for v in u + 1..n as u32 {
+                if rng.gen_bool(0.6) {
+                    edges.push((u, v));
+                }
+            }
+        }
+        let planted: Vec<u32> = (0..n as u32).filter(|v| v % 6 == 1).take(22).collect();
+        for (i, &a) in planted.iter().enumerate() {
+            for &b in &planted[i + 1..] {
+                edges.push((a, b));
+            }
+        }
+        let g = Graph::from_edges(n, edges).unwrap();
+        let solve = |threads| {
+            let opts = SolveOptions {
+                threads: Some(threads),
+                ..Default::default()
+            };
+            let r = max_clique(&g, config, &opts).unwrap();
+            assert!(r.optimal && is_clique(&g, &r.vertices), "trial {trial}");
+            r.vertices
+        };
+        let reference = solve(1);
+        assert_eq!(reference, planted, "trial {trial}: the planted clique is ω");
+        for threads in [2, 4, 2, 1] {
+            assert_eq!(solve(threads), reference, "trial {trial} threads={threads}");
+        }
+    }
+}

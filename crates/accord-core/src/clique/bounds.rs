@@ -128,7 +128,12 @@ pub(crate) fn iterated_greedy_colouring(
             for &v in class {
                 let row = bg.row(v as usize);
                 let c = (0..next.len())
-                    .find(|&c| bits[c * w..(c + 1) * w].iter().zip(row).all(|(a, b)| a & b == 0))
+                    .find(|&c| {
+                        bits[c * w..(c + 1) * w]
+                            .iter()
+                            .zip(row)
+                            .all(|(a, b)| a & b == 0)
+                    })
                     .unwrap_or(next.len());
                 if c == next.len() {
                     next.push(Vec::new());
@@ -190,7 +195,10 @@ mod tests {
             // start from one greedy pass in index order
             let mut colour = vec![0u32; n];
             for v in 0..n {
-                let used: Vec<u32> = (0..v).filter(|&u| bg.has_edge(u, v)).map(|u| colour[u]).collect();
+                let used: Vec<u32> = (0..v)
+                    .filter(|&u| bg.has_edge(u, v))
+                    .map(|u| colour[u])
+                    .collect();
                 colour[v] = (1..).find(|c| !used.contains(c)).unwrap();
             }
             let before = *colour.iter().max().unwrap() as usize;
@@ -199,7 +207,10 @@ mod tests {
             assert_eq!(*colour.iter().max().unwrap() as usize, k);
             for u in 0..n {
                 for v in u + 1..n {
-                    assert!(!bg.has_edge(u, v) || colour[u] != colour[v], "trial {trial}");
+                    assert!(
+                        !bg.has_edge(u, v) || colour[u] != colour[v],
+                        "trial {trial}"
+                    );
                 }
             }
         }

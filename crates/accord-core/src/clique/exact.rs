@@ -12,11 +12,20 @@
 //!    MaxSAT reasoning of [`maxsat`](super::maxsat) on the branching colour classes).
 //! 4. Subproblems run in parallel with rayon and share the incumbent. The answer does not
 //!    depend on the thread count or the scheduling (the same vertices, not only the same
-//!    size): it is the heuristic clique of steps 1-2 when that is maximum; otherwise, of
-//!    the roots whose subproblem holds a maximum clique, the latest in the degeneracy order
-//!    is searched once more, sequentially, from the bound ω − 1, and the first maximum
+//!    size): it is the heuristic clique of steps 1-2 (or 5) when that is maximum; otherwise,
+//!    of the roots whose subproblem holds a maximum clique, the latest in the degeneracy
+//!    order is searched once more, sequentially, from the bound ω − 1, and the first maximum
 //!    clique that search meets is returned. Finding that root costs nothing with one
 //!    worker and at most k − 1 extra subproblem searches with k (see `solve`).
+//! 5. On dense graphs (held as bitsets, density at least `local_search_density`) the roots
+//!    are first searched as one worker would, under a budget of `local_search_after` nodes.
+//!    Graphs that finish within it are done (with the answer of 4). The others are hard:
+//!    iterated greedy colouring (Culberson & Luo 1996) tightens the colour bound, a tabu
+//!    search (after AMTS, Wu & Hao 2013; [`local_search`](super::local_search)) looks for a
+//!    larger clique, which stops the solve when it meets the bound (the `gen` family, where
+//!    χ = ω) and otherwise is the incumbent of 3-4 run afresh. Budgets count nodes and
+//!    iterations, not seconds, and the local search has a fixed seed, so the path a graph
+//!    takes and its clique are the same on every run and at every thread count.
 //!
 //! The time limit (and [`Control::stop`]) is checked inside every phase that can be long:
 //! the core decomposition, the greedy clique, the colouring, between roots and inside the
@@ -54,10 +63,12 @@ pub struct ExactSettings {
     /// `limit² / 8` bytes at most. Default 20,000 (50 MB); 0 disables the bitset path.
     pub bitset_limit: usize,
     /// Tabu local search for the initial clique (after AMTS; see `clique::local_search`)
-    /// on dense pruned graphs (density at least `local_search_density`, held as bitsets), so
-    /// that the colour bounds close subproblems early. It is deterministic (a fixed seed and
-    /// an iteration budget) and does not change which maximum clique is returned. Default
-    /// `true`.
+    /// and an iterated-greedy colour bound on dense pruned graphs (density at least
+    /// `local_search_density`, held as bitsets) that the first `local_search_after` nodes
+    /// of search do not finish, so that the colour bounds close subproblems early. It is
+    /// deterministic (fixed seed, budgets in nodes and iterations). Graphs that finish
+    /// within the node budget get the same clique as with the setting off; on the others
+    /// the clique of the local search is returned when it is maximum. Default `true`.
     pub local_search: bool,
     /// Nodes of sequential search after which a dense graph counts as hard and gets the
     /// local search (and an iterated-greedy colour bound) before the parallel search; graphs
@@ -313,7 +324,8 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             Probe::Exhausted => {
                 let known = incumbent.into_clique();
                 let mut c: Vec<u32> = keep.iter().map(|&v| colour[v as usize]).collect();
-                let k = iterated_greedy_colouring(bg, &mut c, COLOURING_ROUNDS, known.len(), control);
+                let k =
+                    iterated_greedy_colouring(bg, &mut c, COLOURING_ROUNDS, known.len(), control);
                 if k < upper {
                     upper = k;
                     let mut full = colour.clone();
@@ -329,11 +341,7 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                 };
                 let start: Vec<usize> = known.iter().map(|&v| index(v)).collect();
                 let budget = settings.local_search_effort.saturating_mul(kept as u64);
-                let t0 = std::time::Instant::now();
                 let found = tabu_clique(bg, &start, budget, upper, LOCAL_SEARCH_SEED, control);
-                if std::env::var_os("LSDEBUG").is_some() {
-                    eprintln!("LSDEBUG kept={kept} known={} upper={upper} ig={k} ls={} ls_s={:.4} probe_nodes={}", known.len(), found.len(), t0.elapsed().as_secs_f64(), tally.nodes.load(Ordering::Relaxed));
-                }
                 // The heuristic clique of this path: returned as is when it is maximum
                 // (as the greedy clique is on the other path); both are deterministic.
                 let best = if found.len() > known.len() {
@@ -415,9 +423,6 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             let local = Incumbent::with_size(size - 1);
             let (explored, stopped, _) = roots.root(i, &local, &mut scratch, false, size);
             nodes += explored;
-            if std::env::var_os("LSDEBUG").is_some() {
-                eprintln!("LSDEBUG research root {i} nodes={explored}");
-            }
             let clique = local.into_clique();
             if clique.len() == size {
                 best = clique;

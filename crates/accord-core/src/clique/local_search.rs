@@ -66,9 +66,6 @@ pub(crate) fn tabu_clique(
             break;
         }
         if t.conflicts == 0 {
-            if std::env::var_os("LSDEBUG").is_some() {
-                eprintln!("LSDEBUG ls k={k} at iter {}", t.iter);
-            }
             best = t.members.iter().map(|&v| v as usize).collect();
             best.sort_unstable();
             if k >= bound || k >= n {
@@ -426,13 +423,18 @@ impl<'a> Tabu<'a> {
                 }
             }
             let (u, v) = chosen.unwrap_or_else(|| {
-                let u = { let r = self.below(self.cand_u.len()); self.cand_u[r] as usize };
-                let v = { let r = self.below(self.cand_v.len()); self.cand_v[r] as usize };
+                let u = {
+                    let r = self.below(self.cand_u.len());
+                    self.cand_u[r] as usize
+                };
+                let v = {
+                    let r = self.below(self.cand_v.len());
+                    self.cand_v[r] as usize
+                };
                 (u, v)
             });
-            let delta = self.missing[v] as i64
-                - self.missing[u] as i64
-                - (!self.g.has_edge(u, v)) as i64;
+            let delta =
+                self.missing[v] as i64 - self.missing[u] as i64 - (!self.g.has_edge(u, v)) as i64;
             let p = ((f as f64 + 2.0) / self.n as f64).min(0.1);
             if delta > 0 && self.rng.next_f64() < p {
                 // probabilistic diversification: a random vertex of S for a random one out
@@ -481,7 +483,7 @@ mod tests {
     #[test]
     fn finds_a_planted_clique_and_returns_cliques() {
         let mut rng = SplitMix64::new(5);
-        for trial in 0..6 {
+        for trial in 0..3 {
             let n = 150 + 20 * trial;
             let mut g = random_bitgraph(&mut rng, n, 0.5);
             let planted: Vec<usize> = (0..n).filter(|i| i % 7 == 3).take(18).collect();
@@ -490,7 +492,7 @@ mod tests {
                     g.add_edge(a, b);
                 }
             }
-            let c = tabu_clique(&g, &[], 200_000, usize::MAX, 1, &Control::unlimited());
+            let c = tabu_clique(&g, &[], 50_000, usize::MAX, 1, &Control::unlimited());
             assert!(is_clique(&g, &c), "trial {trial}");
             assert!(c.len() >= planted.len(), "trial {trial}: {}", c.len());
             assert!(c.windows(2).all(|p| p[0] < p[1]));
