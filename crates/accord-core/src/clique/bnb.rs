@@ -79,6 +79,14 @@ impl Incumbent {
         }
     }
 
+    /// A copy of the best clique so far.
+    pub fn clique(&self) -> Vec<u32> {
+        self.clique
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
     pub fn into_clique(self) -> Vec<u32> {
         self.clique.into_inner().unwrap_or_else(|e| e.into_inner())
     }

@@ -294,7 +294,7 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
         open_bound: AtomicUsize::new(0),
         interrupted: AtomicBool::new(false),
     };
-    let mut incumbent = Incumbent::at(initial, INITIAL);
+    let incumbent = Incumbent::at(initial, INITIAL);
     let mut upper = upper;
     let mut better_colour: Option<Vec<u32>> = None;
     let mut searched = false;
@@ -322,7 +322,7 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
             Probe::Finished => searched = true,
             Probe::Stopped => return interrupted(incumbent.into_clique(), upper),
             Probe::Exhausted => {
-                let known = incumbent.into_clique();
+                let known = incumbent.clique();
                 let mut c: Vec<u32> = keep.iter().map(|&v| colour[v as usize]).collect();
                 let k =
                     iterated_greedy_colouring(bg, &mut c, COLOURING_ROUNDS, known.len(), control);
@@ -342,24 +342,33 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
                 let start: Vec<usize> = known.iter().map(|&v| index(v)).collect();
                 let budget = settings.local_search_effort.saturating_mul(kept as u64);
                 let found = tabu_clique(bg, &start, budget, upper, LOCAL_SEARCH_SEED, control);
-                // The heuristic clique of this path: returned as is when it is maximum
-                // (as the greedy clique is on the other path); both are deterministic.
-                let best = if found.len() > known.len() {
-                    found.iter().map(|&i| keep[i]).collect()
-                } else {
-                    known
-                };
+                // A larger clique is offered as the heuristic's: returned as is when it is
+                // maximum (as the greedy clique is), and deterministic like it. Phase 1 then
+                // goes on with the roots the probe did not finish: a finished root proved
+                // that it holds no clique above the incumbent of its time, whatever came
+                // after, so the canonical re-search stays valid.
+                if found.len() > known.len() {
+                    let clique: Vec<u32> = found.iter().map(|&i| keep[i]).collect();
+                    incumbent.offer(&clique, INITIAL);
+                }
                 if control.should_stop() {
-                    return interrupted(best, upper);
+                    return interrupted(incumbent.into_clique(), upper);
                 }
-                if best.len() >= upper {
-                    let mut done = certified(best, upper);
-                    done.stats.nodes = tally.nodes.load(Ordering::Relaxed);
-                    return done;
-                }
-                incumbent = Incumbent::at(best, INITIAL);
-                for f in &tally.finished_at {
-                    f.store(0, Ordering::Relaxed);
+                if incumbent.size() >= upper {
+                    if incumbent.priority() == INITIAL {
+                        let mut done = certified(incumbent.into_clique(), upper);
+                        done.stats.nodes = tally.nodes.load(Ordering::Relaxed);
+                        return done;
+                    }
+                    // The probe's own clique meets the bound: the roots it did not reach
+                    // hold nothing larger, and the canonical re-search picks the clique.
+                    let size = incumbent.size() as u32;
+                    for f in &tally.finished_at {
+                        if f.load(Ordering::Relaxed) == 0 {
+                            f.store(size, Ordering::Relaxed);
+                        }
+                    }
+                    searched = true;
                 }
             }
         }
@@ -541,6 +550,9 @@ impl Roots<'_> {
 
     /// Processes root `i` in phase 1 (unless the solve was stopped).
     fn work(&self, i: usize, incumbent: &Incumbent, tally: &Tally, scratch: &mut Scratch) {
+        if tally.finished_at[i].load(Ordering::Relaxed) != 0 {
+            return; // searched by the probe
+        }
         // the flag on every root, the clock every few (a pruned root costs about a µs)
         scratch.taken += 1;
         if self.control.was_stopped() || (scratch.taken % 16 == 0 && self.control.should_stop()) {
