@@ -1,4 +1,7 @@
-"""Joint matching + clustering benchmarks of 002_…txt: Figs. 6-7 and the joint rows of Fig. 5.
+"""Joint matching + clustering benchmarks: Figs. 6-7 and the joint rows of Fig. 5.
+
+The figures are those of Krahn, Bernard & Golyanik, "Convex Joint Graph Matching and
+Clustering via Semidefinite Relaxations", 3DV 2021.
 
 * **Figs. 6-7, synthetic.** Two primitives in 3-D, their corners as nodes (11 nodes: a
   triangular prism and a square pyramid; 28 nodes: a heptagonal prism and a 13-gon
@@ -323,12 +326,17 @@ def choices(frames: np.ndarray | None, quick: bool) -> list[tuple[str, str, floa
         (11, "k=6, d<=3, auto, Clarabel, eps 1e-8", {"k": 6, "max_dim": 3, "eps": None}, False),
         (11, "k=3, d<=2, auto, Clarabel, eps 1e-5", {"k": 3}, False),
     ]
-    for nodes, k in ((11, 4), (28, 3)):  # KKT refinement, decomposition, both defaults
+    for nodes, k in ((11, 4), (28, 3)):  # KKT refinement, decomposition, default settings
         base = f"k={k}, d<=2, auto, Clarabel"
         synthetic += [
             (nodes, f"{base}, {refined}, coupled whole", {"k": k, "decompose": False}, True),
             (nodes, f"{base}, {refined}", {"k": k}, True),
-            (nodes, f"{base}, eps 1e-5 (default)", {"k": k}, False),
+            (
+                nodes,
+                f"{base}, eps 1e-5{' (default)' if k == 4 else ' (k: the default is 4)'}",
+                {"k": k},
+                False,
+            ),
         ]
     for nodes, label, kw, refine_kkt in synthetic[: 3 if quick else None]:
         inst = synthetic_instance(nodes, 2.0, 0)
@@ -908,7 +916,7 @@ def main(argv: list[str] | None = None) -> int:
         frames = None
 
     parts = [
-        "## Joint graph matching and clustering (002_…txt Figs. 5-7)",
+        "## Joint graph matching and clustering (Krahn et al. 2021, Figs. 5-7)",
         "",
         f"Command: `python -m benchmarks.joint{' --quick' if quick else ''}"
         f"{f' --seeds {args.seeds}' if args.seeds else ''}"

@@ -18,6 +18,7 @@ mod interrupt;
 mod io;
 mod matching;
 mod pointcloud;
+mod registration;
 
 /// The compiled core of the `accord` Python package (private; use `accord`).
 #[pymodule]
@@ -26,6 +27,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<graph::PyGraph>()?;
     m.add_function(wrap_pyfunction!(args::check_threads, m)?)?;
     m.add_function(wrap_pyfunction!(cores::core_decomposition, m)?)?;
+    m.add_function(wrap_pyfunction!(cores::core_summary, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solvers, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solver_is_exact, m)?)?;
     m.add_function(wrap_pyfunction!(clique::solver_settings, m)?)?;
@@ -38,5 +40,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     consistency::register(m)?;
     features::register(m)?;
     matching::register(m)?;
+    registration::register(m)?;
     Ok(())
 }
