@@ -88,6 +88,16 @@ SECTIONS = (
         (Part("dense.md", "cargo run --release --example solve (commands in the section)"),),
     ),
     Section(
+        "`exact` at the frontier: local search and colour bound on hard DIMACS graphs",
+        (
+            Part(
+                "frontier.md",
+                "python -m benchmarks.frontier --out bench-results/frontier.md "
+                "(the arguments of each run are in the part)",
+            ),
+        ),
+    ),
+    Section(
         "Registration: real pairs, end to end",
         (
             Part(
@@ -229,6 +239,14 @@ TARGETS = (
         "graph",
         "after (s)",
         "target",
+        "met?",
+    ),
+    Target(
+        "frontier.md",
+        "`exact` on the hard DIMACS graphs (issue 18), 1 thread, CPU s",
+        "graph",
+        "new t=1: CPU / wall s",
+        "target t=1 CPU s",
         "met?",
     ),
     Target(
