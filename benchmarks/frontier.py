@@ -153,6 +153,7 @@ def run(
     old_limit: float,
     long_run: float,
     two_threads: bool,
+    old_runs: bool = True,
 ) -> tuple[list[list[str]], list[str]]:
     """Measures ``graphs``; returns the table rows and the names that are not in the data."""
     omega = dict(datasets.dimacs_optima(data))
@@ -165,8 +166,10 @@ def run(
         except DataMissingError:
             missing.append(name)
             continue
-        log(f"{name}: old (local_search=False), 1 thread")
-        old = measure(g, 1, OLD, runs, old_limit, long_run)
+        old = Runs()
+        if old_runs:
+            log(f"{name}: old (local_search=False), 1 thread")
+            old = measure(g, 1, OLD, runs, old_limit, long_run)
         log(f"{name}: new (defaults), 1 thread")
         new = measure(g, 1, NEW, runs, time_limit, long_run)
         two = Runs()
@@ -228,6 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--graphs", help="comma-separated graph names (default: issue 18's)")
     ap.add_argument("--no-two-threads", action="store_true", help="skip the 2-thread runs")
+    ap.add_argument("--no-old", action="store_true", help="skip the old-settings runs")
     ap.add_argument(
         "--regression",
         action="store_true",
@@ -254,6 +258,7 @@ def main(argv: list[str] | None = None) -> int:
             old_limit=args.old_limit,
             long_run=args.long_run,
             two_threads=not args.no_two_threads,
+            old_runs=not args.no_old,
         )
     except DataMissingError as e:
         print(f"benchmarks.frontier: error: {e}", file=sys.stderr)
