@@ -81,6 +81,7 @@ class Runs:
     size: int = 0
     proven: bool = True
     upper_bound: int = 0
+    nodes: int = 0
 
     def cell(self) -> str:
         """``CPU / wall`` medians, or the bound reached when not proven."""
@@ -121,7 +122,7 @@ def measure(
         r = accord.max_clique(g, solver="exact", threads=threads, time_limit=time_limit, **settings)
         out.cpu.append(time.process_time() - cpu0)
         out.wall.append(time.perf_counter() - wall0)
-        out.size, out.upper_bound = r.size, r.upper_bound
+        out.size, out.upper_bound, out.nodes = r.size, r.upper_bound, r.nodes
         out.proven = out.proven and r.optimal
         if not r.optimal or out.wall[-1] > long_run:
             break
@@ -189,6 +190,7 @@ def run(
                 old.cell(),
                 new.cell(),
                 ratio(new.median_cpu, old.median_cpu),
+                f"{old.nodes:,} / {new.nodes:,}" if old.cpu else f"— / {new.nodes:,}",
                 two.cell(),
                 ratio(new.median_wall, two.median_wall),
                 "—" if target is None else f"≤ {fmt_seconds(target)}",
@@ -208,6 +210,7 @@ HEADERS = [
     "old t=1: CPU / wall s",
     "new t=1: CPU / wall s",
     "new/old CPU",
+    "nodes old / new",
     "new t=2: CPU / wall s",
     "speed-up t=2 (wall)",
     "target t=1 CPU s",
@@ -279,7 +282,9 @@ def main(argv: list[str] | None = None) -> int:
         f"{args.long_run:g} s or times out (old runs: {args.old_limit:g} s limit, new: "
         f"{args.time_limit:g} s). *load* is the 1-minute load average before each run: the "
         "machine is shared, so wall times are noisy and CPU seconds are what counts. "
-        "*new/old CPU* < 1 is faster; *speed-up t=2* = new wall t=1 / new wall t=2.",
+        "*new/old CPU* < 1 is faster; *nodes* are the search nodes of the last t=1 run (equal "
+        "counts: the same search, so a CPU difference is noise); *speed-up t=2* = new wall "
+        "t=1 / new wall t=2.",
         "",
         f"Quoted columns: {QUOTED_SOURCE}.",
         "",
