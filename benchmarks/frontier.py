@@ -91,7 +91,8 @@ class Runs:
         runs = f" ({len(self.cpu)} run{'s' if len(self.cpu) > 1 else ''})"
         if not self.proven:
             return (
-                f"T/O at {fmt_seconds(max(self.wall))} s wall: {self.size} (ub {self.upper_bound})"
+                f"T/O after {fmt_seconds(max(self.cpu))} CPU / {fmt_seconds(max(self.wall))} s "
+                f"wall: {self.size} (ub {self.upper_bound})"
             )
         return f"{fmt_seconds(cpu)} / {fmt_seconds(wall)}{runs}"
 
