@@ -222,6 +222,74 @@ HEADERS = [
 ]
 
 
+def _tables(text: str) -> list[tuple[list[str], list[list[str]]]]:
+    """The markdown tables of ``text``: (header cells, row cells) each."""
+    out: list[tuple[list[str], list[list[str]]]] = []
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("| ") and i + 1 < len(lines) and lines[i + 1].startswith("|---"):
+            head = [c.strip() for c in lines[i].strip().strip("|").split("|")]
+            rows = []
+            i += 2
+            while i < len(lines) and lines[i].startswith("| "):
+                rows.append([c.strip() for c in lines[i].strip().strip("|").split("|")])
+                i += 1
+            out.append((head, rows))
+        else:
+            i += 1
+    return out
+
+
+def combine(reports: list[Path], regression: list[Path]) -> str:
+    """One report from several runs of this module.
+
+    Their provenance blocks, the rows of the frontier runs in one table (issue 18's order)
+    and the regression runs' rows in another; columns a run did not have are shown as —.
+    """
+    blocks: list[str] = []
+    frontier_rows: list[list[str]] = []
+    regression_rows: list[list[str]] = []
+    for path, kind in [(p, "frontier") for p in reports] + [(p, "regression") for p in regression]:
+        text = path.read_text(encoding="utf-8")
+        info = [line for line in text.splitlines() if line.startswith("- ")]
+        blocks.append(f"Run `{path.name}` ({kind}):")
+        blocks += info
+        blocks.append("")
+        for head, rows in _tables(text):
+            for row in rows:
+                cells = dict(zip(head, row))
+                full = [cells.get(h, "—") for h in HEADERS]
+                (frontier_rows if kind == "frontier" else regression_rows).append(full)
+    order = {name: i for i, name in enumerate(FRONTIER)}
+    frontier_rows.sort(key=lambda r: order.get(r[0], len(order)))
+    first = reports[0].read_text(encoding="utf-8") if reports else ""
+    explain = [
+        line
+        for line in first.splitlines()
+        if line.startswith("`exact`, graph already") or line.startswith("Quoted columns")
+    ]
+    return "\n".join(
+        [
+            "## The exact solver at the frontier (issue 18)",
+            "",
+            *[x for line in explain for x in (line, "")],
+            "The rows come from the runs below (each with its own command, date, commit and "
+            "load); a graph measured in two runs has two rows.",
+            "",
+            *blocks,
+            "### Issue 18's graphs",
+            "",
+            md_table(HEADERS, frontier_rows),
+            "",
+            "### The other graphs of the exact table (the ≤ 5 % regression check)",
+            "",
+            md_table(HEADERS, regression_rows),
+            "",
+        ]
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command line."""
     ap = argparse.ArgumentParser(prog="python -m benchmarks.frontier", description=__doc__)
@@ -241,9 +309,35 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="the other graphs of the exact table instead (DIMACS, SNAP, 3DMatch)",
     )
+    ap.add_argument(
+        "--combine",
+        nargs="+",
+        metavar="REPORT",
+        help="instead of measuring: merge these reports of earlier runs into one",
+    )
+    ap.add_argument(
+        "--combine-regression",
+        nargs="*",
+        default=[],
+        metavar="REPORT",
+        help="with --combine: the reports of --regression runs",
+    )
     args = ap.parse_args(argv)
+    if args.combine:
+        report = combine(
+            [Path(p) for p in args.combine], [Path(p) for p in args.combine_regression]
+        )
+        if args.out:
+            Path(args.out).write_text(report, encoding="utf-8")
+        else:
+            sys.stdout.write(report)
+        return 0
     if args.runs < 1:
         ap.error("--runs must be at least 1")
+    command = "python -m benchmarks.frontier " + " ".join(
+        argv if argv is not None else sys.argv[1:]
+    )
+    info = machine_info(command.strip())  # at the start: the date and load of the start
     try:
         data = data_dir(args.data)
         if args.graphs:
@@ -267,13 +361,10 @@ def main(argv: list[str] | None = None) -> int:
     except DataMissingError as e:
         print(f"benchmarks.frontier: error: {e}", file=sys.stderr)
         return 2
-    command = "python -m benchmarks.frontier " + " ".join(
-        argv if argv is not None else sys.argv[1:]
-    )
     lines = [
         "## The exact solver at the frontier (issue 18)",
         "",
-        *(f"- {k}: {v}" for k, v in machine_info(command.strip())),
+        *(f"- {k}: {v}" for k, v in info),
         "",
         "`exact`, graph already in memory. *old*: `local_search=False` (the solver before "
         "issue 18); *new*: the defaults (a node-budgeted sequential probe, then on hard dense "
