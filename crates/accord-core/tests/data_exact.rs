@@ -2,7 +2,9 @@
 //! the optimum, proven, and the same vertices at any thread count.
 //!
 //! Graphs whose proof takes more than a few seconds here (p_hat500-3, brock400_*, C250.9,
-//! gen400_p0.9_55, keller5) are left to the benchmark (`python -m benchmarks maxclique`).
+//! keller5) are left to the benchmarks (`python -m benchmarks maxclique`,
+//! `python -m benchmarks.frontier`). gen400_p0.9_55 stays: there the local search finds ω
+//! and the iterated-greedy colour bound proves it, so its clique is the local search's.
 
 mod common;
 
@@ -16,7 +18,6 @@ const SLOW: &[&str] = &[
     "brock400_1",
     "brock400_4",
     "C250.9",
-    "gen400_p0.9_55",
     "keller5",
 ];
 
