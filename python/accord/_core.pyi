@@ -38,6 +38,7 @@ __all__ = [
     "read_point_cloud",
     "refine_gnc",
     "refine_icp",
+    "register_clouds",
     "registration_success",
     "sinkhorn_normalize",
     "solve_correspondences",
@@ -92,6 +93,26 @@ def solve_correspondences(
     threads: int | None,
     progress: Callable[[float], object] | None = None,
 ) -> dict[str, Any]: ...
+def register_clouds(
+    source: npt.NDArray[np.float64],
+    target: npt.NDArray[np.float64],
+    voxel: float,
+    noise_bound: float,
+    k: int,
+    mutual: bool,
+    ratio: float | None,
+    normal_neighbors: int,
+    feature_neighbors: int,
+    viewpoints: tuple[tuple[float, float, float] | None, tuple[float, float, float] | None],
+    min_distance: float,
+    solver: str,
+    settings: dict[str, bool | int | float],
+    time_limit: float | None,
+    refine: bool,
+    icp: bool,
+    threads: int | None,
+    progress: Callable[[float], object] | None = None,
+) -> dict[str, Any]: ...
 def consensus_refit(
     src: npt.NDArray[np.float64],
     dst: npt.NDArray[np.float64],
@@ -109,7 +130,7 @@ def max_clique(
     time_limit: float | None,
     threads: int | None,
     settings: dict[str, bool | int | float],
-) -> tuple[list[int], bool, int, str, float, int, bool]: ...
+) -> dict[str, Any]: ...
 def is_clique(g: Graph, vertices: npt.NDArray[np.int64]) -> bool: ...
 def read_graph(path: str | PathLike[str], format: str | None) -> tuple[Graph, list[str], str]: ...
 def write_graph(g: Graph, path: str | PathLike[str], format: str | None) -> str: ...
@@ -128,7 +149,7 @@ def refine_gnc(
     max_iterations: int,
     cost_threshold: float,
     warm_start_bound: float,
-) -> tuple[_F64, npt.NDArray[np.int64], _F64, int, bool, float, float]: ...
+) -> dict[str, Any]: ...
 def refine_icp(
     source: _F64,
     target: _F64,
@@ -139,7 +160,7 @@ def refine_icp(
     rotation_tolerance: float,
     translation_tolerance: float,
     threads: int | None,
-) -> tuple[_F64, str, int, bool, int, float, float, float]: ...
+) -> dict[str, Any]: ...
 def ransac_defaults() -> list[tuple[str, float]]: ...
 def ransac(
     src: _F64,
@@ -149,7 +170,7 @@ def ransac(
     max_iterations: int,
     seed: int,
     precheck: bool,
-) -> tuple[_F64, npt.NDArray[np.int64], int, int, bool, float]: ...
+) -> dict[str, Any]: ...
 def transform_errors(t_est: _F64, t_gt: _F64) -> tuple[float, float]: ...
 def registration_success(
     t_est: _F64, t_gt: _F64, max_rotation_deg: float, max_translation: float
