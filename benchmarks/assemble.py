@@ -92,8 +92,8 @@ SECTIONS = (
         (
             Part(
                 "frontier.md",
-                "python -m benchmarks.frontier --out bench-results/frontier.md "
-                "(the arguments of each run are in the part)",
+                "python -m benchmarks.frontier (each run's arguments, and the --combine "
+                "that merged them, are in the part)",
             ),
         ),
     ),

@@ -241,7 +241,7 @@ def _tables(text: str) -> list[tuple[list[str], list[list[str]]]]:
     return out
 
 
-def combine(reports: list[Path], regression: list[Path]) -> str:
+def combine(reports: list[Path], regression: list[Path], command: str = "") -> str:
     """One report from several runs of this module.
 
     Their provenance blocks, the rows of the frontier runs in one table (issue 18's order)
@@ -275,7 +275,8 @@ def combine(reports: list[Path], regression: list[Path]) -> str:
             "",
             *[x for line in explain for x in (line, "")],
             "The rows come from the runs below (each with its own command, date, commit and "
-            "load); a graph measured in two runs has two rows.",
+            "load); a graph measured in two runs has two rows."
+            + (f" Merged by `{command}`." if command else ""),
             "",
             *blocks,
             "### Issue 18's graphs",
@@ -324,8 +325,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = ap.parse_args(argv)
     if args.combine:
+        merged = "python -m benchmarks.frontier " + " ".join(
+            argv if argv is not None else sys.argv[1:]
+        )
         report = combine(
-            [Path(p) for p in args.combine], [Path(p) for p in args.combine_regression]
+            [Path(p) for p in args.combine],
+            [Path(p) for p in args.combine_regression],
+            merged.strip(),
         )
         if args.out:
             Path(args.out).write_text(report, encoding="utf-8")
