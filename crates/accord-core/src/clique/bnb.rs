@@ -112,8 +112,9 @@ pub(crate) struct Bounds {
     pub maxsat: bool,
 }
 
-/// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
-/// subproblem sizes we build, so this keeps time limits within a millisecond or so.
+/// How often (in nodes) the clock is read: a node is a few bitset passes on the subproblem
+/// sizes we build, so reading the clock every 64 nodes keeps a time limit's overshoot small
+/// without the clock showing in the profile.
 const CLOCK_EVERY: u64 = 64;
 
 /// Branch-and-bound search over one bitset subproblem.

@@ -553,7 +553,7 @@ impl Roots<'_> {
         if tally.finished_at[i].load(Ordering::Relaxed) != 0 {
             return; // searched by the probe
         }
-        // the flag on every root, the clock every few (a pruned root costs about a µs)
+        // the flag on every root, the clock every few (a pruned root is a few word operations)
         scratch.taken += 1;
         if self.control.was_stopped() || (scratch.taken % 16 == 0 && self.control.should_stop()) {
             return;
