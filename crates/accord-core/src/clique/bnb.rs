@@ -26,9 +26,15 @@ pub(crate) struct Incumbent {
 }
 
 impl Incumbent {
+    #[cfg(test)]
     pub fn new(clique: Vec<u32>) -> Incumbent {
+        Incumbent::at(clique, INITIAL)
+    }
+
+    /// An incumbent holding `clique`, found at `priority`.
+    pub fn at(clique: Vec<u32>, priority: u32) -> Incumbent {
         Incumbent {
-            state: AtomicU64::new(key(clique.len(), INITIAL)),
+            state: AtomicU64::new(key(clique.len(), priority)),
             clique: Mutex::new(clique),
         }
     }
@@ -73,6 +79,14 @@ impl Incumbent {
         }
     }
 
+    /// A copy of the best clique so far.
+    pub fn clique(&self) -> Vec<u32> {
+        self.clique
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
+    }
+
     pub fn into_clique(self) -> Vec<u32> {
         self.clique.into_inner().unwrap_or_else(|e| e.into_inner())
     }
@@ -98,8 +112,9 @@ pub(crate) struct Bounds {
     pub maxsat: bool,
 }
 
-/// How often (in nodes) the clock is read; a node costs at most a few microseconds on the
-/// subproblem sizes we build, so this keeps time limits within a millisecond or so.
+/// How often (in nodes) the clock is read: a node is a few bitset passes on the subproblem
+/// sizes we build, so reading the clock every 64 nodes keeps a time limit's overshoot small
+/// without the clock showing in the profile.
 const CLOCK_EVERY: u64 = 64;
 
 /// Branch-and-bound search over one bitset subproblem.
@@ -143,6 +158,8 @@ pub(crate) struct Search<'a> {
     pub stopped: bool,
     /// Nodes after which the search gives up (`u64::MAX`: never).
     pub node_budget: u64,
+    /// Nodes after which the search stops as if interrupted (`u64::MAX`: never).
+    pub node_limit: u64,
     /// Whether the node budget interrupted the search.
     pub exhausted: bool,
     /// Priority of the cliques this search offers (see [`Incumbent`]); [`INITIAL`] by default.
@@ -189,6 +206,7 @@ impl<'a> Search<'a> {
             root_bound: None,
             stopped: false,
             node_budget: u64::MAX,
+            node_limit: u64::MAX,
             exhausted: false,
             priority: INITIAL,
             target: usize::MAX,
@@ -447,6 +465,9 @@ impl<'a> Search<'a> {
     fn expand(&mut self, depth: usize) {
         self.nodes += 1;
         if self.nodes % CLOCK_EVERY == 0 && self.control.should_stop() {
+            self.stopped = true;
+        }
+        if self.nodes > self.node_limit {
             self.stopped = true;
         }
         if self.nodes > self.node_budget {
