@@ -395,6 +395,12 @@ fn local_search_variants() -> Vec<SolverConfig> {
         .set("local_search", SettingValue::Bool(false))
         .unwrap();
     out.push(off);
+    // without the canonical re-search: still a maximum clique, only perhaps another one
+    let mut any = SolverConfig::default_for(Solver::Exact);
+    any.settings_mut()
+        .set("canonical", SettingValue::Bool(false))
+        .unwrap();
+    out.push(any);
     out
 }
 

@@ -81,6 +81,13 @@ pub struct ExactSettings {
     /// search runs, in [0, 1]. Default 0.5: on sparser graphs the greedy clique is close to
     /// ω and the search would only add its cost.
     pub local_search_density: f64,
+    /// Return the canonical maximum clique: the first one, in a fixed vertex order, of the
+    /// latest root that holds one (found by a sequential re-search of the roots that may),
+    /// so that the answer does not depend on the thread count or the scheduling. Default
+    /// `true`. `false` skips the re-search and returns the maximum clique the workers kept,
+    /// which at more than one thread may differ from run to run (this setting exists to
+    /// measure what the canonical answer costs).
+    pub canonical: bool,
 }
 
 impl Default for ExactSettings {
@@ -94,6 +101,7 @@ impl Default for ExactSettings {
             local_search_after: 30_000,
             local_search_effort: 300,
             local_search_density: 0.5,
+            canonical: true,
         }
     }
 }
@@ -117,6 +125,7 @@ impl_solver_settings!(ExactSettings, "exact", [
     local_search_after, "search nodes after which a dense graph gets the local search";
     local_search_effort, "local-search iterations per vertex of the pruned graph";
     local_search_density, "smallest pruned-graph density on which the local search runs";
+    canonical, "return the canonical maximum clique (independent of the thread count)";
 ], |s| {
     check_f64(
         "local_search_density",
@@ -411,7 +420,7 @@ pub(crate) fn solve(g: &Graph, settings: &ExactSettings, control: &Control) -> R
     let source = incumbent.priority();
     let size = incumbent.size();
     let mut best = incumbent.into_clique();
-    if !timed_out && source != INITIAL {
+    if settings.canonical && !timed_out && source != INITIAL {
         // The canonical clique. A root's search proves that its subproblem holds no clique
         // larger than the incumbent's size when it ended, so the latest root whose
         // subproblem holds a maximum clique is `source` or one of the later roots that
