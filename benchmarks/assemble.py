@@ -98,6 +98,16 @@ SECTIONS = (
         ),
     ),
     Section(
+        "The canonical maximum clique: its cost",
+        (
+            Part(
+                "canonical.md",
+                "target/release/examples/solve GRAPH exact RUNS 2 canonical=true|false "
+                "(by hand: the part gives the graphs and runs)",
+            ),
+        ),
+    ),
+    Section(
         "Registration: real pairs, end to end",
         (
             Part(
