@@ -48,14 +48,6 @@ class RansacResult:
     seconds: float
 
 
-def _number(value: object, what: str) -> float:
-    return _checks.number(value, what, GeometryError)
-
-
-def _integer(value: object, what: str, minimum: int) -> int:
-    return _checks.integer(value, what, GeometryError, minimum)
-
-
 def ransac(
     src: npt.ArrayLike,
     dst: npt.ArrayLike,
@@ -116,10 +108,10 @@ def ransac(
     >>> bool(np.allclose(r.T_target_source[:3, 3], [0.5, 0, 0], atol=1e-9))
     True
     """
-    threshold = _number(inlier_threshold, "inlier_threshold")
+    threshold = _checks.number(inlier_threshold, "inlier_threshold", GeometryError)
     if not (math.isfinite(threshold) and threshold > 0):
         raise GeometryError(f"inlier_threshold must be finite and > 0, got {inlier_threshold!r}")
-    p = _number(confidence, "confidence")
+    p = _checks.number(confidence, "confidence", GeometryError)
     if not 0 < p < 1:
         raise GeometryError(f"confidence must be in (0, 1), got {confidence!r}")
     if not isinstance(precheck, (bool, np.bool_)):
@@ -129,8 +121,8 @@ def ransac(
         dst=as_points(dst, "dst"),
         inlier_threshold=threshold,
         confidence=p,
-        max_iterations=_integer(max_iterations, "max_iterations", 1),
-        seed=_integer(seed, "seed", 0),
+        max_iterations=_checks.integer(max_iterations, "max_iterations", GeometryError, 1),
+        seed=_checks.integer(seed, "seed", GeometryError),
         precheck=bool(precheck),
     )
     return RansacResult(**raw)

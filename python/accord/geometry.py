@@ -196,7 +196,7 @@ def refine_gnc(
         t0=t0,
         noise_bound=float(noise_bound),
         gnc_factor=float(gnc_factor),
-        max_iterations=_count(max_iterations, "max_iterations"),
+        max_iterations=_checks.integer(max_iterations, "max_iterations", GeometryError),
         cost_threshold=float(cost_threshold),
         warm_start_bound=float(warm_start_bound),
     )
@@ -231,10 +231,6 @@ class IcpResult:
     fitness: float
     rmse: float
     seconds: float
-
-
-def _count(value: int, what: str) -> int:
-    return _checks.integer(value, what, GeometryError)
 
 
 def refine_icp(
@@ -301,7 +297,7 @@ def refine_icp(
         t0=np.eye(4) if T0 is None else _matrix(T0, "T0"),
         target_normals=None if normals is None else as_points(normals, "target_normals"),
         max_distance=float(max_distance),
-        max_iterations=_count(max_iterations, "max_iterations"),
+        max_iterations=_checks.integer(max_iterations, "max_iterations", GeometryError),
         rotation_tolerance=float(rotation_tolerance),
         translation_tolerance=float(translation_tolerance),
         threads=threads,

@@ -233,17 +233,23 @@ mod tests {
         assert!((vals.iter().sum::<f64>() - 6.0).abs() < 1e-12);
     }
 
+    /// The dense adjacency matrix of the path graph on `n` vertices.
+    fn path_adjacency(n: usize) -> Vec<f64> {
+        let mut a = vec![0.0; n * n];
+        for i in 0..n - 1 {
+            a[i * n + i + 1] = 1.0;
+            a[(i + 1) * n + i] = 1.0;
+        }
+        a
+    }
+
     /// A path graph's adjacency has eigenvalues `2 cos(kπ/(n+1))`: the top two are close
     /// (relative gap ≈ 3π²/(2(n+1)²)), the case where power iteration crawls, and the most
     /// negative has the same magnitude as the leading one, so it would not converge at all.
     #[test]
     fn finds_the_leading_eigenvector_of_a_path() {
         let n = 300;
-        let mut a = vec![0.0; n * n];
-        for i in 0..n - 1 {
-            a[i * n + i + 1] = 1.0;
-            a[(i + 1) * n + i] = 1.0;
-        }
+        let a = path_adjacency(n);
         let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
         let p = Eigen {
             max_iter: 5000,
@@ -297,11 +303,7 @@ mod tests {
     #[test]
     fn stops_at_the_limit() {
         let n = 200;
-        let mut a = vec![0.0; n * n];
-        for i in 0..n - 1 {
-            a[i * n + i + 1] = 1.0;
-            a[(i + 1) * n + i] = 1.0;
-        }
+        let a = path_adjacency(n);
         let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
         let p = Eigen {
             max_iter: 7,
